@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.22)
+project(weighbridge VERSION 0.1.0 LANGUAGES CXX)
+
+# Simbody 3.7's headers do not compile as C++20 (ambiguous operator==): the project is C++17.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunnonlinsolfixedpoint)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(TBB REQUIRED)
+find_package(Catch2 2 REQUIRED)
+find_package(benchmark REQUIRED)
+
+# Every library includes by path from the repository root: #include "plant/longitudinal_plant.hpp".
+function(wb_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS})
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(road_profiles)
+add_subdirectory(driveline)
+add_subdirectory(plant)
+add_subdirectory(drivers)
+add_subdirectory(can)
+add_subdirectory(estimators)
+add_subdirectory(scenarios)
+add_subdirectory(montecarlo)
+add_subdirectory(apps)
+add_subdirectory(bench)
+
+enable_testing()
+add_subdirectory(tests)

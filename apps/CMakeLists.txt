@@ -1,0 +1,3 @@
+add_executable(weighbridge weighbridge_main.cpp)
+target_link_libraries(weighbridge PRIVATE wb_montecarlo wb_scenarios CLI11::CLI11 fmt::fmt)
+target_compile_definitions(weighbridge PRIVATE WB_SOURCE_LIBRARY_DIR="${PROJECT_SOURCE_DIR}/scenarios/library")

@@ -1,0 +1,155 @@
+/// @file
+/// The `weighbridge` command line: parses arguments and calls the library. Exit codes
+/// (DESIGN.md decision 7): 0 ok; 1 a study had failed runs; 2 usage or input error; 3 runtime failure.
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "core/error.hpp"
+#include "estimators/estimator_registry.hpp"
+#include "montecarlo/study_directory.hpp"
+#include "scenarios/run_directory.hpp"
+#include "scenarios/scenario_loader.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitStudyFailed = 1;
+constexpr int kExitInput = 2;
+constexpr int kExitRuntime = 3;
+
+// The shipped library: WEIGHBRIDGE_LIBRARY if set, else the source tree's scenarios/library.
+std::string library_dir() {
+  if (const char* env = std::getenv("WEIGHBRIDGE_LIBRARY")) return env;
+  return WB_SOURCE_LIBRARY_DIR;
+}
+
+int run_command(const std::string& scenario_path, const std::string& out_dir) {
+  const wb::ScenarioSpec scenario = wb::load_scenario(scenario_path);
+  const wb::RunResult r = wb::run_to_directory(scenario, out_dir);
+  fmt::print("{}: {:.0f} s simulated, true mass {:.0f} kg, {} CAN frames -> {}\n", scenario.name, r.simulated_s,
+             r.true_mass_kg, r.frames, out_dir);
+  for (std::size_t i = 0; i < r.metrics.size(); ++i) {
+    const wb::EstimatorMetrics& m = r.metrics[i];
+    fmt::print("  {:<12} final error {:+.2f} %, RMS {:.2f} %, within ±10 % {:.1f} % of the time, grade RMS {:.3f} deg\n",
+               r.estimator_names[i], m.final_mass_error_pct, m.rms_mass_error_pct, 100.0 * m.share_within_10pct,
+               m.grade_rms_error_deg);
+  }
+  if (!r.ok) {
+    fmt::print(stderr, "weighbridge: the run failed: {}\n", r.failure);
+    return kExitRuntime;
+  }
+  return kExitOk;
+}
+
+int sweep_command(const std::string& study_path, const std::string& out_dir, int threads) {
+  const wb::StudySpec study = wb::load_study(study_path);
+  const auto start = std::chrono::steady_clock::now();
+  const wb::SweepOutcome outcome = wb::sweep_to_directory(study, threads, out_dir);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  fmt::print("{}", wb::format_summary_table(study.name, outcome.cells));
+  fmt::print("{} runs on {} threads in {:.1f} s -> {}/runs.csv, {}/summary.csv\n", wb::plan_runs(study).size(), threads,
+             wall, out_dir, out_dir);
+  if (outcome.failed_runs > 0) {
+    fmt::print(stderr, "weighbridge: {} runs failed (see {}/study.json)\n", outcome.failed_runs, out_dir);
+    return kExitStudyFailed;
+  }
+  return kExitOk;
+}
+
+int list_command(const std::string& what) {
+  if (what == "estimators") {
+    for (const wb::EstimatorInfo& e : wb::estimator_catalog()) {
+      fmt::print("{}: {}\n", e.type, e.summary);
+      for (const wb::EstimatorOption& o : e.options) {
+        fmt::print("    {:<24} default {:<10} range [{}, {}]  {}\n", o.key, o.default_value, o.min, o.max, o.doc);
+      }
+    }
+    return kExitOk;
+  }
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(library_dir() + "/vehicles")) {
+    if (entry.path().extension() == ".toml") files.push_back(entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  for (const std::string& path : files) {
+    const toml::table doc = wb::parse_toml_file(path);
+    wb::TomlTable root(doc, path, "");
+    wb::TomlTable table = root.table("vehicle");
+    const wb::VehicleModel v = wb::read_vehicle(table);
+    fmt::print("{:<22} {}  ({})\n", v.name, v.description, path);
+  }
+  return kExitOk;
+}
+
+int bench_command(const std::string& scenario_path, int repeats) {
+  const wb::ScenarioSpec scenario = wb::load_scenario(scenario_path);
+  std::vector<double> walls;
+  wb::RunResult last;
+  for (int i = 0; i < repeats; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    last = wb::run_closed_loop(scenario);  // no sinks: no trace files while timed
+    walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    if (!last.ok) throw wb::RunFailure(last.failure);
+  }
+  std::sort(walls.begin(), walls.end());
+  const double median = walls[walls.size() / 2];
+  fmt::print("bench {}: {:.0f} s simulated, tick {} ms, {} estimators, {} CAN frames, {} CVODE steps\n", scenario.name,
+             last.simulated_s, scenario.tick_s * 1e3, last.metrics.size(), last.frames, last.integrator_steps);
+  fmt::print("wall per run: best {:.4f} s, median {:.4f} s over {} runs (one core)\n", walls.front(), median, repeats);
+  fmt::print("real-time factor (simulated / wall): best {:.0f}x, median {:.0f}x\n", last.simulated_s / walls.front(),
+             last.simulated_s / median);
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"weighbridge: scores on-board mass, grade and rolling-resistance estimators against a simulated truth"};
+  app.require_subcommand(1);
+
+  std::string scenario_path, out_dir, study_path, what;
+  int threads = 2;
+  int repeats = 3;
+  std::string bench_scenario = library_dir() + "/truck_highway_30min.toml";
+
+  CLI::App* run = app.add_subcommand("run", "one closed-loop run of a scenario, with its traces");
+  run->add_option("scenario", scenario_path, "scenario file (TOML)")->required();
+  run->add_option("-o,--output", out_dir, "output directory (replaced when the run completes)")->required();
+
+  CLI::App* sweep = app.add_subcommand("sweep", "a grid study over payload and grade, runs in parallel");
+  sweep->add_option("study", study_path, "study file (TOML)")->required();
+  sweep->add_option("-o,--output", out_dir, "output directory (replaced when the study completes)")->required();
+  sweep->add_option("--threads", threads, "worker threads")->check(CLI::Range(1, 1024));
+
+  CLI::App* list = app.add_subcommand("list", "list the shipped vehicles or the estimators");
+  list->add_option("what", what, "vehicles or estimators")->required()->check(CLI::IsMember({"vehicles", "estimators"}));
+
+  CLI::App* bench = app.add_subcommand("bench", "real-time factor of one run without trace files");
+  bench->add_option("scenario", bench_scenario, "scenario to time (default: the 30-minute loaded highway drive)");
+  bench->add_option("--repeat", repeats, "timed runs")->check(CLI::Range(1, 1000));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitInput;
+  }
+  try {
+    if (*run) return run_command(scenario_path, out_dir);
+    if (*sweep) return sweep_command(study_path, out_dir, threads);
+    if (*list) return list_command(what);
+    return bench_command(bench_scenario, repeats);
+  } catch (const wb::InputError& e) {
+    fmt::print(stderr, "weighbridge: {}\n", e.what());
+    return kExitInput;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "weighbridge: {}\n", e.what());
+    return kExitRuntime;
+  }
+}

@@ -1,0 +1,40 @@
+#pragma once
+/// @file
+/// candump text logs (linux-can can-utils), the primary log format (anchors_systems.md §6.5).
+/// Written: the `candump -L` format, one frame a line,
+///   `(0000000001.020000) can0 0CF00400#FF7D7DE02FFFFFFF`
+/// (seconds with 6 decimals, 8 hex digits for an extended id, 3 for a standard one, data in
+/// upper-case hex), which python-can's CanutilsLogReader and canplayer read.
+/// Read: that format (an optional trailing R/T flag allowed) and candump's default screen format
+/// with absolute timestamps (`candump -ta`): `(1717747200.123456)  can0  18FEF100   [8]  B0 .. B7`.
+/// As python-can does, an id of more than 3 hex digits is extended.
+
+#include <istream>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "can/can_frame.hpp"
+
+namespace wb {
+
+/// Writes frames as `candump -L` lines.
+class CandumpWriter {
+ public:
+  /// Writes to out (which must outlive the writer), naming the interface `interface_name`.
+  explicit CandumpWriter(std::ostream& out, std::string interface_name = "can0");
+
+  /// Writes one line for frame.
+  void write(const CanFrame& frame);
+
+ private:
+  std::ostream& out_;
+  std::string interface_name_;
+  std::string line_;  // reused line buffer: no allocation per frame
+};
+
+/// Reads every frame of a candump log (either format above; blank lines skipped). A malformed line
+/// throws InputError "path:line: expected '...', found '...'" using path_for_messages.
+std::vector<CanFrame> read_candump(std::istream& in, const std::string& path_for_messages);
+
+}  // namespace wb

@@ -1,0 +1,87 @@
+#include "can/j1939_codec.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace wb {
+
+namespace {
+
+constexpr int kPayloadBits = 64;
+constexpr int kByteBits = 8;
+constexpr std::uint64_t kValidTopByte = 0xFA;
+constexpr std::uint64_t kErrorTopByte = 0xFE;
+
+std::uint64_t all_ones(int bit_length) {
+  return bit_length >= kPayloadBits ? ~std::uint64_t{0} : (std::uint64_t{1} << bit_length) - 1;
+}
+
+bool is_state(int bit_length) { return bit_length == 2 || bit_length == 4; }
+
+void check_length(int bit_length) {
+  WB_CHECK(is_state(bit_length) ||
+               (bit_length % kByteBits == 0 && bit_length > 0 && bit_length <= 32),
+           "J1939 fields are 2 or 4 bits or whole bytes up to 4");
+}
+
+std::uint64_t load(const std::array<std::uint8_t, 8>& data) {
+  std::uint64_t word = 0;
+  for (int i = 7; i >= 0; --i) word = word << kByteBits | data[i];
+  return word;
+}
+
+}  // namespace
+
+std::uint64_t raw_valid_max(int bit_length) {
+  check_length(bit_length);
+  if (is_state(bit_length)) return all_ones(bit_length) - 2;
+  const int low_bits = bit_length - kByteBits;
+  return kValidTopByte << low_bits | all_ones(low_bits);
+}
+
+std::uint64_t raw_not_available(int bit_length) {
+  check_length(bit_length);
+  return all_ones(bit_length);
+}
+
+std::uint64_t raw_error(int bit_length) {
+  check_length(bit_length);
+  if (is_state(bit_length)) return all_ones(bit_length) - 1;
+  const int low_bits = bit_length - kByteBits;
+  return kErrorTopByte << low_bits | all_ones(low_bits);
+}
+
+std::uint64_t encode_raw(const SignalSpec& signal, double physical) {
+  if (std::isnan(physical)) return raw_not_available(signal.bit_length);
+  const double clamped = std::clamp(physical, signal.min, signal.max);
+  const double steps = std::floor((clamped - signal.offset) / signal.factor + 0.5);
+  const double top = static_cast<double>(raw_valid_max(signal.bit_length));
+  return static_cast<std::uint64_t>(std::clamp(steps, 0.0, top));
+}
+
+double decode_raw(const SignalSpec& signal, std::uint64_t raw) {
+  if (raw > raw_valid_max(signal.bit_length)) return std::nan("");
+  return signal.offset + signal.factor * static_cast<double>(raw);
+}
+
+void pack_bits(std::array<std::uint8_t, 8>& data, int start_bit, int bit_length, std::uint64_t raw) {
+  WB_CHECK(start_bit >= 0 && bit_length > 0 && start_bit + bit_length <= kPayloadBits,
+           "field outside the 8-byte payload");
+  const std::uint64_t mask = all_ones(bit_length);
+  WB_CHECK((raw & ~mask) == 0, "raw value wider than its field");
+  std::uint64_t word = load(data);
+  word = (word & ~(mask << start_bit)) | raw << start_bit;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    data[i] = static_cast<std::uint8_t>(word >> (kByteBits * i));
+  }
+}
+
+std::uint64_t unpack_bits(const std::array<std::uint8_t, 8>& data, int start_bit, int bit_length) {
+  WB_CHECK(start_bit >= 0 && bit_length > 0 && start_bit + bit_length <= kPayloadBits,
+           "field outside the 8-byte payload");
+  return load(data) >> start_bit & all_ones(bit_length);
+}
+
+}  // namespace wb

@@ -1,0 +1,62 @@
+#include "can/sensors.hpp"
+
+#include <string>
+
+#include "can/interval.hpp"
+#include "core/error.hpp"
+
+namespace wb {
+
+namespace {
+
+constexpr double kMaxReferenceTorqueNm = 100000.0;
+
+std::string stream_name(SignalId id) { return "sensor." + std::string(signal_name(id)); }
+
+}  // namespace
+
+void SensorOptions::validate() const {
+  require_in("sensors.wheel_speed_sigma_mps", wheel_speed_sigma_mps, Interval::closed(0.0, 10.0));
+  require_in("sensors.wheel_speed_bias_mps", wheel_speed_bias_mps, Interval::closed(-10.0, 10.0));
+  require_in("sensors.engine_speed_sigma_radps", engine_speed_sigma_radps,
+             Interval::closed(0.0, 100.0));
+  require_in("sensors.actual_torque_sigma", actual_torque_sigma, Interval::closed(0.0, 1.0));
+  require_in("sensors.actual_torque_bias", actual_torque_bias, Interval::closed(-1.0, 1.0));
+  require_in("sensors.accelerator_pedal_sigma", accelerator_pedal_sigma, Interval::closed(0.0, 1.0));
+}
+
+Sensors::Sensors(const SensorOptions& options, double reference_torque_nm, std::uint64_t run_seed)
+    : options_(options),
+      reference_torque_nm_(reference_torque_nm),
+      wheel_speed_noise_(run_seed, stream_name(SignalId::kWheelSpeed)),
+      engine_speed_noise_(run_seed, stream_name(SignalId::kEngineSpeed)),
+      actual_torque_noise_(run_seed, stream_name(SignalId::kActualEngineTorque)),
+      accelerator_pedal_noise_(run_seed, stream_name(SignalId::kAcceleratorPedal)) {
+  options_.validate();
+  require_in("reference_torque_nm", reference_torque_nm,
+             Interval::open_closed(0.0, kMaxReferenceTorqueNm));
+}
+
+double Sensors::measure(SignalId id, const TruthSample& truth) {
+  switch (id) {
+    case SignalId::kWheelSpeed:
+      return truth.speed_mps + options_.wheel_speed_bias_mps +
+             wheel_speed_noise_.normal(options_.wheel_speed_sigma_mps);
+    case SignalId::kEngineSpeed:
+      return truth.engine_speed_radps + engine_speed_noise_.normal(options_.engine_speed_sigma_radps);
+    case SignalId::kActualEngineTorque:
+      return (truth.engine_torque_nm + truth.engine_friction_torque_nm) / reference_torque_nm_ +
+             options_.actual_torque_bias + actual_torque_noise_.normal(options_.actual_torque_sigma);
+    case SignalId::kNominalFrictionTorque:
+      return truth.engine_friction_torque_nm / reference_torque_nm_;
+    case SignalId::kAcceleratorPedal:
+      return truth.accelerator_pedal + accelerator_pedal_noise_.normal(options_.accelerator_pedal_sigma);
+    case SignalId::kBrakeSwitch: return truth.brake_applied ? 1.0 : 0.0;
+    case SignalId::kClutchSwitch: return truth.clutch_depressed ? 1.0 : 0.0;
+    case SignalId::kCurrentGear: return static_cast<double>(truth.gear);
+    case SignalId::kCount: break;
+  }
+  WB_CHECK(false, "signal id out of range");
+}
+
+}  // namespace wb

@@ -1,0 +1,65 @@
+#pragma once
+/// @file
+/// The vehicle's sensors as the ECUs see them: each turns the truth into the measured SI value of
+/// one bus signal, with Gaussian noise and a constant bias (quantisation and range limits are the
+/// codec's, applied when the value is encoded).
+///
+/// Inputs: a TruthSample (SI). Output: the measured value of a SignalId, in SI (fractions for
+/// J1939 percentages). Parameters: SensorOptions and the engine reference torque (SPN 544) [N·m].
+/// Measurements:
+/// - wheel speed = speed_mps + bias + N(0, σ²)
+/// - engine speed = engine_speed_radps + N(0, σ²)
+/// - actual torque = (engine_torque_nm + engine_friction_torque_nm) / T_ref + bias + N(0, σ²):
+///   J1939 "actual engine % torque" (SPN 513) is indicated torque, friction included
+///   (anchors_systems.md §6.3)
+/// - nominal friction = engine_friction_torque_nm / T_ref (SPN 514)
+/// - pedal = accelerator_pedal + N(0, σ²); switches 0/1; gear as an integer.
+/// Each noisy signal has its own random stream "sensor.<signal_name>", one draw per measurement.
+
+#include <cstdint>
+
+#include "core/random_stream.hpp"
+#include "core/signal_snapshot.hpp"
+#include "core/truth_sample.hpp"
+#include "core/units.hpp"
+
+namespace wb {
+
+/// Noise and bias of the analog sensors, SI.
+struct SensorOptions {
+  double wheel_speed_sigma_mps = 0.02;  ///< wheel speed noise std [m/s], in [0, 10]
+  double wheel_speed_bias_mps = 0.0;    ///< wheel speed constant bias [m/s], in [-10, 10]
+  /// engine speed noise std [rad/s] (default 1 rpm), in [0, 100]
+  double engine_speed_sigma_radps = 1.0 * kRpmToRadPerS;
+  double actual_torque_sigma = 0.01;    ///< actual torque noise std [fraction of reference], in [0, 1]
+  double actual_torque_bias = 0.0;      ///< actual torque bias [fraction of reference], in [-1, 1]
+  double accelerator_pedal_sigma = 0.0; ///< pedal noise std [fraction], in [0, 1]
+
+  /// Throws InputError naming the first option outside its range ("sensors.<field> = ...").
+  void validate() const;
+};
+
+/// Samples the truth into measured signal values.
+class Sensors {
+ public:
+  /// Validates options and reference_torque_nm (in (0, 100000] N·m); streams from run_seed.
+  Sensors(const SensorOptions& options, double reference_torque_nm, std::uint64_t run_seed);
+
+  /// The measured SI value of signal id at the truth; draws fresh noise for noisy signals.
+  double measure(SignalId id, const TruthSample& truth);
+
+  /// The options in use.
+  const SensorOptions& options() const { return options_; }
+  /// Engine reference torque [N·m].
+  double reference_torque_nm() const { return reference_torque_nm_; }
+
+ private:
+  SensorOptions options_;
+  double reference_torque_nm_;
+  RandomStream wheel_speed_noise_;
+  RandomStream engine_speed_noise_;
+  RandomStream actual_torque_noise_;
+  RandomStream accelerator_pedal_noise_;
+};
+
+}  // namespace wb

@@ -1,0 +1,30 @@
+#include "core/linear_table.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace wb {
+
+LinearTable::LinearTable(std::vector<double> x, std::vector<double> y) : x_(std::move(x)), y_(std::move(y)) {
+  WB_CHECK(!x_.empty() && x_.size() == y_.size(), "a table needs matching, non-empty x and y");
+  for (std::size_t i = 0; i < x_.size(); ++i) {
+    WB_CHECK(std::isfinite(x_[i]) && std::isfinite(y_[i]), "table values must be finite");
+    WB_CHECK(i == 0 || x_[i] > x_[i - 1], "table x must increase strictly");
+  }
+}
+
+double LinearTable::operator()(double x) const {
+  const std::size_t n = x_.size();
+  if (n == 1 || x <= x_.front()) return y_.front();
+  if (x >= x_.back()) return y_.back();
+  const auto upper = std::upper_bound(x_.begin(), x_.end(), x);
+  const std::size_t i = static_cast<std::size_t>(upper - x_.begin()) - 1;
+  const double w = (x - x_[i]) / (x_[i + 1] - x_[i]);
+  return y_[i] + w * (y_[i + 1] - y_[i]);
+}
+
+double LinearTable::max_y() const { return *std::max_element(y_.begin(), y_.end()); }
+
+}  // namespace wb

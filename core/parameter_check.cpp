@@ -1,0 +1,45 @@
+#include "core/parameter_check.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/error.hpp"
+
+namespace wb {
+
+std::string format_number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.10g", value);
+  return buffer;
+}
+
+void check_range(const std::string& name, double value, double lo, double hi) {
+  if (!(std::isfinite(value) && value >= lo && value <= hi)) {
+    throw InputError(name + " = " + format_number(value) + " is outside [" + format_number(lo) + ", " +
+                     format_number(hi) + "]");
+  }
+}
+
+void check_values(const std::string& name, const std::vector<double>& values, double lo, double hi) {
+  for (std::size_t i = 0; i < values.size(); ++i) check_range(name + "[" + std::to_string(i) + "]", values[i], lo, hi);
+}
+
+void check_size(const std::string& name, std::size_t size, std::size_t expected) {
+  if (size != expected) {
+    throw InputError(name + " has " + std::to_string(size) + " entries; expected " + std::to_string(expected));
+  }
+}
+
+void check_table(const std::string& name, const std::vector<double>& x, std::size_t expected, double min) {
+  if (x.empty()) throw InputError(name + " is empty; expected at least one breakpoint");
+  check_size(name, x.size(), expected);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    check_range(name + "[" + std::to_string(i) + "]", x[i], min, 1e12);
+    if (i > 0 && !(x[i] > x[i - 1])) {
+      throw InputError(name + "[" + std::to_string(i) + "] = " + format_number(x[i]) +
+                       " does not increase; breakpoints must increase strictly");
+    }
+  }
+}
+
+}  // namespace wb

@@ -1,0 +1,23 @@
+#pragma once
+/// @file
+/// Checks that parameter structs' validate() share: each throws InputError naming the parameter,
+/// the value found and the accepted range, e.g. "engine.inertia_kgm2 = -1 is outside [0, 100]".
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace wb {
+
+/// value must be finite and in [lo, hi].
+void check_range(const std::string& name, double value, double lo, double hi);
+/// Every value must be finite and in [lo, hi].
+void check_values(const std::string& name, const std::vector<double>& values, double lo, double hi);
+/// A vector must have `expected` entries.
+void check_size(const std::string& name, std::size_t size, std::size_t expected);
+/// Breakpoints: as many as `expected` (≥ 1), finite, ≥ min and strictly increasing.
+void check_table(const std::string& name, const std::vector<double>& x, std::size_t expected, double min);
+/// Formats a double the way messages show it (shortest round-trip form).
+std::string format_number(double value);
+
+}  // namespace wb

@@ -1,0 +1,24 @@
+#include "core/truth_sample.hpp"
+
+namespace wb {
+
+TruthSample interpolate_truth(const TruthSample& a, const TruthSample& b, double t_s) {
+  const double span = b.t_s - a.t_s;
+  const double w = span > 0.0 ? (t_s - a.t_s) / span : 1.0;
+  const auto lerp = [w](double x, double y) { return x + w * (y - x); };
+  TruthSample out = b;
+  out.t_s = t_s;
+  out.distance_m = lerp(a.distance_m, b.distance_m);
+  out.speed_mps = lerp(a.speed_mps, b.speed_mps);
+  out.accel_mps2 = lerp(a.accel_mps2, b.accel_mps2);
+  out.mass_kg = lerp(a.mass_kg, b.mass_kg);
+  out.grade_rad = lerp(a.grade_rad, b.grade_rad);
+  out.engine_speed_radps = lerp(a.engine_speed_radps, b.engine_speed_radps);
+  out.engine_torque_nm = lerp(a.engine_torque_nm, b.engine_torque_nm);
+  out.engine_friction_torque_nm = lerp(a.engine_friction_torque_nm, b.engine_friction_torque_nm);
+  out.accelerator_pedal = lerp(a.accelerator_pedal, b.accelerator_pedal);
+  out.brake_demand = lerp(a.brake_demand, b.brake_demand);
+  return out;
+}
+
+}  // namespace wb

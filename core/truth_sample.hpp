@@ -1,0 +1,34 @@
+#pragma once
+/// @file
+/// What the plant really did at one instant: the ground truth that sensors sample and metrics score
+/// against. Estimators never see this type (DESIGN.md decision 1).
+
+namespace wb {
+
+/// The true state of the vehicle at time t_s. SI units; grade is positive uphill.
+struct TruthSample {
+  double t_s = 0.0;                     ///< simulation time [s]
+  double distance_m = 0.0;              ///< travelled distance along the road [m]
+  double speed_mps = 0.0;               ///< longitudinal speed over ground [m/s]
+  double accel_mps2 = 0.0;              ///< longitudinal acceleration dv/dt [m/s²] (not specific force)
+  double mass_kg = 0.0;                 ///< true total vehicle mass [kg]
+  double grade_rad = 0.0;               ///< road grade angle at the vehicle, positive uphill [rad]
+  double engine_speed_radps = 0.0;      ///< crankshaft speed [rad/s]
+  double engine_torque_nm = 0.0;        ///< net brake torque at the flywheel, before accessories [N·m]
+  double engine_friction_torque_nm = 0.0;  ///< engine friction torque at this speed [N·m], ≥ 0
+  double accelerator_pedal = 0.0;       ///< pedal position [0, 1]
+  double brake_demand = 0.0;            ///< service brake demand [0, 1]
+  int gear = 0;                         ///< engaged gear, 0 = neutral (also during a shift)
+  bool clutch_depressed = false;        ///< clutch pedal down (open or slipping clutch)
+  bool brake_applied = false;           ///< service brake switch
+};
+
+}  // namespace wb
+
+namespace wb {
+
+/// The truth at t within [a.t_s, b.t_s]: continuous quantities linearly interpolated, discrete ones
+/// (gear, switches) from b, the state the plant held over the interval.
+TruthSample interpolate_truth(const TruthSample& a, const TruthSample& b, double t_s);
+
+}  // namespace wb

@@ -1,0 +1,49 @@
+#include "driveline/gearbox.hpp"
+
+#include <string>
+
+#include "core/error.hpp"
+#include "core/parameter_check.hpp"
+
+namespace wb {
+
+void GearboxParams::validate() const {
+  if (ratios.empty()) throw InputError("gearbox.ratios is empty; expected one ratio per forward gear");
+  check_values("gearbox.ratios", ratios, 0.05, 50.0);
+  check_size("gearbox.efficiencies", efficiencies.size(), ratios.size());
+  check_values("gearbox.efficiencies", efficiencies, 0.5, 1.0);
+  check_range("gearbox.inertia_kgm2", inertia_kgm2, 0.0, 100.0);
+  check_range("gearbox.shift_time_s", shift_time_s, 0.0, 10.0);
+}
+
+Gearbox::Gearbox(GearboxParams params) : params_((params.validate(), std::move(params))) {}
+
+void Gearbox::request(int gear, double t_s) {
+  WB_CHECK(gear >= 0 && gear <= gear_count(), "requested gear " + std::to_string(gear) + " does not exist");
+  if (gear == target_) return;
+  if (gear == 0) {
+    engaged_ = target_ = 0;
+    return;
+  }
+  if (shifting()) return;  // one shift at a time: the new request waits for this one to end
+  target_ = gear;
+  engaged_ = 0;
+  shift_end_s_ = t_s + params_.shift_time_s;
+  update(t_s);
+}
+
+void Gearbox::update(double t_s) {
+  if (shifting() && t_s >= shift_end_s_) engaged_ = target_;
+}
+
+double Gearbox::ratio(int gear) const {
+  WB_CHECK(gear >= 1 && gear <= gear_count(), "gear " + std::to_string(gear) + " does not exist");
+  return params_.ratios[static_cast<std::size_t>(gear - 1)];
+}
+
+double Gearbox::efficiency(int gear) const {
+  WB_CHECK(gear >= 1 && gear <= gear_count(), "gear " + std::to_string(gear) + " does not exist");
+  return params_.efficiencies[static_cast<std::size_t>(gear - 1)];
+}
+
+}  // namespace wb

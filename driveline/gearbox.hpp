@@ -1,0 +1,62 @@
+#pragma once
+/// @file
+/// Stepped gearbox with per-gear ratio and efficiency and a shift that interrupts torque.
+///
+/// @system Gearbox
+/// inputs:  requested gear g* (0 = neutral), time t [s]
+/// output:  engaged gear g (0 while a shift is under way), ratio i_g, efficiency η_g
+/// state:   engaged gear, target gear, time the shift ends
+/// A change of gear disengages at once and engages the target shift_time_s later: torque is
+/// interrupted for that long (manual and automated boxes without powershift).
+
+#include <vector>
+
+namespace wb {
+
+/// Parameters of a stepped gearbox.
+struct GearboxParams {
+  std::vector<double> ratios;        ///< i_g per forward gear, first gear first [-], > 0
+  std::vector<double> efficiencies;  ///< η_g per forward gear [-], (0, 1]
+  double inertia_kgm2 = 0.0;         ///< rotating parts referred to the input shaft [kg·m²]
+  double shift_time_s = 0.0;         ///< torque interruption of one shift [s]
+
+  /// Throws InputError naming the first parameter that is NaN or outside its domain.
+  void validate() const;
+};
+
+/// The gearbox's discrete state machine.
+class Gearbox {
+ public:
+  /// Validates the parameters; starts in neutral.
+  explicit Gearbox(GearboxParams params);
+
+  /// Asks for gear g at time t. A different gear starts a shift unless one is under way; neutral
+  /// disengages at once.
+  void request(int gear, double t_s);
+  /// Completes a shift whose end time has come (t ≥ shift end).
+  void update(double t_s);
+  /// Gear transmitting torque now, 0 for neutral or during a shift.
+  int engaged() const { return engaged_; }
+  /// Gear being shifted into (equals engaged() when not shifting).
+  int target() const { return target_; }
+  /// True while a shift interrupts torque.
+  bool shifting() const { return target_ != engaged_; }
+  /// Time the running shift ends [s] (meaningless when not shifting).
+  double shift_end_s() const { return shift_end_s_; }
+  /// Number of forward gears.
+  int gear_count() const { return static_cast<int>(params_.ratios.size()); }
+  /// i_g of forward gear g (1-based).
+  double ratio(int gear) const;
+  /// η_g of forward gear g (1-based).
+  double efficiency(int gear) const;
+  /// The parameters.
+  const GearboxParams& params() const { return params_; }
+
+ private:
+  GearboxParams params_;
+  int engaged_ = 0;
+  int target_ = 0;
+  double shift_end_s_ = 0.0;
+};
+
+}  // namespace wb

@@ -1,0 +1,1 @@
+wb_library(wb_drivers SOURCES drive_cycle.cpp speed_profile_driver.cpp DEPS wb_core wb_road_profiles)

@@ -1,0 +1,127 @@
+#include "estimators/rls_mff.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "core/error.hpp"
+#include "core/units.hpp"
+
+namespace wb {
+namespace {
+
+constexpr double kMaxGradeTerm = 0.5;  // |C_r·cos θ + sin θ| ≤ 0.5: grades up to about ±29°
+
+void check(bool ok, const char* key, double value, const char* range) {
+  WB_CHECK(ok, std::string("rls_mff: ") + key + " = " + std::to_string(value) + " is outside " + range);
+}
+
+}  // namespace
+
+void RlsMffOptions::validate() const {
+  const auto fraction = [](double x) { return std::isfinite(x) && x > 0.0 && x <= 1.0; };
+  check(fraction(lambda_mass), "lambda_mass", lambda_mass, "(0, 1]");
+  check(fraction(lambda_grade), "lambda_grade", lambda_grade, "(0, 1]");
+  check(std::isfinite(initial_mass_kg) && initial_mass_kg >= 0.0, "initial_mass_kg", initial_mass_kg, "[0, inf)");
+  check(std::isfinite(initial_grade_rad) && std::abs(initial_grade_rad) <= 0.5, "initial_grade_rad",
+        initial_grade_rad, "[-0.5, 0.5]");
+  check(std::isfinite(min_excitation_mps2) && min_excitation_mps2 >= 0.0, "min_excitation_mps2",
+        min_excitation_mps2, "[0, inf)");
+  regression.validate();
+  // P settings are checked by MultiForgettingRls::Options::validate() with the parameter index.
+}
+
+RlsMff::Rls::Options RlsMff::rls_options(const NominalVehicle& vehicle, const RlsMffOptions& o) {
+  o.validate();
+  vehicle.validate();
+  Rls::Options r;
+  constexpr int m = MassGradeState::kInvMass;
+  constexpr int g = MassGradeState::kGradeTerm;
+  r.lambda(m) = o.lambda_mass;
+  r.lambda(g) = o.lambda_grade;
+  r.p0(m) = o.p0_inv_mass;
+  r.p0(g) = o.p0_grade_term;
+  r.p_min(m) = o.p_min_inv_mass;
+  r.p_min(g) = o.p_min_grade_term;
+  r.p_max(m) = o.p_max_inv_mass;
+  r.p_max(g) = o.p_max_grade_term;
+  r.theta_min(m) = 1.0 / (2.0 * vehicle.max_mass_kg);
+  r.theta_max(m) = 1.0 / (0.5 * vehicle.unladen_mass_kg);
+  r.theta_min(g) = -kMaxGradeTerm;
+  r.theta_max(g) = kMaxGradeTerm;
+  r.validate();
+  return r;
+}
+
+RlsMff::RlsMff(std::string name, const NominalVehicle& vehicle, const RlsMffOptions& options)
+    : name_(std::move(name)),
+      options_(options),
+      rolling_resistance_(vehicle.rolling_resistance_coeff),
+      grade_norm_(std::sqrt(1.0 + vehicle.rolling_resistance_coeff * vehicle.rolling_resistance_coeff)),
+      grade_offset_rad_(std::atan(vehicle.rolling_resistance_coeff)),
+      regression_(vehicle, options.regression),
+      rls_(rls_options(vehicle, options), Rls::Vector::Zero()) {
+  if (options_.initial_mass_kg == 0.0) options_.initial_mass_kg = 0.5 * (vehicle.unladen_mass_kg + vehicle.max_mass_kg);
+  Rls::Vector theta0;
+  theta0(MassGradeState::kInvMass) = 1.0 / options_.initial_mass_kg;
+  theta0(MassGradeState::kGradeTerm) =
+      rolling_resistance_ * std::cos(options_.initial_grade_rad) + std::sin(options_.initial_grade_rad);
+  rls_.reset(theta0);  // projects an initial mass outside the band onto it
+  last_good_mass_kg_ = 1.0 / rls_.theta()(MassGradeState::kInvMass);
+  refresh_estimate(false);
+  estimate_.valid = false;
+}
+
+void RlsMff::update(double t_s, const SignalSnapshot& signals) {
+  if (!regression_.update(t_s, signals)) return;  // the common tick: no new wheel-speed sample
+  ++diagnostics_.samples;
+  const RegressionSample& s = regression_.sample();
+  if (!s.accept) return;
+  const double inv_mass = rls_.theta()(MassGradeState::kInvMass);
+  const double grade_term = rls_.theta()(MassGradeState::kGradeTerm);
+  // φ1 = F − m_rot·â with the a-priori acceleration â (see the header).
+  const double m_rot = s.reflected_mass_kg;
+  Rls::Vector phi;
+  phi(MassGradeState::kInvMass) = (s.force_n + m_rot * kGravity * grade_term) / (1.0 + inv_mass * m_rot);
+  phi(MassGradeState::kGradeTerm) = -kGravity;
+  const Rls::UpdateResult result = rls_.update(phi, s.accel_mps2);
+  if (std::isnan(result.error)) return;  // rejected (cannot happen: the model feeds finite values)
+
+  ++diagnostics_.accepted_updates;
+  constexpr std::uint32_t kMassBit = 1u << MassGradeState::kInvMass;
+  constexpr std::uint32_t kGradeBit = 1u << MassGradeState::kGradeTerm;
+  if (result.projected & kMassBit) ++diagnostics_.mass_projections;
+  if (result.p_clamped & kMassBit) ++diagnostics_.p_clamps_inv_mass;
+  if (result.p_clamped & kGradeBit) ++diagnostics_.p_clamps_grade_term;
+
+  const double phi1 = phi(MassGradeState::kInvMass);
+  if (!have_phi_mean_) {
+    phi_mean_ = phi1;
+    have_phi_mean_ = true;
+  }
+  const double new_inv_mass = rls_.theta()(MassGradeState::kInvMass);
+  if (std::abs(phi1 - phi_mean_) * new_inv_mass >= options_.min_excitation_mps2) ++diagnostics_.excited_updates;
+  phi_mean_ = options_.lambda_grade * phi_mean_ + (1.0 - options_.lambda_grade) * phi1;
+
+  diagnostics_.last_update_t_s = s.t_s;
+  diagnostics_.phi_inv_mass = phi1;
+  diagnostics_.accel_mps2 = s.accel_mps2;
+  diagnostics_.error_mps2 = result.error;
+  refresh_estimate((result.projected & kMassBit) != 0);
+}
+
+void RlsMff::refresh_estimate(bool projected) {
+  const double inv_mass = rls_.theta()(MassGradeState::kInvMass);
+  const double grade_term = rls_.theta()(MassGradeState::kGradeTerm);
+  diagnostics_.inv_mass = inv_mass;
+  diagnostics_.grade_term = grade_term;
+  diagnostics_.p_inv_mass = rls_.p()(MassGradeState::kInvMass);
+  diagnostics_.p_grade_term = rls_.p()(MassGradeState::kGradeTerm);
+  const bool mass_ok = inv_mass > 0.0 && std::isfinite(inv_mass);
+  if (mass_ok) last_good_mass_kg_ = 1.0 / inv_mass;
+  estimate_.mass_kg = last_good_mass_kg_;
+  estimate_.grade_rad = std::asin(std::clamp(grade_term / grade_norm_, -1.0, 1.0)) - grade_offset_rad_;
+  estimate_.valid = mass_ok && !projected && diagnostics_.excited_updates >= options_.min_excited_updates;
+}
+
+}  // namespace wb

@@ -1,0 +1,81 @@
+#include "montecarlo/study.hpp"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "core/random_stream.hpp"
+#include "road_profiles/road.hpp"
+#include "scenarios/scenario_loader.hpp"
+
+namespace wb {
+
+StudySpec load_study(const std::string& path) {
+  const toml::table doc = parse_toml_file(path);
+  TomlTable root(doc, path, "");
+  StudySpec s;
+  s.source_file = path;
+  TomlTable study = root.table("study");
+  s.name = study.string("name");
+  const std::string scenario_path = resolve_path(path, study.string("scenario"));
+  const SourceLocation scenario_key = study.where("scenario");
+  s.master_seed = static_cast<std::uint64_t>(study.integer_or("master_seed", 1, 0, std::numeric_limits<long long>::max()));
+  s.seeds_per_cell = static_cast<int>(study.integer_or("seeds_per_cell", 1, 1, 10000));
+  study.finish();
+  {
+    const toml::table scenario_doc = parse_toml_file(scenario_path, scenario_key);
+    TomlTable scenario_root(scenario_doc, scenario_path, "");
+    s.base = read_scenario(scenario_root);
+  }
+  TomlTable factors = root.table("factors");
+  const double max_payload = 2.0 * (s.base.vehicle.max_mass_kg - s.base.vehicle.unladen_mass_kg);
+  s.payload_kg = factors.has("payload_kg") ? factors.numbers("payload_kg", 0.0, max_payload, "kg")
+                                           : std::vector<double>{s.base.truth.payload_kg};
+  s.grade_pct = factors.has("grade_pct") ? factors.numbers("grade_pct", -40.0, 40.0, "%")
+                                         : std::vector<double>{grade_rad_to_pct(s.base.road_grade_rad.front())};
+  factors.finish();
+  root.finish();
+  return s;
+}
+
+std::vector<RunPlan> plan_runs(const StudySpec& study) {
+  std::vector<RunPlan> plans;
+  for (const double payload : study.payload_kg) {
+    for (const double grade : study.grade_pct) {
+      for (int r = 0; r < study.seeds_per_cell; ++r) {
+        RunPlan p;
+        p.index = plans.size();
+        p.payload_kg = payload;
+        p.grade_pct = grade;
+        p.replicate = r;
+        p.seed = derive_run_seed(study.master_seed, p.index);
+        plans.push_back(p);
+      }
+    }
+  }
+  return plans;
+}
+
+ScenarioSpec scenario_for(const StudySpec& study, const RunPlan& plan) {
+  ScenarioSpec s = study.base;
+  s.seed = plan.seed;
+  s.truth.payload_kg = plan.payload_kg;
+  s.driver.mass_kg = s.vehicle.unladen_mass_kg + plan.payload_kg;
+  s.road_distance_m = {0.0};
+  s.road_grade_rad = {grade_pct_to_rad(plan.grade_pct)};
+  return s;
+}
+
+StudyResult run_study(const StudySpec& study, int threads) {
+  StudyResult out;
+  out.plans = plan_runs(study);
+  out.results.resize(out.plans.size());
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, out.plans.size(), [&](std::size_t i) {
+      out.results[i] = run_closed_loop(scenario_for(study, out.plans[i]));
+    });
+  });
+  return out;
+}
+
+}  // namespace wb

@@ -1,0 +1,51 @@
+#pragma once
+/// @file
+/// A grid study: a base scenario swept over payload mass and road grade, several seeds per cell.
+/// Run i of the study takes its seed from (master_seed, i) (DESIGN.md decision 3), so results do not
+/// depend on the number of threads or the order runs finish in.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "scenarios/closed_loop_runner.hpp"
+#include "scenarios/scenario.hpp"
+
+namespace wb {
+
+/// A validated study file.
+struct StudySpec {
+  std::string name;                ///< study name
+  std::string source_file;         ///< where it was read from
+  ScenarioSpec base;               ///< the scenario every run starts from
+  std::uint64_t master_seed = 1;   ///< seed of the whole study
+  int seeds_per_cell = 1;          ///< runs per (payload, grade) cell
+  std::vector<double> payload_kg;  ///< payload factor levels [kg]
+  std::vector<double> grade_pct;   ///< constant-grade factor levels [%]
+};
+
+/// One run of a study: its cell, its replicate and its seed.
+struct RunPlan {
+  std::size_t index = 0;        ///< run index in the study
+  double payload_kg = 0.0;      ///< payload of this run [kg]
+  double grade_pct = 0.0;       ///< constant grade of this run [%]
+  int replicate = 0;            ///< 0 .. seeds_per_cell-1
+  std::uint64_t seed = 0;       ///< run seed
+};
+
+/// Everything a study produced, in run order.
+struct StudyResult {
+  std::vector<RunPlan> plans;      ///< one per run
+  std::vector<RunResult> results;  ///< one per run
+};
+
+/// Reads a study file; throws InputError with file, line and key.
+StudySpec load_study(const std::string& path);
+/// The runs of a study, cell by cell (payload outer, grade inner), replicates innermost.
+std::vector<RunPlan> plan_runs(const StudySpec& study);
+/// The scenario of one run.
+ScenarioSpec scenario_for(const StudySpec& study, const RunPlan& plan);
+/// Runs every run of the study on `threads` threads (oneTBB).
+StudyResult run_study(const StudySpec& study, int threads);
+
+}  // namespace wb

@@ -1,0 +1,21 @@
+#pragma once
+/// @file
+/// `weighbridge sweep`: a study with its files: runs.csv, summary.csv, study.json.
+
+#include <string>
+
+#include "montecarlo/study_tables.hpp"
+
+namespace wb {
+
+/// What a sweep leaves for the terminal.
+struct SweepOutcome {
+  std::vector<CellSummary> cells;  ///< the summary, for printing
+  int failed_runs = 0;             ///< runs that diverged
+};
+
+/// Runs `study` on `threads` threads and writes its tables into `directory`, which appears only
+/// when they are all written.
+SweepOutcome sweep_to_directory(const StudySpec& study, int threads, const std::string& directory);
+
+}  // namespace wb

@@ -1,0 +1,131 @@
+#include "montecarlo/study_tables.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace wb {
+namespace {
+
+// CSV numbers: 6 significant digits, NaN spelled as MATLAB, pandas and numpy read it.
+std::string csv_number(double value) { return std::isfinite(value) ? fmt::format("{:.6g}", value) : "NaN"; }
+
+MetricSummary summarise_values(const std::vector<double>& values) {
+  MetricSummary s;
+  double sum = 0.0;
+  for (const double v : values) {
+    if (!std::isfinite(v)) continue;
+    sum += v;
+    ++s.finite;
+  }
+  s.mean = s.finite > 0 ? sum / s.finite : std::nan("");
+  if (s.finite < 2) {
+    s.std = std::nan("");
+    return s;
+  }
+  double sq = 0.0;
+  for (const double v : values) {
+    if (std::isfinite(v)) sq += (v - s.mean) * (v - s.mean);
+  }
+  s.std = std::sqrt(sq / (s.finite - 1));
+  return s;
+}
+
+}  // namespace
+
+void write_runs_csv(std::ostream& out, const StudyResult& study) {
+  out << "run,payload_kg,grade_pct,replicate,seed,true_mass_kg,estimator,status";
+  for (const MetricField& f : metric_fields()) out << ',' << f.name;
+  out << '\n';
+  for (std::size_t i = 0; i < study.plans.size(); ++i) {
+    const RunPlan& p = study.plans[i];
+    const RunResult& r = study.results[i];
+    for (std::size_t e = 0; e < r.metrics.size(); ++e) {
+      out << fmt::format("{},{},{},{},{},{},{},{}", p.index, csv_number(p.payload_kg), csv_number(p.grade_pct),
+                         p.replicate, p.seed, csv_number(r.true_mass_kg), r.estimator_names[e],
+                         r.ok ? "ok" : "failed");
+      for (const MetricField& f : metric_fields()) out << ',' << csv_number(r.metrics[e].*f.member);
+      out << '\n';
+    }
+  }
+}
+
+std::vector<CellSummary> summarise(const StudyResult& study) {
+  std::vector<CellSummary> cells;
+  std::vector<std::vector<std::vector<double>>> values;  // cell → metric → run values
+  std::size_t i = 0;
+  while (i < study.plans.size()) {
+    std::size_t end = i;  // the replicates of a cell are consecutive in plan order
+    while (end < study.plans.size() && study.plans[end].payload_kg == study.plans[i].payload_kg &&
+           study.plans[end].grade_pct == study.plans[i].grade_pct) {
+      ++end;
+    }
+    for (std::size_t e = 0; e < study.results[i].estimator_names.size(); ++e) {
+      CellSummary c;
+      c.payload_kg = study.plans[i].payload_kg;
+      c.grade_pct = study.plans[i].grade_pct;
+      c.true_mass_kg = study.results[i].true_mass_kg;
+      c.estimator = study.results[i].estimator_names[e];
+      for (const MetricField& f : metric_fields()) {
+        std::vector<double> v;
+        for (std::size_t k = i; k < end; ++k) {
+          if (study.results[k].ok) v.push_back(study.results[k].metrics[e].*f.member);
+        }
+        c.metrics.push_back(summarise_values(v));
+      }
+      for (std::size_t k = i; k < end; ++k) {
+        ++c.runs;
+        if (!study.results[k].ok) ++c.failed;
+      }
+      cells.push_back(std::move(c));
+    }
+    i = end;
+  }
+  return cells;
+}
+
+void write_summary_csv(std::ostream& out, const std::vector<CellSummary>& cells) {
+  out << "payload_kg,grade_pct,true_mass_kg,estimator,runs,failed";
+  for (const MetricField& f : metric_fields()) out << ",mean_" << f.name << ",std_" << f.name << ",finite_" << f.name;
+  out << '\n';
+  for (const CellSummary& c : cells) {
+    out << fmt::format("{},{},{},{},{},{}", csv_number(c.payload_kg), csv_number(c.grade_pct), csv_number(c.true_mass_kg),
+                       c.estimator, c.runs, c.failed);
+    for (const MetricSummary& m : c.metrics) out << ',' << csv_number(m.mean) << ',' << csv_number(m.std) << ',' << m.finite;
+    out << '\n';
+  }
+}
+
+std::string format_summary_table(const std::string& study_name, const std::vector<CellSummary>& cells) {
+  const auto& fields = metric_fields();
+  const auto column = [&](const char* name) {
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+      if (std::string(fields[i].name) == name) return i;
+    }
+    return fields.size();
+  };
+  const std::size_t final_error = column("final_mass_error_pct");
+  const std::size_t rms = column("rms_mass_error_pct");
+  const std::size_t t5 = column("time_to_5pct_s");
+  const std::size_t within = column("share_within_10pct");
+  const std::size_t grade = column("grade_rms_error_deg");
+  const auto cell = [](double v, const char* spec) { return std::isfinite(v) ? fmt::format(fmt::runtime(spec), v) : "-"; };
+  std::string out = fmt::format("study {}: mean over seeds (± sample std) per cell\n", study_name);
+  out += fmt::format("{:>10} {:>7} {:>9} {:<10} {:>5} {:>17} {:>12} {:>11} {:>7} {:>10} {:>9}\n", "payload_kg", "grade_%",
+                     "mass_kg", "estimator", "runs", "final_err_%", "rms_err_%", "t_5%_s", "in_5%", "in_10%_%",
+                     "grade_deg");
+  for (const CellSummary& c : cells) {
+    const MetricSummary& f = c.metrics[final_error];
+    const std::string final_text = std::isfinite(f.mean)
+                                       ? fmt::format("{:+.2f}±{}", f.mean, std::isfinite(f.std) ? fmt::format("{:.2f}", f.std) : "-")
+                                       : "-";
+    out += fmt::format("{:>10.0f} {:>7.1f} {:>9.0f} {:<10} {:>5} {:>17} {:>12} {:>11} {:>7} {:>10} {:>9}\n", c.payload_kg,
+                       c.grade_pct, c.true_mass_kg, c.estimator, c.failed ? fmt::format("{}!{}", c.runs, c.failed) : fmt::format("{}", c.runs),
+                       final_text, cell(c.metrics[rms].mean, "{:.2f}"), cell(c.metrics[t5].mean, "{:.0f}"),
+                       fmt::format("{}/{}", c.metrics[t5].finite, c.runs - c.failed),
+                       cell(100.0 * c.metrics[within].mean, "{:.1f}"), cell(c.metrics[grade].mean, "{:.3f}"));
+  }
+  return out;
+}
+
+}  // namespace wb

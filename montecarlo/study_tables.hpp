@@ -1,0 +1,42 @@
+#pragma once
+/// @file
+/// The tables of a study: runs.csv (one row per run and estimator), summary.csv (one row per cell
+/// and estimator) and the accuracy table printed on the terminal. Number formats are fixed, so the
+/// same study gives byte-identical files on any number of threads.
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "montecarlo/study.hpp"
+
+namespace wb {
+
+/// Mean and standard deviation of one metric over the runs of a cell where it is finite.
+struct MetricSummary {
+  double mean = 0.0;  ///< mean over finite values (NaN if none)
+  double std = 0.0;   ///< sample standard deviation (NaN with fewer than two)
+  int finite = 0;     ///< runs where the metric is finite
+};
+
+/// One (payload, grade, estimator) cell of a study.
+struct CellSummary {
+  double payload_kg = 0.0;             ///< payload [kg]
+  double grade_pct = 0.0;              ///< grade [%]
+  double true_mass_kg = 0.0;           ///< true mass [kg]
+  std::string estimator;               ///< estimator name
+  int runs = 0;                        ///< runs in the cell
+  int failed = 0;                      ///< runs that diverged
+  std::vector<MetricSummary> metrics;  ///< one per metric_fields() entry
+};
+
+/// Writes runs.csv.
+void write_runs_csv(std::ostream& out, const StudyResult& study);
+/// Groups the runs by cell and estimator, in plan order.
+std::vector<CellSummary> summarise(const StudyResult& study);
+/// Writes summary.csv.
+void write_summary_csv(std::ostream& out, const std::vector<CellSummary>& cells);
+/// The accuracy table for the terminal.
+std::string format_summary_table(const std::string& study_name, const std::vector<CellSummary>& cells);
+
+}  // namespace wb

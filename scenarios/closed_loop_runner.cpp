@@ -1,0 +1,117 @@
+#include "scenarios/closed_loop_runner.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <memory>
+
+#include "can/j1939_bus.hpp"
+#include "can/j1939_decoder.hpp"
+#include "core/error.hpp"
+#include "core/units.hpp"
+#include "drivers/speed_profile_driver.hpp"
+#include "plant/longitudinal_plant.hpp"
+#include "road_profiles/road.hpp"
+
+namespace wb {
+namespace {
+
+DriverView make_view(const LongitudinalPlant& plant, const TruthSample& now) {
+  const WheelForceRange range = plant.wheel_force_range();
+  DriverView view;
+  view.t_s = now.t_s;
+  view.speed_mps = now.speed_mps;
+  view.engine_speed_radps = now.engine_speed_radps;
+  view.gear = now.gear;
+  view.shifting = plant.shifting();
+  view.grade_rad = now.grade_rad;
+  view.wheel_force_pedal_up_n = range.pedal_up_n;
+  view.wheel_force_pedal_down_n = range.pedal_down_n;
+  return view;
+}
+
+void write_truth_row(std::ostream& out, const TruthSample& s, double target_mps) {
+  fmt::memory_buffer b;
+  fmt::format_to(std::back_inserter(b), "{:.3f},{:.4f},{:.5f},{:.5f},{:.1f},{:.7f},{:.2f},{:.2f},{},{:.4f},{:.4f},{},{},{:.5f}\n",
+                 s.t_s, s.distance_m, s.speed_mps, s.accel_mps2, s.mass_kg, s.grade_rad,
+                 s.engine_speed_radps / kRpmToRadPerS, s.engine_torque_nm, s.gear, s.accelerator_pedal,
+                 s.brake_demand, s.clutch_depressed ? 1 : 0, s.brake_applied ? 1 : 0, target_mps);
+  out.write(b.data(), static_cast<std::streamsize>(b.size()));
+}
+
+void write_estimate_row(std::ostream& out, double t_s, const std::string& name, const Estimate& e) {
+  fmt::memory_buffer b;
+  fmt::format_to(std::back_inserter(b), "{:.3f},{},{:.2f},{:.7f},{}\n", t_s, name, e.mass_kg, e.grade_rad, e.valid ? 1 : 0);
+  out.write(b.data(), static_cast<std::streamsize>(b.size()));
+}
+
+}  // namespace
+
+std::string truth_csv_header() {
+  return "t_s,distance_m,speed_mps,accel_mps2,mass_kg,grade_rad,engine_speed_rpm,engine_torque_nm,gear,"
+         "accelerator_pedal,brake_demand,clutch_depressed,brake_applied,target_speed_mps\n";
+}
+
+std::string estimates_csv_header() { return "t_s,estimator,mass_kg,grade_rad,valid\n"; }
+
+RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
+  WB_CHECK(scenario.cycle != nullptr, "a scenario reaches the runner with its cycle read");
+  const VehicleParams truth_params = true_vehicle(scenario);
+  const NominalVehicle nominal = nominal_vehicle(scenario.vehicle);
+  const Road road = Road::grade_table(scenario.road_distance_m, scenario.road_grade_rad);
+  LongitudinalPlant plant(truth_params, road);
+  SpeedProfileDriver driver(scenario.driver, *scenario.cycle);
+  J1939Bus bus(scenario.bus, scenario.sensors, truth_params.driveline.engine.reference_torque_nm, scenario.seed);
+  J1939Decoder decoder;
+  SignalSnapshot snapshot;
+  std::vector<std::unique_ptr<Estimator>> estimators;
+  std::vector<MetricsAccumulator> accumulators;
+  RunResult result;
+  result.true_mass_kg = truth_params.body.mass_kg;
+  for (const EstimatorSpec& e : scenario.estimators) {
+    estimators.push_back(make_estimator(e.type, e.name, e.options, nominal));
+    accumulators.emplace_back(scenario.metrics);
+    result.estimator_names.push_back(e.name);
+  }
+  if (sinks.truth_csv) *sinks.truth_csv << truth_csv_header();
+  if (sinks.estimates_csv) *sinks.estimates_csv << estimates_csv_header();
+
+  const double dt = scenario.tick_s;
+  const auto ticks = static_cast<long>(std::llround(scenario.duration_s / dt));
+  const long trace_every = std::max(1L, std::lround(scenario.trace_period_s / dt));
+  std::vector<CanFrame> frames;
+  TruthSample before = plant.truth();
+  try {
+    for (long k = 0; k < ticks; ++k) {
+      const double t_end = static_cast<double>(k + 1) * dt;
+      const Controls controls = driver.calc_controls(make_view(plant, before), dt);
+      plant.advance(controls, t_end);
+      const TruthSample after = plant.truth();
+      frames.clear();
+      bus.emit(before, after, frames);
+      for (const CanFrame& f : frames) {
+        decoder.decode(f, snapshot);
+        if (sinks.bus_log) sinks.bus_log->write(f);
+      }
+      result.frames += frames.size();
+      const bool trace = (k + 1) % trace_every == 0;
+      if (trace && sinks.truth_csv) write_truth_row(*sinks.truth_csv, after, driver.target_speed_mps(t_end));
+      for (std::size_t i = 0; i < estimators.size(); ++i) {
+        estimators[i]->update(t_end, snapshot);
+        const Estimate e = estimators[i]->estimate();
+        accumulators[i].add(after, e);
+        if (trace && sinks.estimates_csv) write_estimate_row(*sinks.estimates_csv, t_end, estimators[i]->name(), e);
+      }
+      before = after;
+      result.simulated_s = t_end;
+    }
+  } catch (const RunFailure& failure) {
+    result.ok = false;
+    result.failure = failure.what();
+  }
+  result.integrator_steps = plant.integrator_steps();
+  for (const MetricsAccumulator& a : accumulators) result.metrics.push_back(a.result());
+  return result;
+}
+
+}  // namespace wb

@@ -1,0 +1,52 @@
+#pragma once
+/// @file
+/// One closed-loop run of a scenario. The step order of every tick [t, t + Δt] (STYLE.md §7):
+///   1. synchronise: the driver reads the plant as it stands at t (DriverView) and sets Controls;
+///   2. the plant advances to t + Δt with the controls held (CVODE inside, events at shifts,
+///      clutch lock and standstill);
+///   3. the bus emits every frame due in (t, t + Δt], each sampled from the truth interpolated at its
+///      own time by the sensors, with noise and J1939 quantisation;
+///   4. the decoder applies the frames to the SignalSnapshot, in time order;
+///   5. every estimator updates from the snapshot at t + Δt;
+///   6. metrics accumulate truth against estimate; traces are written at their own period.
+
+#include <cstdint>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "can/candump_log.hpp"
+#include "scenarios/run_metrics.hpp"
+#include "scenarios/scenario.hpp"
+
+namespace wb {
+
+/// Where a run writes its traces; any may be null (a sweep writes none).
+struct RunSinks {
+  std::ostream* truth_csv = nullptr;      ///< truth.csv
+  std::ostream* estimates_csv = nullptr;  ///< estimates.csv
+  CandumpWriter* bus_log = nullptr;       ///< bus.log
+};
+
+/// The outcome of one run.
+struct RunResult {
+  bool ok = true;                          ///< false if the run failed (diverged, solver failure)
+  std::string failure;                     ///< why it failed
+  double simulated_s = 0.0;                ///< simulated time reached [s]
+  double true_mass_kg = 0.0;               ///< the true mass [kg]
+  std::vector<std::string> estimator_names;  ///< one per estimator, in scenario order
+  std::vector<EstimatorMetrics> metrics;   ///< one per estimator, in scenario order
+  std::uint64_t frames = 0;                ///< CAN frames sent
+  long integrator_steps = 0;               ///< CVODE internal steps
+};
+
+/// Runs `scenario` to its end. A run that diverges is returned with ok = false and its reason; it
+/// does not throw. Input errors have been caught by the loader before.
+RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks = {});
+
+/// The header line of truth.csv.
+std::string truth_csv_header();
+/// The header line of estimates.csv.
+std::string estimates_csv_header();
+
+}  // namespace wb

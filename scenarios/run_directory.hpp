@@ -1,0 +1,15 @@
+#pragma once
+/// @file
+/// `weighbridge run`: one closed-loop run with all its files (docs/outputs.md lists the columns):
+/// scenario.resolved.toml, truth.csv, estimates.csv, bus.log (candump -L), bus.dbc, metrics.json.
+
+#include <string>
+
+#include "scenarios/closed_loop_runner.hpp"
+
+namespace wb {
+
+/// Runs `scenario` and writes its files into `directory`, which appears only when all are written.
+RunResult run_to_directory(const ScenarioSpec& scenario, const std::string& directory);
+
+}  // namespace wb

@@ -1,0 +1,23 @@
+#pragma once
+/// @file
+/// Strict loaders of scenario and vehicle files (TOML). Every error is an InputError naming the file,
+/// line, column and key, the value found and what is accepted; nothing is defaulted silently but
+/// what docs/scenario_reference.md lists as a default.
+
+#include <string>
+
+#include "scenarios/scenario.hpp"
+#include "scenarios/toml_reader.hpp"
+
+namespace wb {
+
+/// Reads a scenario file; relative paths in it are taken from the file's folder.
+ScenarioSpec load_scenario(const std::string& path);
+/// Reads a scenario from an already parsed root table (the loader of studies reuses this).
+ScenarioSpec read_scenario(TomlTable& root);
+/// Reads the `vehicle` table of a vehicle file or of a scenario that inlines its vehicle.
+VehicleModel read_vehicle(TomlTable& vehicle);
+/// Resolves `path` against the folder of `file` (absolute paths stay as they are).
+std::string resolve_path(const std::string& file, const std::string& path);
+
+}  // namespace wb

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Smoke test of every weighbridge verb on the shipped library (STYLE.md §11), the exit codes of bad
+# input (2, no output left behind), and thread-count independence of a sweep's runs.csv.
+# Usage: cli_test.sh WEIGHBRIDGE_BINARY LIBRARY_DIR WORK_DIR
+set -uo pipefail
+wb="$1"; lib="$2"; work="$3"
+rm -rf "$work"; mkdir -p "$work"
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+expect_exit() {  # expected_code description command...
+  local expected="$1" what="$2"; shift 2
+  "$@" >"$work/out.txt" 2>"$work/err.txt"
+  local code=$?
+  [ "$code" -eq "$expected" ] || { fail "$what: exit $code, expected $expected"; cat "$work/out.txt" "$work/err.txt"; }
+}
+
+expect_exit 0 "list vehicles" "$wb" list vehicles
+grep -q "truck_4x2_19t" "$work/out.txt" || fail "list vehicles does not name truck_4x2_19t"
+expect_exit 0 "list estimators" "$wb" list estimators
+grep -q "^rls_mff" "$work/out.txt" || fail "list estimators does not name rls_mff"
+
+expect_exit 0 "run" "$wb" run "$lib/truck_udds_hdv.toml" -o "$work/run"
+for f in scenario.resolved.toml truth.csv estimates.csv bus.log bus.dbc metrics.json; do
+  [ -s "$work/run/$f" ] || fail "run did not write $f"
+done
+expect_exit 0 "run of the resolved scenario" "$wb" run "$work/run/scenario.resolved.toml" -o "$work/rerun"
+cmp -s "$work/run/truth.csv" "$work/rerun/truth.csv" || fail "the resolved scenario does not reproduce truth.csv"
+cmp -s "$work/run/estimates.csv" "$work/rerun/estimates.csv" || fail "the resolved scenario does not reproduce estimates.csv"
+
+expect_exit 0 "bench" "$wb" bench --repeat 1
+grep -q "real-time factor" "$work/out.txt" || fail "bench prints no real-time factor"
+
+expect_exit 0 "sweep on 1 thread" "$wb" sweep "$lib/truck_mass_grade_demo.toml" -o "$work/sweep1" --threads 1
+expect_exit 0 "sweep on 2 threads" "$wb" sweep "$lib/truck_mass_grade_demo.toml" -o "$work/sweep2" --threads 2
+grep -q "payload_kg" "$work/out.txt" || fail "sweep prints no table"
+cmp -s "$work/sweep1/runs.csv" "$work/sweep2/runs.csv" || fail "runs.csv differs between 1 and 2 threads"
+cmp -s "$work/sweep1/summary.csv" "$work/sweep2/summary.csv" || fail "summary.csv differs between 1 and 2 threads"
+[ "$(wc -l < "$work/sweep1/runs.csv")" -eq 28 ] || fail "runs.csv should have 27 rows and a header"
+
+# Bad input: one message with file, line and key; exit 2; no output directory.
+sed 's/^grade_pct = 2.0/grade_pct = "steep"/' "$lib/truck_udds_hdv.toml" > "$work/bad.toml"
+sed -i "s#\"vehicles/#\"$lib/vehicles/#; s#\"cycles/#\"$lib/cycles/#" "$work/bad.toml"
+expect_exit 2 "run of a malformed scenario" "$wb" run "$work/bad.toml" -o "$work/bad_out"
+grep -q "bad.toml:[0-9]*:[0-9]*: key 'road.grade_pct': expected a number" "$work/err.txt" || { fail "message lacks file:line:column and key"; cat "$work/err.txt"; }
+[ "$(wc -l < "$work/err.txt")" -eq 1 ] || fail "expected one line of error"
+[ ! -e "$work/bad_out" ] || fail "a failed run left an output directory"
+ls -a "$work" | grep -q partial && fail "a failed run left a partial directory"
+expect_exit 2 "run of a missing file" "$wb" run "$work/none.toml" -o "$work/bad_out"
+[ ! -e "$work/bad_out" ] || fail "a missing scenario left an output directory"
+expect_exit 2 "unknown verb" "$wb" fly
+expect_exit 2 "missing -o" "$wb" run "$lib/truck_udds_hdv.toml"
+expect_exit 2 "bad thread count" "$wb" sweep "$lib/truck_mass_grade_demo.toml" -o "$work/x" --threads 0
+
+echo "cli_test: $((failures == 0 ? 1 : 0)) passed, $failures failed checks" | sed 's/^cli_test: 1 passed, 0 failed checks/cli_test: all checks passed/'
+[ "$failures" -eq 0 ]

@@ -1,0 +1,18 @@
+add_executable(wb_can_tests
+  j1939_catalog_test.cpp
+  j1939_codec_test.cpp
+  sensors_test.cpp
+  j1939_bus_test.cpp
+  j1939_decoder_test.cpp
+  candump_log_test.cpp
+  dbc_writer_test.cpp)
+target_link_libraries(wb_can_tests PRIVATE wb_can Catch2::Catch2WithMain)
+catch_discover_tests(wb_can_tests)
+
+# Independent readers: python-can reads our candump log, canmatrix our DBC (Debian's python3-can
+# and python3-canmatrix, hence /usr/bin/python3, DESIGN.md "Pitfalls").
+add_executable(wb_can_log_fixture can_log_fixture.cpp)
+target_link_libraries(wb_can_log_fixture PRIVATE wb_can)
+add_test(NAME can_log_read_by_python_can
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_log_with_python_can.py
+                 $<TARGET_FILE:wb_can_log_fixture> ${CMAKE_CURRENT_BINARY_DIR}/can_fixture)

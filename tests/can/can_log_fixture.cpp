@@ -1,0 +1,84 @@
+// wb_can_log_fixture DIR: runs a J1939Bus over a few seconds of a truth ramp (no sensor noise, with
+// jitter) and writes DIR/bus.log (candump -L), DIR/bus.dbc and DIR/expected.csv
+// (t_s,id_hex,data_hex,wheel_speed_kmh; the speed only on CCVS1 rows), for
+// check_log_with_python_can.py to compare against python-can and canmatrix.
+
+#include <cstdio>
+#include <exception>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include "bus_test_support.hpp"
+#include "can/candump_log.hpp"
+#include "can/dbc_writer.hpp"
+#include "can/j1939_bus.hpp"
+#include "core/units.hpp"
+
+namespace {
+
+constexpr double kDurationS = 4.0;
+constexpr double kTickS = 0.01;
+constexpr double kReferenceTorqueNm = 2000.0;
+constexpr std::uint64_t kSeed = 2024;
+constexpr double kJitterFraction = 0.2;
+
+std::ofstream open(const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::cerr << "usage: wb_can_log_fixture DIR\n";
+    return 2;
+  }
+  try {
+    const std::string dir = argv[1];
+    wb::SensorOptions sensors;
+    sensors.wheel_speed_sigma_mps = 0.0;
+    sensors.engine_speed_sigma_radps = 0.0;
+    sensors.actual_torque_sigma = 0.0;
+    sensors.accelerator_pedal_sigma = 0.0;
+    wb::BusOptions options;
+    for (wb::MessageTiming& t : options.messages) t.jitter_s = kJitterFraction * t.period_s;
+    wb::J1939Bus bus(options, sensors, kReferenceTorqueNm, kSeed);
+    const auto frames = wb::test::run_bus(bus, kDurationS, kTickS);
+
+    std::ofstream log = open(dir + "/bus.log");
+    wb::CandumpWriter writer(log);
+    for (const wb::CanFrame& f : frames) writer.write(f);
+
+    std::ofstream dbc = open(dir + "/bus.dbc");
+    wb::write_dbc(dbc);
+
+    std::ofstream csv = open(dir + "/expected.csv");
+    csv << "t_s,id_hex,data_hex,wheel_speed_kmh\n";
+    const std::uint32_t ccvs1 = wb::j1939_can_id(wb::j1939_message(wb::MessageIndex::kCcvs1));
+    char row[128];
+    for (const wb::CanFrame& f : frames) {
+      std::snprintf(row, sizeof row, "%.9f,%08X,", f.t_s, f.id);
+      csv << row;
+      for (std::size_t i = 0; i < f.dlc; ++i) {
+        std::snprintf(row, sizeof row, "%02X", f.data[i]);
+        csv << row;
+      }
+      csv << ',';
+      if (f.id == ccvs1) {
+        std::snprintf(row, sizeof row, "%.9f",
+                      wb::test::ramp_truth(f.t_s).speed_mps / wb::kKmhToMps);
+        csv << row;
+      }
+      csv << '\n';
+    }
+    if (!log || !dbc || !csv) throw std::runtime_error("write failed in " + dir);
+    std::cout << "wrote " << frames.size() << " frames to " << dir << "\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "wb_can_log_fixture: " << e.what() << "\n";
+    return 3;
+  }
+}

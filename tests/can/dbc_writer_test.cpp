@@ -1,0 +1,33 @@
+#include "can/dbc_writer.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <sstream>
+
+namespace wb {
+namespace {
+
+TEST_CASE("DBC carries the catalog with extended ids and J1939 attributes", "[can][dbc]") {
+  std::ostringstream out;
+  write_dbc(out);
+  const std::string dbc = out.str();
+  const auto has = [&dbc](const std::string& line) {
+    INFO(line);
+    CHECK(dbc.find(line) != std::string::npos);
+  };
+  has("BU_: Engine Transmission\n");
+  has("BO_ 2364539904 EEC1: 8 Engine\n");  // 0x0CF00400 | 0x80000000
+  has(" SG_ EngineSpeed : 24|16@1+ (0.125,0) [0|8031.875] \"rpm\" Vector__XXX\n");
+  has(" SG_ ActualEnginePercentTorque : 16|8@1+ (1,-125) [-125|125] \"%\" Vector__XXX\n");
+  has("BO_ 2566844672 CCVS1: 8 Engine\n");  // 0x18FEF100 | 0x80000000
+  has(" SG_ WheelBasedVehicleSpeed : 8|16@1+ (0.00390625,0) [0|250.99609375] \"km/h\" Vector__XXX\n");
+  has(" SG_ BrakeSwitch : 28|2@1+ (1,0) [0|1] \"\" Vector__XXX\n");
+  has("BO_ 2565866755 ETC2: 8 Transmission\n");  // 0x18F00503 | 0x80000000
+  has("CM_ SG_ 2364539904 EngineSpeed \"SPN 190\";\n");
+  has("BA_ \"GenMsgCycleTime\" BO_ 2364539904 20;\n");
+  has("BA_ \"VFrameFormat\" BO_ 2566844672 3;\n");
+  has("VAL_ 2566844672 BrakeSwitch 0 \"Released\" 1 \"Depressed\" 2 \"Error\" 3 \"NotAvailable\" ;\n");
+}
+
+}  // namespace
+}  // namespace wb

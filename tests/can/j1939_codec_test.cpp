@@ -1,0 +1,93 @@
+#include "can/j1939_codec.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "can/j1939_catalog.hpp"
+
+namespace wb {
+namespace {
+
+template <typename F>
+void for_each_signal(F f) {
+  for (const MessageSpec& message : j1939_messages()) {
+    for (std::size_t i = 0; i < message.signal_count; ++i) f(message, message.signals[i]);
+  }
+}
+
+TEST_CASE("J1939-71 raw codes by field length", "[can][codec]") {
+  CHECK(raw_valid_max(/* bit_length = */ 8) == 0xFAu);
+  CHECK(raw_valid_max(/* bit_length = */ 16) == 0xFAFFu);
+  CHECK(raw_valid_max(/* bit_length = */ 2) == 1u);
+  CHECK(raw_error(/* bit_length = */ 8) == 0xFEu);
+  CHECK(raw_error(/* bit_length = */ 16) == 0xFEFFu);
+  CHECK(raw_error(/* bit_length = */ 2) == 2u);
+  CHECK(raw_not_available(/* bit_length = */ 16) == 0xFFFFu);
+  CHECK(raw_not_available(/* bit_length = */ 2) == 3u);
+}
+
+TEST_CASE("every signal round-trips within half its resolution", "[can][codec]") {
+  for_each_signal([](const MessageSpec& message, const SignalSpec& s) {
+    const double span = s.max - s.min;
+    for (const double physical : {s.min, s.max, s.min + 0.5 * span, s.min + 0.37 * span}) {
+      INFO(message.name << "." << s.name << " at " << physical);  // 0.37 of 100 % is a half step
+      const std::uint64_t raw = encode_raw(s, physical);
+      CHECK(raw <= raw_valid_max(s.bit_length));
+      CHECK(std::abs(decode_raw(s, raw) - physical) <= 0.5 * s.factor * (1.0 + 1e-9));
+    }
+  });
+}
+
+TEST_CASE("values out of range saturate to the limits", "[can][codec]") {
+  for_each_signal([](const MessageSpec& message, const SignalSpec& s) {
+    INFO(message.name << "." << s.name);
+    const double span = s.max - s.min;
+    CHECK(decode_raw(s, encode_raw(s, s.max + 0.1 * span)) == Approx(s.max));
+    CHECK(decode_raw(s, encode_raw(s, s.min - 0.1 * span)) == Approx(s.min));
+    CHECK(encode_raw(s, HUGE_VAL) == raw_valid_max(s.bit_length));
+    CHECK(encode_raw(s, -HUGE_VAL) == 0u);
+  });
+}
+
+TEST_CASE("NaN encodes as not available, error and not-available codes decode as NaN",
+          "[can][codec]") {
+  for_each_signal([](const MessageSpec& message, const SignalSpec& s) {
+    INFO(message.name << "." << s.name);
+    CHECK(encode_raw(s, std::nan("")) == raw_not_available(s.bit_length));
+    CHECK(std::isnan(decode_raw(s, raw_not_available(s.bit_length))));
+    CHECK(std::isnan(decode_raw(s, raw_error(s.bit_length))));
+    CHECK(std::isnan(decode_raw(s, raw_valid_max(s.bit_length) + 1)));  // reserved
+  });
+  const SignalSpec& speed = j1939_message(MessageIndex::kEec1).signals[1];
+  REQUIRE(speed.name == "EngineSpeed");
+  CHECK(std::isnan(decode_raw(speed, 0xFE12u)));  // any 0xFExx is an error
+  CHECK(std::isnan(decode_raw(speed, 0xFF00u)));  // any 0xFFxx is not available
+}
+
+TEST_CASE("golden frame: EEC1 engine speed 2.5 rpm is bytes 4-5 = 14 00", "[can][codec]") {
+  const SignalSpec& speed = j1939_message(MessageIndex::kEec1).signals[1];
+  REQUIRE(speed.name == "EngineSpeed");
+  std::array<std::uint8_t, 8> data{};
+  pack_bits(data, speed.start_bit, speed.bit_length, encode_raw(speed, 2.5));
+  // 0000001400000000, the cantools/dbc-codegen golden frame (anchors_systems.md §6.3)
+  CHECK(data == std::array<std::uint8_t, 8>{0x00, 0x00, 0x00, 0x14, 0x00, 0x00, 0x00, 0x00});
+}
+
+TEST_CASE("Intel bit packing keeps neighbouring bits", "[can][codec]") {
+  std::array<std::uint8_t, 8> data;
+  data.fill(0xFF);
+  pack_bits(data, /* start_bit = */ 28, /* bit_length = */ 2, /* raw = */ 1);
+  CHECK(data[3] == 0xDF);  // bits 5-6 of byte 4 = 01: 1101 1111
+  CHECK(unpack_bits(data, /* start_bit = */ 28, /* bit_length = */ 2) == 1u);
+  CHECK(unpack_bits(data, /* start_bit = */ 30, /* bit_length = */ 2) == 3u);
+  pack_bits(data, /* start_bit = */ 8, /* bit_length = */ 16, /* raw = */ 0x1234);
+  CHECK(data[1] == 0x34);
+  CHECK(data[2] == 0x12);
+  CHECK(unpack_bits(data, /* start_bit = */ 8, /* bit_length = */ 16) == 0x1234u);
+  CHECK(data[0] == 0xFF);
+  CHECK(data[4] == 0xFF);
+}
+
+}  // namespace
+}  // namespace wb

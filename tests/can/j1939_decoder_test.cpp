@@ -1,0 +1,124 @@
+#include "can/j1939_decoder.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "bus_test_support.hpp"
+#include "can/j1939_bus.hpp"
+#include "can/j1939_catalog.hpp"
+#include "core/units.hpp"
+
+namespace wb {
+namespace {
+
+constexpr double kReferenceTorqueNm = 2000.0;
+constexpr std::uint64_t kSeed = 11;
+
+SensorOptions noise_free() {
+  SensorOptions options;
+  options.wheel_speed_sigma_mps = 0.0;
+  options.engine_speed_sigma_radps = 0.0;
+  options.actual_torque_sigma = 0.0;
+  options.accelerator_pedal_sigma = 0.0;
+  return options;
+}
+
+// Half of each signal's resolution, in SI.
+double half_step_si(SignalId id) {
+  for (const MessageSpec& m : j1939_messages()) {
+    for (std::size_t i = 0; i < m.signal_count; ++i) {
+      if (m.signals[i].id == id) return 0.5 * m.signals[i].factor * m.signals[i].to_si;
+    }
+  }
+  return 0.0;
+}
+
+TEST_CASE("bus then decoder gives back the truth within quantisation", "[can][decoder]") {
+  TruthSample truth;
+  truth.speed_mps = 15.3;
+  truth.engine_speed_radps = 1234.0 * kRpmToRadPerS;
+  truth.engine_torque_nm = 523.0;
+  truth.engine_friction_torque_nm = 81.0;
+  truth.accelerator_pedal = 0.613;
+  truth.gear = 7;
+  truth.brake_applied = true;
+  truth.clutch_depressed = false;
+  TruthSample later = truth;
+  later.t_s = 1.0;
+
+  J1939Bus bus(BusOptions{}, noise_free(), kReferenceTorqueNm, kSeed);
+  std::vector<CanFrame> frames;
+  bus.emit(truth, later, frames);
+  J1939Decoder decoder;
+  SignalSnapshot snapshot;
+  for (const CanFrame& f : frames) decoder.decode(f, snapshot);
+  CHECK(decoder.unknown_frames() == 0);
+
+  const struct {
+    SignalId id;
+    double expected;
+  } cases[] = {
+      {SignalId::kWheelSpeed, 15.3},
+      {SignalId::kEngineSpeed, 1234.0 * kRpmToRadPerS},
+      {SignalId::kActualEngineTorque, (523.0 + 81.0) / kReferenceTorqueNm},
+      {SignalId::kNominalFrictionTorque, 81.0 / kReferenceTorqueNm},
+      {SignalId::kAcceleratorPedal, 0.613},
+      {SignalId::kBrakeSwitch, 1.0},
+      {SignalId::kClutchSwitch, 0.0},
+      {SignalId::kCurrentGear, 7.0},
+  };
+  for (const auto& c : cases) {
+    INFO(signal_name(c.id));
+    const SignalValue& v = snapshot.get(c.id);
+    CHECK(v.count > 0);
+    CHECK(v.t_s > 0.0);
+    CHECK(v.t_s <= 1.0);
+    CHECK(std::abs(v.value - c.expected) <= half_step_si(c.id) * (1.0 + 1e-9));
+  }
+  CHECK(snapshot.get(SignalId::kEngineSpeed).count == 50);  // 20 ms over 1 s
+}
+
+TEST_CASE("decoder ignores the source address and counts unknown frames", "[can][decoder]") {
+  J1939Decoder decoder;
+  SignalSnapshot snapshot;
+  CanFrame ccvs;
+  ccvs.t_s = 2.5;
+  ccvs.id = 0x18FEF131;  // CCVS1 from SA 0x31, as a second node sends it on real trucks
+  ccvs.data = {0xFF, 0x00, 0x14, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF};  // 20 km/h, switches n/a
+  decoder.decode(ccvs, snapshot);
+  CHECK(snapshot.value(SignalId::kWheelSpeed) == Approx(20.0 * kKmhToMps));
+  CHECK(snapshot.get(SignalId::kWheelSpeed).t_s == 2.5);
+  CHECK(std::isnan(snapshot.value(SignalId::kBrakeSwitch)));  // 11 = not available
+  CHECK(snapshot.get(SignalId::kBrakeSwitch).count == 1);
+
+  CanFrame ebc1 = ccvs;
+  ebc1.id = 0x18F0010B;  // EBC1: not in the catalog
+  decoder.decode(ebc1, snapshot);
+  CanFrame standard = ccvs;
+  standard.extended = false;
+  standard.id = 0x0F1;
+  decoder.decode(standard, snapshot);
+  CHECK(decoder.unknown_frames() == 2);
+  CHECK(snapshot.get(SignalId::kWheelSpeed).count == 1);
+}
+
+TEST_CASE("error codes decode as NaN, short frames leave missing signals", "[can][decoder]") {
+  J1939Decoder decoder;
+  SignalSnapshot snapshot;
+  CanFrame eec1;
+  eec1.id = 0x0CF00400;
+  eec1.data = {0xFF, 0xFF, 0xFE, 0x00, 0xFE, 0xFF, 0xFF, 0xFF};  // torque error, speed 0xFE00 error
+  decoder.decode(eec1, snapshot);
+  CHECK(std::isnan(snapshot.value(SignalId::kActualEngineTorque)));
+  CHECK(std::isnan(snapshot.value(SignalId::kEngineSpeed)));
+
+  eec1.dlc = 4;  // engine speed's second byte is missing
+  eec1.data = {0xFF, 0xFF, 0x7D, 0x10, 0, 0, 0, 0};
+  decoder.decode(eec1, snapshot);
+  CHECK(snapshot.value(SignalId::kActualEngineTorque) == 0.0);  // 0x7D = 125 → 0 %
+  CHECK(snapshot.get(SignalId::kEngineSpeed).count == 1);
+}
+
+}  // namespace
+}  // namespace wb

@@ -1,0 +1,136 @@
+#include "can/sensors.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <vector>
+
+#include "core/error.hpp"
+
+namespace wb {
+namespace {
+
+constexpr double kReferenceTorqueNm = 2000.0;
+constexpr std::uint64_t kSeed = 42;
+
+TruthSample cruising_truth() {
+  TruthSample truth;
+  truth.t_s = 3.0;
+  truth.speed_mps = 20.0;
+  truth.engine_speed_radps = 150.0;
+  truth.engine_torque_nm = 600.0;
+  truth.engine_friction_torque_nm = 100.0;
+  truth.accelerator_pedal = 0.45;
+  truth.gear = 9;
+  truth.brake_applied = true;
+  truth.clutch_depressed = false;
+  return truth;
+}
+
+SensorOptions noise_free() {
+  SensorOptions options;
+  options.wheel_speed_sigma_mps = 0.0;
+  options.engine_speed_sigma_radps = 0.0;
+  options.actual_torque_sigma = 0.0;
+  options.accelerator_pedal_sigma = 0.0;
+  return options;
+}
+
+TEST_CASE("sensor defaults", "[can][sensors]") {
+  const SensorOptions options;
+  CHECK(options.wheel_speed_sigma_mps == 0.02);
+  CHECK(options.wheel_speed_bias_mps == 0.0);
+  CHECK(options.engine_speed_sigma_radps == Approx(kPi / 30.0));
+  CHECK(options.actual_torque_sigma == 0.01);
+  CHECK(options.actual_torque_bias == 0.0);
+  CHECK(options.accelerator_pedal_sigma == 0.0);
+  CHECK_NOTHROW(options.validate());
+}
+
+TEST_CASE("zero noise measures the truth exactly", "[can][sensors]") {
+  Sensors sensors(noise_free(), kReferenceTorqueNm, kSeed);
+  const TruthSample truth = cruising_truth();
+  CHECK(sensors.measure(SignalId::kWheelSpeed, truth) == 20.0);
+  CHECK(sensors.measure(SignalId::kEngineSpeed, truth) == 150.0);
+  // indicated torque = (brake + friction) / reference = 700 / 2000
+  CHECK(sensors.measure(SignalId::kActualEngineTorque, truth) == 0.35);
+  CHECK(sensors.measure(SignalId::kNominalFrictionTorque, truth) == 0.05);
+  CHECK(sensors.measure(SignalId::kAcceleratorPedal, truth) == 0.45);
+  CHECK(sensors.measure(SignalId::kBrakeSwitch, truth) == 1.0);
+  CHECK(sensors.measure(SignalId::kClutchSwitch, truth) == 0.0);
+  CHECK(sensors.measure(SignalId::kCurrentGear, truth) == 9.0);
+}
+
+TEST_CASE("biases add to the truth", "[can][sensors]") {
+  SensorOptions options = noise_free();
+  options.wheel_speed_bias_mps = 0.1;
+  options.actual_torque_bias = -0.02;
+  Sensors sensors(options, kReferenceTorqueNm, kSeed);
+  CHECK(sensors.measure(SignalId::kWheelSpeed, cruising_truth()) == Approx(20.1));
+  CHECK(sensors.measure(SignalId::kActualEngineTorque, cruising_truth()) == Approx(0.33));
+}
+
+// The sample std s of n normal draws has relative standard error ≈ 1/sqrt(2(n − 1)) (the
+// chi distribution with n − 1 degrees of freedom), 0.5 % for n = 20000; the sample mean has
+// standard error σ/sqrt(n). Both are tested at 5 standard errors (a false failure ~ 6e-7).
+TEST_CASE("noise has the configured standard deviation", "[can][sensors]") {
+  constexpr int kDraws = 20000;
+  SensorOptions options;
+  options.wheel_speed_sigma_mps = 0.05;
+  options.engine_speed_sigma_radps = 2.0;
+  options.actual_torque_sigma = 0.01;
+  options.accelerator_pedal_sigma = 0.004;
+  Sensors sensors(options, kReferenceTorqueNm, kSeed);
+  const TruthSample truth = cruising_truth();
+  const struct {
+    SignalId id;
+    double truth;
+    double sigma;
+  } cases[] = {{SignalId::kWheelSpeed, 20.0, 0.05},
+               {SignalId::kEngineSpeed, 150.0, 2.0},
+               {SignalId::kActualEngineTorque, 0.35, 0.01},
+               {SignalId::kAcceleratorPedal, 0.45, 0.004}};
+  const double n = kDraws;
+  for (const auto& c : cases) {
+    INFO(signal_name(c.id));
+    double sum = 0.0;
+    double sum_sq = 0.0;
+    for (int i = 0; i < kDraws; ++i) {
+      const double e = sensors.measure(c.id, truth) - c.truth;
+      sum += e;
+      sum_sq += e * e;
+    }
+    const double mean = sum / n;
+    const double std = std::sqrt((sum_sq - n * mean * mean) / (n - 1.0));
+    CHECK(std::abs(mean) < 5.0 * c.sigma / std::sqrt(n));
+    CHECK(std::abs(std / c.sigma - 1.0) < 5.0 / std::sqrt(2.0 * (n - 1.0)));
+  }
+}
+
+TEST_CASE("sensor noise is deterministic per seed and stream", "[can][sensors]") {
+  Sensors a(SensorOptions{}, kReferenceTorqueNm, kSeed);
+  Sensors b(SensorOptions{}, kReferenceTorqueNm, kSeed);
+  Sensors c(SensorOptions{}, kReferenceTorqueNm, kSeed + 1);
+  const TruthSample truth = cruising_truth();
+  const double first = a.measure(SignalId::kWheelSpeed, truth);
+  CHECK(first == b.measure(SignalId::kWheelSpeed, truth));
+  CHECK(first != c.measure(SignalId::kWheelSpeed, truth));
+  // Draws on one signal do not move another's stream.
+  a.measure(SignalId::kEngineSpeed, truth);
+  CHECK(a.measure(SignalId::kWheelSpeed, truth) == b.measure(SignalId::kWheelSpeed, truth));
+}
+
+TEST_CASE("invalid sensor options throw naming the option, value and range", "[can][sensors]") {
+  SensorOptions options;
+  options.wheel_speed_sigma_mps = -1.0;
+  CHECK_THROWS_WITH(options.validate(),
+                    "sensors.wheel_speed_sigma_mps = -1 is outside [0, 10]");
+  options = SensorOptions{};
+  options.actual_torque_bias = std::nan("");
+  CHECK_THROWS_AS(options.validate(), InputError);
+  CHECK_THROWS_WITH(Sensors(SensorOptions{}, /* reference_torque_nm = */ 0.0, kSeed),
+                    "reference_torque_nm = 0 is outside (0, 100000]");
+}
+
+}  // namespace
+}  // namespace wb

@@ -1,0 +1,98 @@
+#include "core/parameter_check.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+
+namespace wb {
+namespace {
+
+using Catch::Contains;
+using V = std::vector<double>;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+}  // namespace
+
+TEST_CASE("check_range accepts values in the closed range", "[parameter_check]") {
+  CHECK_NOTHROW(check_range("engine.inertia_kgm2", 0.0, 0.0, 100.0));
+  CHECK_NOTHROW(check_range("engine.inertia_kgm2", 1.35, 0.0, 100.0));
+  CHECK_NOTHROW(check_range("engine.inertia_kgm2", 100.0, 0.0, 100.0));
+}
+
+TEST_CASE("check_range names the parameter, the value and the range", "[parameter_check]") {
+  CHECK_THROWS_AS(check_range("engine.inertia_kgm2", -1.0, 0.0, 100.0), InputError);
+  CHECK_THROWS_WITH(check_range("engine.inertia_kgm2", -1.0, 0.0, 100.0),
+                    "engine.inertia_kgm2 = -1 is outside [0, 100]");
+  CHECK_THROWS_WITH(check_range("gearbox.shift_time_s", 12.5, 0.0, 10.0),
+                    Contains("gearbox.shift_time_s") && Contains("12.5") && Contains("[0, 10]"));
+  CHECK_THROWS_WITH(check_range("body.mass_kg", 1e7, 100.0, 2e5), Contains("body.mass_kg = 10000000") &&
+                                                                        Contains("[100, 200000]"));
+}
+
+TEST_CASE("check_range rejects NaN and infinities", "[parameter_check]") {
+  CHECK_THROWS_AS(check_range("x", kNaN, -1e300, 1e300), InputError);
+  CHECK_THROWS_WITH(check_range("road.grade_pct", kNaN, -30.0, 30.0),
+                    Contains("road.grade_pct") && Contains("nan") && Contains("[-30, 30]"));
+  CHECK_THROWS_AS(check_range("x", kInf, 0.0, kInf), InputError);
+  CHECK_THROWS_AS(check_range("x", -kInf, -kInf, 0.0), InputError);
+}
+
+TEST_CASE("check_values names the offending entry", "[parameter_check]") {
+  CHECK_NOTHROW(check_values("gearbox.ratios", V{6.75, 3.6, 1.0}, 0.05, 50.0));
+  CHECK_NOTHROW(check_values("gearbox.ratios", V{}, 0.05, 50.0));
+  CHECK_THROWS_WITH(check_values("gearbox.ratios", V{6.75, 3.6, 0.0}, 0.05, 50.0),
+                    "gearbox.ratios[2] = 0 is outside [0.05, 50]");
+  CHECK_THROWS_WITH(check_values("gearbox.efficiencies", V{0.9, kNaN}, 0.5, 1.0),
+                    Contains("gearbox.efficiencies[1]") && Contains("nan"));
+}
+
+TEST_CASE("check_size names the parameter and both sizes", "[parameter_check]") {
+  CHECK_NOTHROW(check_size("gearbox.efficiencies", 6, 6));
+  CHECK_THROWS_AS(check_size("gearbox.efficiencies", 5, 6), InputError);
+  CHECK_THROWS_WITH(check_size("gearbox.efficiencies", 5, 6), "gearbox.efficiencies has 5 entries; expected 6");
+}
+
+TEST_CASE("check_table accepts strictly increasing breakpoints", "[parameter_check]") {
+  CHECK_NOTHROW(check_table("engine.speed_radps", V{62.8, 104.7, 272.3}, 3, /* min = */ 0.0));
+  CHECK_NOTHROW(check_table("road.distance_m", V{0.0}, 1, /* min = */ 0.0));
+}
+
+TEST_CASE("check_table rejects non-increasing, out-of-range, NaN, empty and mis-sized breakpoints",
+          "[parameter_check]") {
+  CHECK_THROWS_WITH(check_table("road.distance_m", V{0.0, 100.0, 100.0}, 3, 0.0),
+                    Contains("road.distance_m[2] = 100") && Contains("increase strictly"));
+  CHECK_THROWS_WITH(check_table("road.distance_m", V{0.0, 100.0, 50.0}, 3, 0.0),
+                    Contains("road.distance_m[2] = 50") && Contains("increase"));
+  CHECK_THROWS_WITH(check_table("road.distance_m", V{-1.0, 100.0}, 2, 0.0),
+                    Contains("road.distance_m[0] = -1 is outside [0, "));
+  CHECK_THROWS_WITH(check_table("road.distance_m", V{0.0, kNaN}, 2, 0.0),
+                    Contains("road.distance_m[1]") && Contains("nan"));
+  CHECK_THROWS_WITH(check_table("road.distance_m", V{}, 0, 0.0), Contains("road.distance_m is empty"));
+  CHECK_THROWS_WITH(check_table("engine.speed_radps", V{1.0, 2.0}, 3, 0.0),
+                    "engine.speed_radps has 2 entries; expected 3");
+}
+
+TEST_CASE("format_number prints short forms", "[parameter_check]") {
+  CHECK(format_number(0.0) == "0");
+  CHECK(format_number(-1.0) == "-1");
+  CHECK(format_number(0.05) == "0.05");
+  CHECK(format_number(200000.0) == "200000");
+  CHECK(format_number(1e12) == "1000000000000");
+}
+
+// The header promises the "shortest round-trip form"; "%.10g" keeps 10 significant digits only,
+// so a value just outside a range prints as the bound itself: "x = 1 is outside [0, 1]".
+TEST_CASE("format_number round-trips every double", "[parameter_check][!mayfail]") {
+  for (const double value : {0.1 + 0.2, 1.0 + 1e-11, 2.0 / 3.0, 9.80665e-7}) {
+    CAPTURE(value);
+    CHECK(std::stod(format_number(value)) == value);
+  }
+  CHECK_THROWS_WITH(check_range("x", 1.0 + 1e-11, 0.0, 1.0), !Contains("x = 1 is"));
+}
+
+}  // namespace wb

@@ -1,0 +1,171 @@
+#include "plant/longitudinal_plant.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/units.hpp"
+#include "tests/support/test_vehicle.hpp"
+
+namespace wb {
+namespace {
+
+Controls neutral_coast() {
+  Controls c;
+  c.clutch_depressed = true;
+  c.gear_request = 0;
+  return c;
+}
+
+Controls full_pedal_in(int gear) {
+  Controls c;
+  c.clutch_depressed = false;
+  c.gear_request = gear;
+  c.accelerator_pedal = 1.0;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("coast-down in neutral on a flat road follows m·dv/dt = -(F0 + c·v²)", "[plant]") {
+  const VehicleParams p = test::truck_params();
+  const Road road = Road::constant_grade(0.0);
+  LongitudinalPlant plant(p, road);
+  const double v0 = 25.0;
+  plant.reset(0.0, 0.0, v0);
+  // In neutral the engine and gearbox are disconnected: only the wheels' inertia adds to the mass.
+  const double m = p.body.mass_kg + p.body.wheel_inertia_kgm2 / (p.body.wheel_radius_m * p.body.wheel_radius_m);
+  const double f0 = p.body.rolling_resistance_coeff * p.body.mass_kg * kGravity;
+  const double c = 0.5 * p.body.air_density_kgpm3 * p.body.drag_area_m2;
+  const double k = std::sqrt(f0 * c) / m;
+  const double phase0 = std::atan(v0 * std::sqrt(c / f0));
+  for (int second = 1; second <= 60; ++second) {
+    plant.advance(neutral_coast(), second);
+    const double expected = std::sqrt(f0 / c) * std::tan(phase0 - k * second);
+    CAPTURE(second);
+    REQUIRE(plant.truth().speed_mps == Approx(expected).epsilon(1e-3));
+  }
+  // The closed form also fixes the distance: ∫v dt = (m/c)·ln(cos(φ0 − k·t)/cos φ0).
+  const double distance = m / c * std::log(std::cos(phase0 - k * 60.0) / std::cos(phase0));
+  CHECK(plant.truth().distance_m == Approx(distance).epsilon(1e-3));
+}
+
+TEST_CASE("constant tractive force on a constant grade: acceleration from the force balance with reflected inertia",
+          "[plant]") {
+  VehicleParams p = test::truck_params();
+  p.body.drag_area_m2 = 0.0;  // no speed-dependent force: the acceleration is constant
+  EngineParams& e = p.driveline.engine;
+  e.full_load_torque_nm.assign(e.full_load_torque_nm.size(), 650.0);
+  e.friction_torque_nm.assign(e.friction_torque_nm.size(), 50.0);
+  p.driveline.gearbox.shift_time_s = 0.0;
+  const double grade = std::atan(0.03);
+  const Road road = Road::constant_grade(grade);
+  LongitudinalPlant plant(p, road);
+  const int gear = 3;
+  const double ratio = p.driveline.gearbox.ratios[gear - 1] * p.driveline.final_drive_ratio;
+  const double eta = p.driveline.gearbox.efficiencies[gear - 1] * p.driveline.final_drive_efficiency;
+  const double r = p.body.wheel_radius_m;
+  // Start where the engine turns at 1500 rpm so the clutch is locked.
+  const double v0 = 1500.0 * kRpmToRadPerS / ratio * r;
+  plant.reset(0.0, 0.0, v0);
+
+  const double traction = 650.0 * ratio * eta / r;
+  const double resistance = p.body.mass_kg * kGravity * (p.body.rolling_resistance_coeff * std::cos(grade) + std::sin(grade));
+  const double reflected = ((e.inertia_kgm2 + p.driveline.gearbox.inertia_kgm2) * ratio * ratio + p.body.wheel_inertia_kgm2) / (r * r);
+  const double expected = (traction - resistance) / (p.body.mass_kg + reflected);
+  REQUIRE(expected > 0.1);
+
+  plant.advance(full_pedal_in(gear), 5.0);
+  REQUIRE(plant.clutch_state() == ClutchState::kLocked);
+  CHECK(plant.truth().accel_mps2 == Approx(expected).epsilon(1e-3));
+  CHECK((plant.truth().speed_mps - v0) / 5.0 == Approx(expected).epsilon(1e-3));
+  CHECK(plant.truth().engine_speed_radps == Approx(plant.truth().speed_mps * ratio / r).epsilon(1e-9));
+}
+
+TEST_CASE("a locked driveline's reflected inertia is ((J_e + J_gb)·R² + J_w)/r², and neutral leaves the wheels only",
+          "[plant]") {
+  VehicleParams p = test::truck_params();
+  p.body.drag_area_m2 = 0.0;
+  p.body.rolling_resistance_coeff = 0.0;
+  p.driveline.gearbox.shift_time_s = 0.0;
+  // With no resistance, only the grade decelerates: a = -m·g·sin θ / M_eff, so M_eff is measured directly.
+  const double grade = std::atan(0.02);
+  const Road road = Road::constant_grade(grade);
+  const double r = p.body.wheel_radius_m;
+  const int gear = 1;
+  const double ratio = p.driveline.gearbox.ratios[0] * p.driveline.final_drive_ratio;
+  for (const bool locked : {true, false}) {
+    LongitudinalPlant plant(p, road);
+    plant.reset(0.0, 0.0, 1800.0 * kRpmToRadPerS / ratio * r);
+    Controls c = locked ? full_pedal_in(gear) : neutral_coast();
+    c.accelerator_pedal = 0.0;
+    plant.advance(c, 0.01);
+    const TruthSample s = plant.truth();
+    // Locked, the engine motors with its friction torque: it appears at the wheel divided by η.
+    const double eta = p.driveline.gearbox.efficiencies[0] * p.driveline.final_drive_efficiency;
+    const double drag = locked ? s.engine_friction_torque_nm * ratio / eta / r : 0.0;
+    const double m_eff = (-p.body.mass_kg * kGravity * std::sin(grade) - drag) / s.accel_mps2;
+    const double rotating = locked ? (p.driveline.engine.inertia_kgm2 + p.driveline.gearbox.inertia_kgm2) * ratio * ratio : 0.0;
+    CAPTURE(locked);
+    CHECK(m_eff == Approx(p.body.mass_kg + (rotating + p.body.wheel_inertia_kgm2) / (r * r)).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("braking to a stop holds the vehicle and it never rolls backwards", "[plant]") {
+  const VehicleParams p = test::truck_params();
+  const Road road = Road::constant_grade(std::atan(0.05));
+  LongitudinalPlant plant(p, road);
+  plant.reset(0.0, 0.0, 5.0);
+  Controls c = neutral_coast();
+  c.brake_demand = 0.5;
+  plant.advance(c, 10.0);
+  CHECK(plant.truth().speed_mps == 0.0);
+  const double stopped_at = plant.truth().distance_m;
+  c.brake_demand = 0.0;  // uphill with no brake: held by the no-rollback rule
+  plant.advance(c, 20.0);
+  CHECK(plant.truth().speed_mps == 0.0);
+  CHECK(plant.truth().distance_m == stopped_at);
+}
+
+TEST_CASE("a launch slips the clutch at launch speed and then locks", "[plant]") {
+  VehicleParams p = test::truck_params();
+  p.driveline.gearbox.shift_time_s = 0.0;
+  const Road road = Road::constant_grade(0.0);
+  LongitudinalPlant plant(p, road);
+  Controls c = full_pedal_in(1);
+  c.accelerator_pedal = 0.5;
+  plant.advance(c, 0.5);
+  REQUIRE(plant.clutch_state() == ClutchState::kSlipping);
+  CHECK(plant.truth().engine_speed_radps == Approx(p.driveline.engine.launch_speed_radps));
+  CHECK(plant.truth().clutch_depressed);
+  plant.advance(c, 20.0);
+  CHECK(plant.clutch_state() == ClutchState::kLocked);
+  CHECK_FALSE(plant.truth().clutch_depressed);
+  CHECK(plant.truth().engine_speed_radps > p.driveline.engine.launch_speed_radps);
+}
+
+TEST_CASE("a shift interrupts the torque for the shift time", "[plant]") {
+  const VehicleParams p = test::truck_params();  // shift time 1 s
+  const Road road = Road::constant_grade(0.0);
+  LongitudinalPlant plant(p, road);
+  const double ratio2 = p.driveline.gearbox.ratios[1] * p.driveline.final_drive_ratio;
+  plant.reset(0.0, 0.0, 1500.0 * kRpmToRadPerS / ratio2 * p.body.wheel_radius_m);
+  plant.advance(full_pedal_in(2), 0.5);
+  CHECK(plant.truth().gear == 0);
+  CHECK(plant.truth().accel_mps2 < 0.0);  // rolling and drag only
+  plant.advance(full_pedal_in(2), 1.2);
+  CHECK(plant.truth().gear == 2);
+  CHECK(plant.truth().accel_mps2 > 0.0);
+}
+
+TEST_CASE("invalid vehicle parameters are rejected with the parameter's name", "[plant]") {
+  VehicleParams p = test::truck_params();
+  p.body.wheel_radius_m = std::nan("");
+  const Road road = Road::constant_grade(0.0);
+  CHECK_THROWS_WITH(LongitudinalPlant(p, road), Catch::Contains("body.wheel_radius_m"));
+  p = test::truck_params();
+  p.driveline.gearbox.efficiencies.pop_back();
+  CHECK_THROWS_AS(LongitudinalPlant(p, road), InputError);
+}
+
+}  // namespace wb

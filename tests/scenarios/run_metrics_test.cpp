@@ -1,0 +1,53 @@
+#include "scenarios/run_metrics.hpp"
+
+#include <catch2/catch.hpp>
+
+#include "core/units.hpp"
+
+namespace wb {
+namespace {
+
+TruthSample truth_at(double t) {
+  TruthSample s;
+  s.t_s = t;
+  s.mass_kg = 10000.0;
+  s.grade_rad = 0.01;
+  return s;
+}
+
+Estimate estimate(double mass, double grade, bool valid = true) { return Estimate{mass, grade, valid}; }
+
+}  // namespace
+
+TEST_CASE("metrics against a hand calculation", "[scenarios]") {
+  MetricsOptions options;
+  options.score_after_s = 10.0;
+  MetricsAccumulator m(options);
+  // 0-9 s: invalid (not scored anyway); 10-19 s: +20 %; 20-29 s: +8 %; 30-39 s: -3 %; 40 s: -2 %.
+  for (int t = 0; t < 10; ++t) m.add(truth_at(t), estimate(0.0, 0.0, false));
+  for (int t = 10; t < 20; ++t) m.add(truth_at(t), estimate(12000.0, 0.01 + 1.0 * kDegToRad));
+  for (int t = 20; t < 30; ++t) m.add(truth_at(t), estimate(10800.0, 0.01));
+  for (int t = 30; t < 40; ++t) m.add(truth_at(t), estimate(9700.0, 0.01));
+  m.add(truth_at(40), estimate(9800.0, 0.01));
+  const EstimatorMetrics r = m.result();
+  CHECK(r.final_mass_error_pct == Approx(-2.0));
+  const double mean_sq = (10 * 400.0 + 10 * 64.0 + 10 * 9.0 + 4.0) / 31.0;
+  CHECK(r.rms_mass_error_pct == Approx(std::sqrt(mean_sq)));
+  CHECK(r.time_to_5pct_s == Approx(29.0));  // last tick outside ±5 % was at 29 s
+  CHECK(r.share_within_10pct == Approx(21.0 / 31.0));
+  CHECK(r.grade_rms_error_deg == Approx(std::sqrt(10.0 / 31.0)));
+  CHECK(r.valid_share == Approx(1.0));
+}
+
+TEST_CASE("an estimate that ends outside ±5 % has no time to 5 %, invalid ticks count as outside", "[scenarios]") {
+  MetricsAccumulator m(MetricsOptions{});
+  for (int t = 0; t < 10; ++t) m.add(truth_at(t), estimate(10000.0, 0.01));
+  for (int t = 10; t < 20; ++t) m.add(truth_at(t), estimate(10000.0, 0.01, false));
+  const EstimatorMetrics r = m.result();
+  CHECK(std::isnan(r.time_to_5pct_s));
+  CHECK(std::isnan(r.final_mass_error_pct));
+  CHECK(r.share_within_10pct == Approx(0.5));
+  CHECK(r.valid_share == Approx(0.5));
+}
+
+}  // namespace wb

@@ -1,0 +1,121 @@
+#include "scenarios/scenario_loader.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <sstream>
+
+#include "core/units.hpp"
+#include "scenarios/scenario_writer.hpp"
+#include "tests/support/temp_dir.hpp"
+
+namespace wb {
+namespace {
+
+// A valid scenario whose lines are numbered as the comments say, so errors can be located.
+std::string scenario_text(const std::string& road_line, const std::string& extra = "") {
+  const std::string lib = test::library_dir();
+  return "[scenario]\n"                                                  // 1
+         "name = \"t\"\n"                                                // 2
+         "vehicle = \"" + lib + "/vehicles/truck_4x2_19t.toml\"\n"       // 3
+         "[road]\n"                                                      // 4
+         + road_line + "\n"                                              // 5
+         "[driver]\n"                                                    // 6
+         "cycle = \"" + lib + "/cycles/udds_hdv_heavy_duty.csv\"\n"      // 7
+         "[[estimator]]\n"                                               // 8
+         "type = \"rls_mff\"\n"                                          // 9
+         + extra;
+}
+
+std::string error_of(const std::string& path) {
+  try {
+    load_scenario(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST_CASE("a valid scenario loads with its defaults filled in", "[scenarios]") {
+  test::TempDir dir;
+  const ScenarioSpec s = load_scenario(dir.write("ok.toml", scenario_text("grade_pct = 2.5")));
+  CHECK(s.vehicle.name == "truck_4x2_19t");
+  CHECK(s.road_grade_rad.front() == Approx(std::atan(0.025)));
+  CHECK(s.duration_s == 1060.0);  // the cycle's duration
+  CHECK(s.tick_s == 0.01);
+  REQUIRE(s.estimators.size() == 1);
+  CHECK(s.estimators.front().name == "rls_mff");
+  CHECK(s.estimators.front().options.size() == find_estimator("rls_mff")->options.size());
+  CHECK(s.driver.upshift_speed_radps == Approx(1900.0 * kRpmToRadPerS));
+}
+
+TEST_CASE("an unknown key is reported with file, line and dotted key", "[scenarios]") {
+  test::TempDir dir;
+  const std::string path = dir.write("bad.toml", scenario_text("grdae_pct = 2"));
+  const std::string message = error_of(path);
+  CHECK_THAT(message, Catch::Contains(path + ":5:1:"));
+  CHECK_THAT(message, Catch::Contains("road.grdae_pct"));
+  CHECK_THAT(message, Catch::Contains("unknown key"));
+  CHECK_THAT(message, Catch::Contains("grade_pct"));  // the accepted keys are listed
+}
+
+TEST_CASE("a value of the wrong type is reported with what was expected", "[scenarios]") {
+  test::TempDir dir;
+  const std::string path = dir.write("bad.toml", scenario_text("grade_pct = \"two\""));
+  const std::string message = error_of(path);
+  CHECK_THAT(message, Catch::Contains(path + ":5:"));
+  CHECK_THAT(message, Catch::Contains("road.grade_pct"));
+  CHECK_THAT(message, Catch::Contains("expected a number in [-40, 40] %, found a string"));
+}
+
+TEST_CASE("an out-of-range value is reported with its accepted range and unit", "[scenarios]") {
+  test::TempDir dir;
+  const std::string path = dir.write("bad.toml", scenario_text("grade_pct = 55"));
+  CHECK_THAT(error_of(path), Catch::Contains(path + ":5:") && Catch::Contains("road.grade_pct") &&
+                                 Catch::Contains("55 is outside [-40, 40] %"));
+  const std::string est = dir.write("est.toml", scenario_text("grade_pct = 1", "lambda_mass = 1.5\n"));
+  CHECK_THAT(error_of(est), Catch::Contains(est + ":10:") && Catch::Contains("estimator[0].lambda_mass"));
+}
+
+TEST_CASE("a missing file is reported at the key that names it", "[scenarios]") {
+  test::TempDir dir;
+  const std::string path =
+      dir.write("bad.toml", "[scenario]\nname = \"t\"\nvehicle = \"no_such_vehicle.toml\"\n[driver]\ncycle = \"x.csv\"\n");
+  CHECK_THAT(error_of(path), Catch::Contains(path + ":3:") && Catch::Contains("scenario.vehicle") &&
+                                 Catch::Contains("no_such_vehicle.toml"));
+  const std::string cycle = dir.write("cycle.toml", [&] {
+    std::string s = scenario_text("grade_pct = 1");
+    s.replace(s.find("udds_hdv_heavy_duty.csv"), 23, "missing.csv");
+    return s;
+  }());
+  CHECK_THAT(error_of(cycle), Catch::Contains(cycle + ":7:") && Catch::Contains("driver.cycle") && Catch::Contains("missing.csv"));
+  CHECK_THAT(error_of(dir.file("absent.toml")), Catch::Contains("cannot open") && Catch::Contains("absent.toml"));
+}
+
+TEST_CASE("a TOML syntax error and an unknown estimator type are located", "[scenarios]") {
+  test::TempDir dir;
+  const std::string syntax = dir.write("syntax.toml", scenario_text("grade_pct = = 1"));
+  CHECK_THAT(error_of(syntax), Catch::Contains(syntax + ":5:") && Catch::Contains("TOML syntax error"));
+  std::string text = scenario_text("grade_pct = 1");
+  text.replace(text.find("\"rls_mff\""), 9, "\"magic\"");
+  const std::string type = dir.write("type.toml", text);
+  CHECK_THAT(error_of(type), Catch::Contains(type + ":9:") && Catch::Contains("unknown estimator type 'magic'") &&
+                                 Catch::Contains("rls_mff"));
+}
+
+TEST_CASE("the resolved scenario reads back to the same scenario", "[scenarios]") {
+  test::TempDir dir;
+  const ScenarioSpec a = load_scenario(test::library_dir() + "/truck_udds_hdv.toml");
+  std::ostringstream text;
+  write_resolved_scenario(text, a);
+  const ScenarioSpec b = load_scenario(dir.write("resolved.toml", text.str()));
+  std::ostringstream again;
+  write_resolved_scenario(again, b);
+  CHECK(again.str() == text.str());  // a fixed point: nothing lost or changed on the way
+  CHECK(b.vehicle.driveline.engine.speed_radps == a.vehicle.driveline.engine.speed_radps);
+  CHECK(b.estimators.front().options == a.estimators.front().options);
+  CHECK(b.truth.payload_kg == a.truth.payload_kg);
+}
+
+}  // namespace wb

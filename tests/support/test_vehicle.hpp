@@ -1,0 +1,40 @@
+#pragma once
+/// @file
+/// A truck-like vehicle for unit tests, built in code so plant tests do not depend on the loaders.
+/// Numbers follow scenarios/library/vehicles/truck_4x2_19t.toml where it matters.
+
+#include "core/units.hpp"
+#include "plant/vehicle_params.hpp"
+
+namespace wb::test {
+
+/// A 4x2 truck of 18.5 t with a 6-speed box and a flat-topped engine map.
+inline VehicleParams truck_params() {
+  VehicleParams p;
+  p.body.mass_kg = 18500.0;
+  p.body.rolling_resistance_coeff = 0.0065;
+  p.body.drag_area_m2 = 5.25;
+  p.body.air_density_kgpm3 = 1.2;
+  p.body.wheel_radius_m = 0.5;
+  p.body.wheel_inertia_kgm2 = 75.0;
+  p.body.max_brake_force_n = 120000.0;
+  EngineParams& e = p.driveline.engine;
+  for (double rpm : {600.0, 1000.0, 1200.0, 2000.0, 2400.0, 2600.0}) e.speed_radps.push_back(rpm * kRpmToRadPerS);
+  e.full_load_torque_nm = {350.0, 600.0, 700.0, 700.0, 593.0, 0.0};
+  e.friction_torque_nm = {45.0, 50.0, 53.0, 64.0, 72.0, 76.0};
+  e.idle_speed_radps = 600.0 * kRpmToRadPerS;
+  e.launch_speed_radps = 1000.0 * kRpmToRadPerS;
+  e.inertia_kgm2 = 1.35;
+  e.reference_torque_nm = 700.0;
+  GearboxParams& g = p.driveline.gearbox;
+  g.ratios = {6.75, 3.60, 2.13, 1.39, 1.00, 0.78};
+  g.efficiencies = {0.96, 0.96, 0.96, 0.96, 0.98, 0.965};
+  g.inertia_kgm2 = 0.15;
+  g.shift_time_s = 1.0;
+  p.driveline.final_drive_ratio = 5.43;
+  p.driveline.final_drive_efficiency = 0.95;
+  p.driveline.accessory_torque_nm = 0.0;
+  return p;
+}
+
+}  // namespace wb::test
