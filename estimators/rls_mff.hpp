@@ -19,8 +19,9 @@
 /// â in the inertia term is the model's a-priori acceleration â = (θ̂1·F − g·θ̂2)/(1 + θ̂1·m_rot)
 /// (F = filtered F_t − F_aero), i.e. φ1 = (F + m_rot·g·θ̂2)/(1 + θ̂1·m_rot). At the true θ it equals
 /// F − m_rot·a exactly; using the measured a there instead would put the speed noise on both sides
-/// of the regression (correlated errors in variables), a mass bias of about
-/// m·m_rot·σ_a²/var(φ1) (≈ +0.5 % for the default noise in the tests' 4th-gear run).
+/// of the regression (correlated errors in variables), a mass bias of about m·m_rot·σ_a²/var(φ1):
+/// +0.16 % for the default bus noise in the tests' 4th-gear run (paired 24-seed ensemble; the
+/// a-priori form's mean error there is −0.08 % ± 0.06 %, i.e. no bias to that resolution).
 ///
 /// Algorithm: MultiForgettingRls<2> with λ = [lambda_mass, lambda_grade] per update, P clamped to
 /// [p_min, p_max] (anti wind-up, see multi_forgetting_rls.hpp), θ1 projected onto

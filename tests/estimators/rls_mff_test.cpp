@@ -257,22 +257,25 @@ TEST_CASE("RlsMff: the noise prediction against an ensemble of seeds", "[.][vali
   RlsMff clean("clean", truck, options);
   const Errors floor = excitation_run(clean, BusNoise{}, 900.0, 60.0);
   const double clean_mass = clean.estimate().mass_kg;
-  double sum_m2 = 0.0, sum_g2 = 0.0, p1 = 0.0;
+  double sum_m2 = 0.0, sum_g2 = 0.0, p1 = 0.0, bias_sum = 0.0;
   constexpr int kSeeds = 24;
   for (int seed = 1; seed <= kSeeds; ++seed) {
     RlsMff est("noisy", truck, options);
     const Errors e = excitation_run(est, BusNoise{0.02, 0.01, static_cast<std::uint64_t>(seed)}, 900.0, 60.0);
     sum_m2 += std::pow((est.estimate().mass_kg - clean_mass) / kMass, 2);
+    bias_sum += (est.estimate().mass_kg - clean_mass) / kMass;
     sum_g2 += e.rms_grade_rad * e.rms_grade_rad;
     p1 = est.diagnostics().p_inv_mass;
   }
   const Prediction pred = predict(truck, options, BusNoise{0.02, 0.01, 1}, p1);
+  WARN("mean relative mass error (noisy − noise-free) " << 100.0 * bias_sum / kSeeds << " %");
   WARN("ensemble of " << kSeeds << ": mass rms " << 100.0 * std::sqrt(sum_m2 / kSeeds) << " % (predicted "
        << 100.0 * pred.sigma_mass_rel << " %), grade rms " << std::sqrt(sum_g2 / kSeeds) / wb::kDegToRad
        << " deg (predicted " << pred.sigma_grade / wb::kDegToRad << " deg, floor rms "
        << floor.rms_grade_rad / wb::kDegToRad << ")");
   CHECK(std::sqrt(sum_m2 / kSeeds) < 2.0 * pred.sigma_mass_rel);
   CHECK(std::sqrt(sum_m2 / kSeeds) > 0.5 * pred.sigma_mass_rel);
+  CHECK(std::abs(bias_sum / kSeeds) < 4.0 * pred.sigma_mass_rel / std::sqrt(kSeeds));  // no noise-induced bias
 }
 
 TEST_CASE("RlsMff: braking, clutch and neutral hold the estimate", "[rls_mff]") {
@@ -367,23 +370,32 @@ TEST_CASE("RlsMff: update() is cheap", "[rls_mff][performance]") {
   SignalSnapshot bus;
   RlsMff est("mff", truck, RlsMffOptions{});
   using Clock = std::chrono::steady_clock;
-  Clock::duration in_update{};
-  std::int64_t ticks = 0;
+  Clock::duration in_update{}, in_speed_ticks{};
+  std::int64_t ticks = 0, speed_ticks = 0;
   for (std::int64_t k = 10; k <= 300000; k += 10) {
+    const std::uint64_t n_speed = bus.get(SignalId::kWheelSpeed).count;
     sim.advance_to(k, bus);
     const auto t0 = Clock::now();
     est.update(static_cast<double>(k) * 1e-3, bus);
-    in_update += Clock::now() - t0;
+    const auto spent = Clock::now() - t0;
+    in_update += spent;
     ++ticks;
+    if (bus.get(SignalId::kWheelSpeed).count != n_speed) {
+      in_speed_ticks += spent;
+      ++speed_ticks;
+    }
   }
-  const double per_tick_ns = std::chrono::duration<double, std::nano>(in_update).count() / static_cast<double>(ticks);
+  const auto ns = [](Clock::duration d) { return std::chrono::duration<double, std::nano>(d).count(); };
+  const double per_tick_ns = ns(in_update) / static_cast<double>(ticks);
+  const double per_speed_ns = ns(in_speed_ticks) / static_cast<double>(speed_ticks);
   // the no-new-speed path: the same snapshot again
   constexpr int kRepeat = 1000000;
   const auto t0 = Clock::now();
   for (int i = 0; i < kRepeat; ++i) est.update(300.0 + 1e-6 * i, bus);
   const double idle_ns = std::chrono::duration<double, std::nano>(Clock::now() - t0).count() / kRepeat;
-  WARN("rls_mff update(): " << per_tick_ns << " ns per 10 ms tick on average (incl. clock reads), " << idle_ns
+  WARN("rls_mff update(): " << per_tick_ns << " ns per 10 ms tick on average, " << per_speed_ns
+                             << " ns on a tick with a new wheel-speed frame (both incl. clock reads), " << idle_ns
                              << " ns when nothing changed; accepted updates " << est.diagnostics().accepted_updates);
   CHECK(idle_ns < 200.0);
-  CHECK(per_tick_ns < 2000.0);
+  CHECK(per_speed_ns < 5000.0);
 }

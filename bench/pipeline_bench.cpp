@@ -1,0 +1,92 @@
+/// @file
+/// Micro benchmarks of the stages of one tick, and the whole 30-minute benchmark drive.
+/// Run: build/bench/wb_bench   (Google Benchmark; compare ratios within one run, the machines are shared)
+
+#include <benchmark/benchmark.h>
+
+#include "can/j1939_bus.hpp"
+#include "can/j1939_decoder.hpp"
+#include "estimators/estimator_registry.hpp"
+#include "plant/longitudinal_plant.hpp"
+#include "scenarios/closed_loop_runner.hpp"
+#include "scenarios/scenario_loader.hpp"
+
+namespace {
+
+const wb::ScenarioSpec& highway() {
+  static const wb::ScenarioSpec s = wb::load_scenario(std::string(WB_SOURCE_LIBRARY_DIR) + "/truck_highway_30min.toml");
+  return s;
+}
+
+// One 10 ms plant tick at highway speed in top gear, pedal held.
+void BM_PlantTick(benchmark::State& state) {
+  const wb::ScenarioSpec& s = highway();
+  const wb::Road road = wb::Road::constant_grade(0.0);
+  wb::LongitudinalPlant plant(wb::true_vehicle(s), road);
+  plant.reset(0.0, 0.0, 22.0);
+  wb::Controls c;
+  c.clutch_depressed = false;
+  c.gear_request = 6;
+  c.accelerator_pedal = 0.6;
+  double t = 0.0;
+  for (auto _ : state) {
+    t += 0.01;
+    plant.advance(c, t);
+    benchmark::DoNotOptimize(plant.truth());
+  }
+}
+BENCHMARK(BM_PlantTick);
+
+// Sensors and J1939 encoding of one 10 ms tick (about one frame on average).
+void BM_BusEmitTick(benchmark::State& state) {
+  const wb::ScenarioSpec& s = highway();
+  wb::J1939Bus bus(s.bus, s.sensors, 700.0, 1);
+  wb::TruthSample a, b;
+  a.speed_mps = b.speed_mps = 22.0;
+  a.engine_speed_radps = b.engine_speed_radps = 190.0;
+  std::vector<wb::CanFrame> frames;
+  double t = 0.0;
+  for (auto _ : state) {
+    a.t_s = t;
+    t += 0.01;
+    b.t_s = t;
+    frames.clear();
+    bus.emit(a, b, frames);
+    benchmark::DoNotOptimize(frames.data());
+  }
+}
+BENCHMARK(BM_BusEmitTick);
+
+// Decoding one frame into the snapshot.
+void BM_DecodeFrame(benchmark::State& state) {
+  const wb::ScenarioSpec& s = highway();
+  wb::J1939Bus bus(s.bus, s.sensors, 700.0, 1);
+  wb::TruthSample a, b;
+  b.t_s = 1.0;
+  std::vector<wb::CanFrame> frames;
+  bus.emit(a, b, frames);
+  wb::J1939Decoder decoder;
+  wb::SignalSnapshot snapshot;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    decoder.decode(frames[i++ % frames.size()], snapshot);
+    benchmark::DoNotOptimize(snapshot);
+  }
+}
+BENCHMARK(BM_DecodeFrame);
+
+// The whole benchmark drive (30 min simulated, no trace files); the counter is the real-time factor.
+void BM_HighwayRun30min(benchmark::State& state) {
+  const wb::ScenarioSpec& s = highway();
+  double simulated = 0.0;
+  for (auto _ : state) {
+    const wb::RunResult r = wb::run_closed_loop(s);
+    simulated += r.simulated_s;
+  }
+  state.counters["real_time_factor"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_HighwayRun30min)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,126 @@
+#include "driveline/engine.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+
+#include "core/error.hpp"
+#include "core/units.hpp"
+#include "tests/support/test_vehicle.hpp"
+
+namespace wb {
+namespace {
+
+using Catch::Contains;
+
+EngineParams truck_engine() { return test::truck_params().driveline.engine; }
+
+double rpm(double value) { return value * kRpmToRadPerS; }
+
+}  // namespace
+
+TEST_CASE("the engine maps interpolate the tables", "[engine]") {
+  const Engine engine(truck_engine());
+  // Hand calculation at 1100 rpm, halfway between the 1000 and 1200 rpm breakpoints:
+  // full load (600 + 700)/2 = 650 N·m, friction (50 + 53)/2 = 51.5 N·m. Tolerance 1e-9 N·m.
+  CHECK(engine.full_load_torque(rpm(1100.0)) == Approx(650.0).margin(1e-9));
+  CHECK(engine.friction_torque(rpm(1100.0)) == Approx(51.5).margin(1e-9));
+  CHECK(engine.full_load_torque(rpm(2000.0)) == Approx(700.0).margin(1e-9));
+  // Past the last breakpoint the map holds its last value (0 N·m at full load: the governor).
+  CHECK(engine.full_load_torque(rpm(3000.0)) == 0.0);
+  CHECK(engine.friction_torque(rpm(3000.0)) == 76.0);
+  CHECK(engine.full_load_torque(rpm(300.0)) == 350.0);
+}
+
+TEST_CASE("with the pedal up the net torque is minus the friction", "[engine]") {
+  const Engine engine(truck_engine());
+  for (const double r : {600.0, 800.0, 1100.0, 2000.0, 2500.0, 2600.0}) {
+    CAPTURE(r);
+    CHECK(engine.net_torque(rpm(r), 0.0) == -engine.friction_torque(rpm(r)));
+  }
+  CHECK(engine.net_torque(rpm(1100.0), 0.0) == Approx(-51.5).margin(1e-9));
+}
+
+TEST_CASE("with the pedal down the net torque is the full-load torque", "[engine]") {
+  const Engine engine(truck_engine());
+  for (const double r : {600.0, 800.0, 1100.0, 2000.0, 2500.0, 2600.0}) {
+    CAPTURE(r);
+    // p·(T_full + T_fric) − T_fric at p = 1: exact up to one rounding, 1e-9 N·m.
+    CHECK(engine.net_torque(rpm(r), 1.0) == Approx(engine.full_load_torque(rpm(r))).margin(1e-9));
+  }
+}
+
+TEST_CASE("the net torque is linear in the pedal", "[engine]") {
+  const Engine engine(truck_engine());
+  const double w = rpm(1100.0);
+  // Hand calculation at 1100 rpm, p = 0.5: 0.5·(650 + 51.5) − 51.5 = 299.25 N·m.
+  CHECK(engine.net_torque(w, 0.5) == Approx(299.25).margin(1e-9));
+  const double up = engine.net_torque(w, 0.0);
+  const double down = engine.net_torque(w, 1.0);
+  for (const double p : {0.1, 0.25, 0.5, 0.8, 0.95}) {
+    CAPTURE(p);
+    CHECK(engine.net_torque(w, p) == Approx(up + p * (down - up)).margin(1e-9));
+  }
+}
+
+TEST_CASE("valid engine parameters are kept", "[engine]") {
+  const EngineParams p = truck_engine();
+  REQUIRE_NOTHROW(p.validate());
+  const Engine engine(p);
+  CHECK(engine.params().idle_speed_radps == p.idle_speed_radps);
+  CHECK(engine.params().inertia_kgm2 == 1.35);
+}
+
+TEST_CASE("invalid engine parameters throw InputError naming the parameter", "[engine]") {
+  EngineParams p = truck_engine();
+  SECTION("default parameters (empty maps)") {
+    CHECK_THROWS_WITH(Engine(EngineParams{}), Contains("engine.speed_radps"));
+  }
+  SECTION("launch speed below idle") {
+    p.launch_speed_radps = p.idle_speed_radps - 1.0;
+    CHECK_THROWS_AS(Engine(p), InputError);
+    CHECK_THROWS_WITH(Engine(p), Contains("engine.launch_speed_radps"));
+  }
+  SECTION("NaN inertia") {
+    p.inertia_kgm2 = std::numeric_limits<double>::quiet_NaN();
+    CHECK_THROWS_AS(Engine(p), InputError);
+    CHECK_THROWS_WITH(Engine(p), Contains("engine.inertia_kgm2") && Contains("nan"));
+  }
+  SECTION("friction table shorter than the speed table") {
+    p.friction_torque_nm.pop_back();
+    CHECK_THROWS_AS(Engine(p), InputError);
+    CHECK_THROWS_WITH(Engine(p), Contains("engine.friction_torque_nm") && Contains("5 entries") &&
+                                     Contains("expected 6"));
+  }
+  SECTION("full-load table shorter than the speed table") {
+    p.full_load_torque_nm.pop_back();
+    CHECK_THROWS_AS(Engine(p), InputError);
+  }
+  SECTION("speed breakpoints not increasing") {
+    p.speed_radps[2] = p.speed_radps[1];
+    CHECK_THROWS_WITH(Engine(p), Contains("engine.speed_radps[2]"));
+  }
+  SECTION("negative full-load torque") {
+    p.full_load_torque_nm[1] = -1.0;
+    CHECK_THROWS_WITH(Engine(p), Contains("engine.full_load_torque_nm[1] = -1"));
+  }
+  SECTION("idle outside the map") {
+    p.idle_speed_radps = rpm(500.0);
+    CHECK_THROWS_WITH(Engine(p), Contains("engine.idle_speed_radps"));
+  }
+  SECTION("reference torque too small") {
+    p.reference_torque_nm = 0.0;
+    CHECK_THROWS_WITH(Engine(p), Contains("engine.reference_torque_nm = 0"));
+  }
+}
+
+// The full-load table has 5 entries against 6 speeds, but the message blames the speeds:
+// "engine.speed_radps has 6 entries; expected 5" (check_table is given full_load_torque_nm.size()
+// as the expected size). It should name engine.full_load_torque_nm, as the friction check does.
+TEST_CASE("a short full-load table is named in the message", "[engine][!mayfail]") {
+  EngineParams p = truck_engine();
+  p.full_load_torque_nm.pop_back();
+  CHECK_THROWS_WITH(Engine(p), Contains("engine.full_load_torque_nm"));
+}
+
+}  // namespace wb

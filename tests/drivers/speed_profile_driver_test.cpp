@@ -1,0 +1,198 @@
+#include "drivers/speed_profile_driver.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/units.hpp"
+#include "plant/longitudinal_plant.hpp"
+#include "road_profiles/road.hpp"
+#include "tests/support/test_vehicle.hpp"
+
+namespace wb {
+namespace {
+
+using Catch::Contains;
+
+/// A driver who knows the truck exactly, shifting as truck_4x2_19t.toml says (up 1900, down 1100 rpm).
+SpeedProfileDriverParams truck_driver(const VehicleParams& v) {
+  SpeedProfileDriverParams d;
+  d.upshift_speed_radps = 1900.0 * kRpmToRadPerS;
+  d.downshift_speed_radps = 1100.0 * kRpmToRadPerS;
+  d.mass_kg = v.body.mass_kg;
+  d.rolling_resistance_coeff = v.body.rolling_resistance_coeff;
+  d.drag_area_m2 = v.body.drag_area_m2;
+  d.air_density_kgpm3 = v.body.air_density_kgpm3;
+  d.max_brake_force_n = v.body.max_brake_force_n;
+  for (const double ratio : v.driveline.gearbox.ratios) {
+    d.engine_speed_per_speed.push_back(ratio * v.driveline.final_drive_ratio / v.body.wheel_radius_m);
+  }
+  return d;
+}
+
+/// The view a driver has of the plant, as scenarios/closed_loop_runner.cpp's make_view builds it.
+DriverView make_view(const LongitudinalPlant& plant, const TruthSample& now) {
+  const WheelForceRange range = plant.wheel_force_range();
+  DriverView view;
+  view.t_s = now.t_s;
+  view.speed_mps = now.speed_mps;
+  view.engine_speed_radps = now.engine_speed_radps;
+  view.gear = now.gear;
+  view.shifting = plant.shifting();
+  view.grade_rad = now.grade_rad;
+  view.wheel_force_pedal_up_n = range.pedal_up_n;
+  view.wheel_force_pedal_down_n = range.pedal_down_n;
+  return view;
+}
+
+DriveCycle constant_cycle(double speed_mps) { return DriveCycle("constant", LinearTable({0.0, 100.0}, {speed_mps, speed_mps})); }
+
+}  // namespace
+
+TEST_CASE("driver parameters validate", "[speed_profile_driver]") {
+  const SpeedProfileDriverParams good = truck_driver(test::truck_params());
+  REQUIRE_NOTHROW(good.validate());
+  const DriveCycle cycle = constant_cycle(0.0);
+  CHECK_NOTHROW(SpeedProfileDriver(good, cycle));
+  SpeedProfileDriverParams p = good;
+  SECTION("defaults alone are not a driver (no mass, no shift speeds)") {
+    CHECK_THROWS_AS(SpeedProfileDriver(SpeedProfileDriverParams{}, cycle), InputError);
+  }
+  SECTION("upshift below downshift") {
+    p.upshift_speed_radps = p.downshift_speed_radps - 1.0;
+    CHECK_THROWS_WITH(SpeedProfileDriver(p, cycle), Contains("driver.upshift_speed_radps"));
+  }
+  SECTION("NaN gain") {
+    p.speed_gain_per_s = std::numeric_limits<double>::quiet_NaN();
+    CHECK_THROWS_WITH(SpeedProfileDriver(p, cycle), Contains("driver.speed_gain_per_s") && Contains("nan"));
+  }
+  SECTION("mass out of range") {
+    p.mass_kg = 50.0;
+    CHECK_THROWS_WITH(SpeedProfileDriver(p, cycle), Contains("driver.mass_kg = 50 is outside [100, 200000]"));
+  }
+  SECTION("hold brake demand above 1") {
+    p.hold_brake_demand = 1.5;
+    CHECK_THROWS_WITH(SpeedProfileDriver(p, cycle), Contains("driver.hold_brake_demand"));
+  }
+  SECTION("no gears") {
+    p.engine_speed_per_speed.clear();
+    CHECK_THROWS_WITH(SpeedProfileDriver(p, cycle), Contains("driver.engine_speed_per_speed is empty"));
+  }
+  SECTION("a zero gear ratio") {
+    p.engine_speed_per_speed[1] = 0.0;
+    CHECK_THROWS_WITH(SpeedProfileDriver(p, cycle), Contains("driver.engine_speed_per_speed[1]"));
+  }
+}
+
+TEST_CASE("at standstill with a zero target the driver holds the brake, clutch down, in first",
+          "[speed_profile_driver]") {
+  const SpeedProfileDriverParams params = truck_driver(test::truck_params());
+  const DriveCycle cycle = constant_cycle(0.0);
+  SpeedProfileDriver driver(params, cycle);
+  for (const double speed : {0.0, 0.3}) {  // stopped, or rolling below stop_speed_mps = 0.5
+    CAPTURE(speed);
+    DriverView view;
+    view.t_s = 3.0;
+    view.speed_mps = speed;
+    const Controls c = driver.calc_controls(view, 0.01);
+    CHECK(c.clutch_depressed);
+    CHECK(c.gear_request == 1);
+    CHECK(c.brake_demand == params.hold_brake_demand);
+    CHECK(c.accelerator_pedal == 0.0);
+  }
+  CHECK(driver.target_speed_mps(50.0) == 0.0);
+}
+
+TEST_CASE("at the target speed on the level the pedal balances the resistance", "[speed_profile_driver]") {
+  const VehicleParams v = test::truck_params();
+  const SpeedProfileDriverParams params = truck_driver(v);
+  const DriveCycle cycle = constant_cycle(15.0);
+  SpeedProfileDriver driver(params, cycle);
+  DriverView view;
+  view.t_s = 50.0;
+  view.speed_mps = 15.0;
+  view.gear = 1;
+  view.wheel_force_pedal_up_n = -2000.0;
+  view.wheel_force_pedal_down_n = 18000.0;
+  const Controls c = driver.calc_controls(view, 0.01);
+  // Hand calculation: e = 0 and a_ref = 0, so F_des = C_r·m·g + ½ρ·C_dA·v²
+  //   = 0.0065·18500·9.80665 + 0.5·1.2·5.25·15² = 1179.25 + 708.75 = 1888.00 N;
+  // pedal = (F_des − F_up)/(F_down − F_up) = 3888.00/20000 = 0.19440. Tolerance 1e-9 (rounding).
+  const double resistance = 0.0065 * 18500.0 * kGravity + 0.5 * 1.2 * 5.25 * 15.0 * 15.0;
+  CHECK(resistance == Approx(1888.0).epsilon(1e-4));
+  CHECK_FALSE(c.clutch_depressed);
+  CHECK(c.gear_request == 1);
+  CHECK(c.brake_demand == 0.0);
+  CHECK(c.accelerator_pedal == Approx((resistance + 2000.0) / 20000.0).epsilon(1e-9));
+}
+
+TEST_CASE("downhill, when engine braking is not enough, the driver brakes the difference", "[speed_profile_driver]") {
+  const SpeedProfileDriverParams params = truck_driver(test::truck_params());
+  const DriveCycle cycle = constant_cycle(15.0);
+  SpeedProfileDriver driver(params, cycle);
+  DriverView view;
+  view.t_s = 50.0;
+  view.speed_mps = 15.0;
+  view.gear = 5;
+  view.grade_rad = grade_pct_to_rad(-6.0);
+  view.wheel_force_pedal_up_n = -2000.0;
+  view.wheel_force_pedal_down_n = 18000.0;
+  const Controls c = driver.calc_controls(view, 0.01);
+  // F_des = C_r·m·g·cos θ + ½ρ·C_dA·v² + m·g·sin θ (negative: gravity pulls), the brake takes
+  // (F_up − F_des)/F_brake,max. Tolerance 1e-9 relative.
+  const double theta = view.grade_rad;
+  const double wanted = 0.0065 * 18500.0 * kGravity * std::cos(theta) + 0.5 * 1.2 * 5.25 * 225.0 +
+                        18500.0 * kGravity * std::sin(theta);
+  REQUIRE(wanted < view.wheel_force_pedal_up_n);
+  CHECK(c.accelerator_pedal == 0.0);
+  CHECK(c.brake_demand == Approx((-2000.0 - wanted) / 120000.0).epsilon(1e-9));
+}
+
+TEST_CASE("in closed loop with the plant a truck follows a gentle cycle, shifting up and stopping at the end",
+          "[speed_profile_driver]") {
+  const VehicleParams vehicle = test::truck_params();
+  const Road road = Road::constant_grade(0.0);
+  LongitudinalPlant plant(vehicle, road);
+  // Stand 5 s, 0 → 40 km/h in 60 s (0.185 m/s²), hold 60 s, back to 0 in 60 s, stand 15 s.
+  const double v_hold = 40.0 * kKmhToMps;
+  const DriveCycle cycle("gentle", LinearTable({0.0, 5.0, 65.0, 125.0, 185.0, 200.0}, {0.0, 0.0, v_hold, v_hold, 0.0, 0.0}));
+  SpeedProfileDriver driver(truck_driver(vehicle), cycle);
+
+  const double dt = 0.01;  // the runner's default tick
+  const long ticks = std::lround(cycle.duration_s() / dt);
+  TruthSample before = plant.truth();
+  double sum_sq = 0.0, max_error = 0.0, max_error_t = 0.0;
+  long samples = 0;
+  int max_gear = 0, upshifts = 0, last_gear = 0;
+  for (long k = 0; k < ticks; ++k) {
+    const double t_end = static_cast<double>(k + 1) * dt;
+    const Controls controls = driver.calc_controls(make_view(plant, before), dt);
+    plant.advance(controls, t_end);
+    const TruthSample after = plant.truth();
+    const double error = driver.target_speed_mps(t_end) - after.speed_mps;
+    sum_sq += error * error;
+    ++samples;
+    if (std::abs(error) > max_error) {
+      max_error = std::abs(error);
+      max_error_t = t_end;
+    }
+    if (after.gear > 0) {
+      if (after.gear > last_gear && last_gear > 0) ++upshifts;
+      last_gear = after.gear;
+      max_gear = std::max(max_gear, after.gear);
+    }
+    before = after;
+  }
+  const double rms = std::sqrt(sum_sq / static_cast<double>(samples));
+  std::printf("closed loop: rms %.4f m/s, max %.4f m/s at %.2f s, max gear %d, upshifts %d, final v %.5f\n", rms,
+              max_error, max_error_t, max_gear, upshifts, before.speed_mps);
+  CHECK(rms < 0.3);
+  CHECK(max_gear >= 3);
+  CHECK(upshifts >= 2);
+  CHECK(before.speed_mps < 1e-3);
+}
+
+}  // namespace wb

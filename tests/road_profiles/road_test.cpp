@@ -1,0 +1,66 @@
+#include "road_profiles/road.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/units.hpp"
+
+namespace wb {
+
+TEST_CASE("a constant-grade road has the same grade everywhere", "[road]") {
+  const Road road = Road::constant_grade(0.03);
+  for (const double s : {-100.0, 0.0, 1.0, 12345.6, 1e7}) {
+    CAPTURE(s);
+    CHECK(road.grade_rad(s) == 0.03);
+  }
+  CHECK(road.grade_breakpoints().x().size() == 1);
+}
+
+TEST_CASE("a grade table interpolates linearly and is constant past its ends", "[road]") {
+  const Road road = Road::grade_table({0.0, 100.0, 300.0}, {0.0, 0.02, -0.01});
+  // Hand calculation, tolerance 1e-15 rad (rounding of one lerp).
+  CHECK(road.grade_rad(0.0) == 0.0);
+  CHECK(road.grade_rad(50.0) == Approx(0.01).margin(1e-15));
+  CHECK(road.grade_rad(100.0) == Approx(0.02).margin(1e-15));
+  CHECK(road.grade_rad(200.0) == Approx(0.005).margin(1e-15));
+  CHECK(road.grade_rad(250.0) == Approx(-0.0025).margin(1e-15));
+  CHECK(road.grade_rad(-5.0) == 0.0);
+  CHECK(road.grade_rad(1e6) == -0.01);
+  CHECK(road.grade_breakpoints().x() == std::vector<double>{0.0, 100.0, 300.0});
+  CHECK(road.grade_breakpoints().y() == std::vector<double>{0.0, 0.02, -0.01});
+}
+
+TEST_CASE("an invalid grade table is an internal error", "[road]") {
+  // Loaders check user tables first (STYLE.md §6), so reaching here with a bad one is a bug.
+  CHECK_THROWS_AS(Road::grade_table({0.0, 0.0}, {0.0, 0.01}), InternalError);
+  CHECK_THROWS_AS(Road::grade_table({}, {}), InternalError);
+}
+
+TEST_CASE("grade percent is 100·tan θ", "[road]") {
+  // Hand values: 100 % is 45°, 5 % is atan(0.05) = 0.0499583957... rad.
+  CHECK(grade_pct_to_rad(0.0) == 0.0);
+  CHECK(grade_pct_to_rad(100.0) == Approx(kPi / 4.0).epsilon(1e-15));
+  CHECK(grade_pct_to_rad(5.0) == Approx(0.04995839572194276).epsilon(1e-14));
+  CHECK(grade_pct_to_rad(-5.0) == Approx(-0.04995839572194276).epsilon(1e-14));
+  CHECK(grade_rad_to_pct(kPi / 4.0) == Approx(100.0).epsilon(1e-14));
+  CHECK(grade_rad_to_pct(0.1) == Approx(100.0 * std::tan(0.1)).epsilon(1e-15));
+  // 1 % is not 0.01 rad: the small-angle error is about θ³/3.
+  CHECK(grade_pct_to_rad(1.0) < 0.01);
+  CHECK(0.01 - grade_pct_to_rad(1.0) == Approx(0.01 * 0.01 * 0.01 / 3.0).epsilon(1e-3));
+}
+
+TEST_CASE("grade percent and angle round-trip", "[road]") {
+  // atan then tan loses a few ulps at most: relative 1e-13 (or 1e-15 % absolute near 0).
+  for (double pct = -40.0; pct <= 40.0; pct += 0.5) {
+    CAPTURE(pct);
+    CHECK(grade_rad_to_pct(grade_pct_to_rad(pct)) == Approx(pct).epsilon(1e-13).margin(1e-15));
+  }
+  for (const double rad : {-0.3, -0.02, 0.0, 1e-6, 0.05, 0.3}) {
+    CAPTURE(rad);
+    CHECK(grade_pct_to_rad(grade_rad_to_pct(rad)) == Approx(rad).epsilon(1e-13).margin(1e-18));
+  }
+}
+
+}  // namespace wb
