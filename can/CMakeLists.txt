@@ -1,6 +1,5 @@
 wb_library(wb_can
   SOURCES
-    interval.cpp
     j1939_catalog.cpp
     j1939_codec.cpp
     sensors.cpp

@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "can/interval.hpp"
+#include "core/parameter_check.hpp"
 #include "can/j1939_codec.hpp"
 
 namespace wb {

@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "can/interval.hpp"
+#include "core/parameter_check.hpp"
 #include "core/error.hpp"
 
 namespace wb {

@@ -13,11 +13,22 @@ std::string format_number(double value) {
   return buffer;
 }
 
+bool Interval::contains(double x) const {
+  const bool above_lo = lo_open ? x > lo : x >= lo;
+  const bool below_hi = hi_open ? x < hi : x <= hi;
+  return above_lo && below_hi;
+}
+
+std::string Interval::str() const {
+  return std::string(lo_open ? "(" : "[") + format_number(lo) + ", " + format_number(hi) + (hi_open ? ")" : "]");
+}
+
+void require_in(const std::string& name, double value, const Interval& range) {
+  if (!range.contains(value)) throw InputError(name + " = " + format_number(value) + " is outside " + range.str());
+}
+
 void check_range(const std::string& name, double value, double lo, double hi) {
-  if (!(std::isfinite(value) && value >= lo && value <= hi)) {
-    throw InputError(name + " = " + format_number(value) + " is outside [" + format_number(lo) + ", " +
-                     format_number(hi) + "]");
-  }
+  require_in(name, value, Interval::closed(lo, hi));
 }
 
 void check_values(const std::string& name, const std::vector<double>& values, double lo, double hi) {

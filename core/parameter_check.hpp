@@ -9,6 +9,28 @@
 
 namespace wb {
 
+/// A range of real numbers whose ends are open or closed.
+struct Interval {
+  double lo = 0.0;       ///< lower end
+  double hi = 0.0;       ///< upper end
+  bool lo_open = false;  ///< true: lo itself is outside
+  bool hi_open = false;  ///< true: hi itself is outside
+
+  /// [lo, hi].
+  static Interval closed(double lo, double hi) { return {lo, hi, false, false}; }
+  /// (lo, hi].
+  static Interval open_closed(double lo, double hi) { return {lo, hi, true, false}; }
+  /// [lo, hi).
+  static Interval closed_open(double lo, double hi) { return {lo, hi, false, true}; }
+
+  /// True when x is inside (NaN never is).
+  bool contains(double x) const;
+  /// The range as a mathematician writes it, e.g. "(0, 10]".
+  std::string str() const;
+};
+
+/// value must lie in `range` (NaN never does): "name = value is outside range".
+void require_in(const std::string& name, double value, const Interval& range);
 /// value must be finite and in [lo, hi].
 void check_range(const std::string& name, double value, double lo, double hi);
 /// Every value must be finite and in [lo, hi].

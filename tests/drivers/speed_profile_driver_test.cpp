@@ -2,7 +2,7 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <cstdio>
+#include <algorithm>
 #include <limits>
 #include <vector>
 
@@ -164,8 +164,8 @@ TEST_CASE("in closed loop with the plant a truck follows a gentle cycle, shiftin
   const double dt = 0.01;  // the runner's default tick
   const long ticks = std::lround(cycle.duration_s() / dt);
   TruthSample before = plant.truth();
-  double sum_sq = 0.0, max_error = 0.0, max_error_t = 0.0;
-  long samples = 0;
+  double sum_sq = 0.0, max_error = 0.0, hold_sum_sq = 0.0, target_distance = 0.0;
+  long samples = 0, hold_samples = 0;
   int max_gear = 0, upshifts = 0, last_gear = 0;
   for (long k = 0; k < ticks; ++k) {
     const double t_end = static_cast<double>(k + 1) * dt;
@@ -175,10 +175,12 @@ TEST_CASE("in closed loop with the plant a truck follows a gentle cycle, shiftin
     const double error = driver.target_speed_mps(t_end) - after.speed_mps;
     sum_sq += error * error;
     ++samples;
-    if (std::abs(error) > max_error) {
-      max_error = std::abs(error);
-      max_error_t = t_end;
+    max_error = std::max(max_error, std::abs(error));
+    if (t_end >= 85.0 && t_end <= 125.0) {  // the hold, 20 s after the ramp's end
+      hold_sum_sq += error * error;
+      ++hold_samples;
     }
+    target_distance += 0.5 * (driver.target_speed_mps(t_end - dt) + driver.target_speed_mps(t_end)) * dt;
     if (after.gear > 0) {
       if (after.gear > last_gear && last_gear > 0) ++upshifts;
       last_gear = after.gear;
@@ -187,12 +189,26 @@ TEST_CASE("in closed loop with the plant a truck follows a gentle cycle, shiftin
     before = after;
   }
   const double rms = std::sqrt(sum_sq / static_cast<double>(samples));
-  std::printf("closed loop: rms %.4f m/s, max %.4f m/s at %.2f s, max gear %d, upshifts %d, final v %.5f\n", rms,
-              max_error, max_error_t, max_gear, upshifts, before.speed_mps);
-  CHECK(rms < 0.3);
-  CHECK(max_gear >= 3);
-  CHECK(upshifts >= 2);
+  const double hold_rms = std::sqrt(hold_sum_sq / static_cast<double>(hold_samples));
+  CAPTURE(rms, hold_rms, max_error, max_gear, upshifts, before.speed_mps, before.distance_m, target_distance);
+  // The target is always within reach (0.185 m/s² asks for ≈ 3.4 kN + 1.2-1.9 kN of resistance
+  // against ≥ 11 kN available in 4th) except during the 1 s torque interruption of a shift, when
+  // the speed falls at the resistance deceleration (≈ 0.07-0.1 m/s²) while the target rises at
+  // 0.185 m/s²: each shift opens an error of at most ≈ 0.28 m/s. So: max |e| < 0.35 m/s; the
+  // three shifts (≈ 3 s of 200 s) and the launch keep the RMS well under 0.15 m/s; on the hold the
+  // PI loop has settled, RMS < 0.02 m/s. (Observed: 0.054, 0.24 and < 0.01 m/s.)
+  CHECK(rms < 0.15);
+  CHECK(max_error < 0.35);
+  CHECK(hold_rms < 0.02);
+  // At 40 km/h the truck runs in 4th (1601 rpm; 5th would be 1152 rpm, too close to the downshift
+  // speed): 1 → 2 → 3 → 4.
+  CHECK(max_gear == 4);
+  CHECK(upshifts >= 3);
+  // It ends at standstill, having covered the cycle's distance (1333.3 m) within 1 %: a distance
+  // error of 13 m needs a mean speed error of 0.07 m/s, more than the RMS bound leaves with margin.
   CHECK(before.speed_mps < 1e-3);
+  CHECK(target_distance == Approx(1333.33).epsilon(1e-4));
+  CHECK(before.distance_m == Approx(target_distance).epsilon(0.01));
 }
 
 }  // namespace wb
