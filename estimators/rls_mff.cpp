@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <utility>
+#include <cstdio>
+#include <cstdlib>
 
 #include "core/error.hpp"
 #include "core/units.hpp"
@@ -76,6 +78,8 @@ void RlsMff::update(double t_s, const SignalSnapshot& signals) {
   if (!regression_.update(t_s, signals)) return;  // the common tick: no new wheel-speed sample
   ++diagnostics_.samples;
   const RegressionSample& s = regression_.sample();
+  { static FILE* dbg = std::getenv("WB_DUMP") ? std::fopen(std::getenv("WB_DUMP"), "w") : nullptr;
+    if (dbg) std::fprintf(dbg, "%.3f %d %.6f %.9f %.3f %d\n", s.t_s, s.accept ? 1 : 0, s.force_n, s.accel_mps2, s.reflected_mass_kg, s.gear); }
   if (!s.accept) return;
   const double inv_mass = rls_.theta()(MassGradeState::kInvMass);
   const double grade_term = rls_.theta()(MassGradeState::kGradeTerm);

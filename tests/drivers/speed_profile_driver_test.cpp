@@ -151,6 +151,32 @@ TEST_CASE("downhill, when engine braking is not enough, the driver brakes the di
   CHECK(c.brake_demand == Approx((-2000.0 - wanted) / 120000.0).epsilon(1e-9));
 }
 
+TEST_CASE("with no pull (open clutch or a shift) the speed error is not integrated", "[speed_profile_driver]") {
+  const SpeedProfileDriverParams params = truck_driver(test::truck_params());
+  const DriveCycle cycle = constant_cycle(15.0);
+  SpeedProfileDriver during_shift(params, cycle);
+  SpeedProfileDriver fresh(params, cycle);
+  DriverView view;
+  view.speed_mps = 14.0;  // 1 m/s behind the target
+  view.shifting = true;   // no pull: wheel force 0 with the pedal up and down
+  for (int k = 0; k < 100; ++k) {
+    view.t_s = 10.0 + 0.01 * k;
+    const Controls c = during_shift.calc_controls(view, 0.01);
+    REQUIRE(c.accelerator_pedal == 0.0);
+    REQUIRE(c.brake_demand == 0.0);
+  }
+  // After 1 s without pull the driver asks for what a fresh driver asks for: the integral did not
+  // wind up (it would add k_i·1 m/s·1 s·m = 0.06·18500 = 1110 N, i.e. 0.0555 of pedal here).
+  view.t_s = 11.0;
+  view.shifting = false;
+  view.gear = 1;
+  view.wheel_force_pedal_up_n = -2000.0;
+  view.wheel_force_pedal_down_n = 18000.0;
+  const double pedal = during_shift.calc_controls(view, 0.01).accelerator_pedal;
+  CHECK(pedal == Approx(fresh.calc_controls(view, 0.01).accelerator_pedal).epsilon(1e-12));
+  CHECK(pedal > 0.0);
+}
+
 TEST_CASE("in closed loop with the plant a truck follows a gentle cycle, shifting up and stopping at the end",
           "[speed_profile_driver]") {
   const VehicleParams vehicle = test::truck_params();
@@ -191,24 +217,26 @@ TEST_CASE("in closed loop with the plant a truck follows a gentle cycle, shiftin
   const double rms = std::sqrt(sum_sq / static_cast<double>(samples));
   const double hold_rms = std::sqrt(hold_sum_sq / static_cast<double>(hold_samples));
   CAPTURE(rms, hold_rms, max_error, max_gear, upshifts, before.speed_mps, before.distance_m, target_distance);
-  // The target is always within reach (0.185 m/s² asks for ≈ 3.4 kN + 1.2-1.9 kN of resistance
-  // against ≥ 11 kN available in 4th) except during the 1 s torque interruption of a shift, when
-  // the speed falls at the resistance deceleration (≈ 0.07-0.1 m/s²) while the target rises at
-  // 0.185 m/s²: each shift opens an error of at most ≈ 0.28 m/s. So: max |e| < 0.35 m/s; the
-  // three shifts (≈ 3 s of 200 s) and the launch keep the RMS well under 0.15 m/s; on the hold the
-  // PI loop has settled, RMS < 0.02 m/s. (Observed: 0.054, 0.24 and < 0.01 m/s.)
+  // The target is always within reach: 0.185 m/s² asks for m·a ≈ 3.4 kN plus 1.2-1.6 kN of
+  // resistance, against ≥ 8.9 kN at full load in 4th above 1150 rpm (650 N·m·7.55·0.912/0.5 m) —
+  // except during the 1 s torque interruption of a shift, when the speed falls at the resistance
+  // deceleration (≈ 0.07-0.085 m/s²) while the target rises at 0.185 m/s²: each shift opens an error
+  // of at most ≈ 0.27 m/s. So max |e| < 0.35 m/s; three such shifts (≈ 3 s of 200 s) and the launch
+  // keep the RMS well under 0.15 m/s; on the hold the PI loop has settled, RMS < 0.02 m/s.
+  // (Observed: RMS 0.054, max 0.24 and hold RMS 0.003 m/s.)
   CHECK(rms < 0.15);
   CHECK(max_error < 0.35);
   CHECK(hold_rms < 0.02);
-  // At 40 km/h the truck runs in 4th (1601 rpm; 5th would be 1152 rpm, too close to the downshift
-  // speed): 1 → 2 → 3 → 4.
+  // At 40 km/h the truck runs in 4th at 1601 rpm, below the 1900 rpm upshift speed: 1 → 2 → 3 → 4.
   CHECK(max_gear == 4);
   CHECK(upshifts >= 3);
-  // It ends at standstill, having covered the cycle's distance (1333.3 m) within 1 %: a distance
-  // error of 13 m needs a mean speed error of 0.07 m/s, more than the RMS bound leaves with margin.
+  // It ends at standstill, having covered the cycle's distance (1333.3 m) within 0.5 %: the integral
+  // term drives the mean speed error to zero (observed 0.6 m, 0.05 %).
   CHECK(before.speed_mps < 1e-3);
+  CHECK(before.clutch_depressed);  // and holds: clutch down, brake on
+  CHECK(before.brake_applied);
   CHECK(target_distance == Approx(1333.33).epsilon(1e-4));
-  CHECK(before.distance_m == Approx(target_distance).epsilon(0.01));
+  CHECK(before.distance_m == Approx(target_distance).epsilon(0.005));
 }
 
 }  // namespace wb
