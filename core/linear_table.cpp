@@ -16,6 +16,7 @@ LinearTable::LinearTable(std::vector<double> x, std::vector<double> y) : x_(std:
 }
 
 double LinearTable::operator()(double x) const {
+  if (std::isnan(x)) return x;  // no segment holds NaN: answer in kind, never index past the ends
   const std::size_t n = x_.size();
   if (n == 1 || x <= x_.front()) return y_.front();
   if (x >= x_.back()) return y_.back();

@@ -15,7 +15,7 @@ class LinearTable {
   /// otherwise (loaders validate user tables before they get here).
   LinearTable(std::vector<double> x, std::vector<double> y);
 
-  /// y at x (binary search: no cached state, so one table may be shared between threads).
+  /// y at x, NaN for a NaN x (binary search: no cached state, so one table may be shared between threads).
   double operator()(double x) const;
   /// The breakpoints' abscissae.
   const std::vector<double>& x() const { return x_; }

@@ -2,14 +2,19 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "core/error.hpp"
 
 namespace wb {
 
 std::string format_number(double value) {
+  // The fewest significant digits (15 to 17) that read back to the same double, in %g style.
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", value);
+  for (int digits = 15; digits <= 17; ++digits) {
+    std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
+    if (std::strtod(buffer, nullptr) == value) break;
+  }
   return buffer;
 }
 
@@ -28,6 +33,10 @@ void require_in(const std::string& name, double value, const Interval& range) {
 }
 
 void check_range(const std::string& name, double value, double lo, double hi) {
+  if (!std::isfinite(value)) {
+    throw InputError(name + " = " + format_number(value) + " is not finite; expected a number in " +
+                     Interval::closed(lo, hi).str());
+  }
   require_in(name, value, Interval::closed(lo, hi));
 }
 

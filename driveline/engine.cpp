@@ -5,7 +5,8 @@
 namespace wb {
 
 void EngineParams::validate() const {
-  check_table("engine.speed_radps", speed_radps, full_load_torque_nm.size(), /* min = */ 0.0);
+  check_table("engine.speed_radps", speed_radps, speed_radps.size(), /* min = */ 0.0);
+  check_size("engine.full_load_torque_nm", full_load_torque_nm.size(), speed_radps.size());
   check_values("engine.full_load_torque_nm", full_load_torque_nm, 0.0, 1e5);
   check_values("engine.friction_torque_nm", friction_torque_nm, 0.0, 1e4);
   check_size("engine.friction_torque_nm", friction_torque_nm.size(), speed_radps.size());

@@ -1,6 +1,7 @@
 #include "drivers/drive_cycle.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <fstream>
 #include <vector>
 
@@ -55,6 +56,9 @@ DriveCycle DriveCycle::load_csv(const std::string& path) {
     if (!(speed_kmh >= 0.0 && speed_kmh < 400.0)) {
       throw InputError(SourceLocation{path, line_number, static_cast<int>(comma) + 2, ""},
                        "speed_kmh = " + line.substr(comma + 1) + " is outside [0, 400)");
+    }
+    if (!std::isfinite(time_s)) {
+      throw InputError(SourceLocation{path, line_number, 1, ""}, "t_s = " + line.substr(0, comma) + " is not a finite number");
     }
     if (!t.empty() && !(time_s > t.back())) {
       throw InputError(SourceLocation{path, line_number, 1, ""}, "t_s does not increase");

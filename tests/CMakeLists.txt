@@ -1,4 +1,4 @@
 include(Catch)
-foreach(folder plant can estimators scenarios montecarlo apps)
+foreach(folder core road_profiles driveline drivers plant can estimators scenarios montecarlo apps)
   add_subdirectory(${folder})
 endforeach()

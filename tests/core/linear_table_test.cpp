@@ -74,7 +74,7 @@ TEST_CASE("invalid tables throw InternalError", "[linear_table]") {
 // A NaN abscissa passes both end tests, std::upper_bound returns end() and the interpolation reads
 // x_[n] and y_[n], one past the end (undefined behaviour; AddressSanitizer reports a heap read).
 // It should return NaN (or y at an end) without reading out of bounds.
-TEST_CASE("a NaN abscissa gives NaN without reading past the table", "[linear_table][!mayfail]") {
+TEST_CASE("a NaN abscissa gives NaN without reading past the table", "[linear_table]") {
   const LinearTable table(V{0.0, 10.0}, V{1.0, 3.0});
   CHECK(std::isnan(table(kNaN)));
 }

@@ -46,7 +46,7 @@ TEST_CASE("check_range rejects NaN and infinities beyond finite bounds", "[param
 // The header says "value must be finite and in [lo, hi]". Since check_range became
 // require_in(Interval::closed(lo, hi)) (commit 6382a84) it tests lo <= x <= hi only, so an infinite
 // value passes when the bound is infinite. (No caller passes an infinite bound today.)
-TEST_CASE("check_range rejects infinities even with an infinite bound", "[parameter_check][!mayfail]") {
+TEST_CASE("check_range rejects infinities even with an infinite bound", "[parameter_check]") {
   CHECK_THROWS_AS(check_range("x", kInf, 0.0, kInf), InputError);
   CHECK_THROWS_AS(check_range("x", -kInf, -kInf, 0.0), InputError);
 }
@@ -110,7 +110,7 @@ TEST_CASE("format_number prints short forms", "[parameter_check]") {
 
 // The header promises the "shortest round-trip form"; "%.10g" keeps 10 significant digits only,
 // so a value just outside a range prints as the bound itself: "x = 1 is outside [0, 1]".
-TEST_CASE("format_number round-trips every double", "[parameter_check][!mayfail]") {
+TEST_CASE("format_number round-trips every double", "[parameter_check]") {
   for (const double value : {0.1 + 0.2, 1.0 + 1e-11, 2.0 / 3.0, 9.80665e-7}) {
     CAPTURE(value);
     CHECK(std::stod(format_number(value)) == value);

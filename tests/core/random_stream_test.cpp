@@ -79,7 +79,7 @@ TEST_CASE("derive_run_seed fits in 63 bits", "[random_stream]") {
   CHECK(saw_bit_62);
 }
 
-TEST_CASE("uniform lies in [0, 1) with mean 1/2", "[random_stream]") {
+TEST_CASE("uniform lies between 0 inclusive and 1 exclusive with mean 1/2", "[random_stream]") {
   RandomStream stream(/* seed = */ 1);
   double sum = 0.0;
   for (int i = 0; i < kDraws; ++i) {

@@ -117,7 +117,7 @@ TEST_CASE("invalid engine parameters throw InputError naming the parameter", "[e
 // The full-load table has 5 entries against 6 speeds, but the message blames the speeds:
 // "engine.speed_radps has 6 entries; expected 5" (check_table is given full_load_torque_nm.size()
 // as the expected size). It should name engine.full_load_torque_nm, as the friction check does.
-TEST_CASE("a short full-load table is named in the message", "[engine][!mayfail]") {
+TEST_CASE("a short full-load table is named in the message", "[engine]") {
   EngineParams p = truck_engine();
   p.full_load_torque_nm.pop_back();
   CHECK_THROWS_WITH(Engine(p), Contains("engine.full_load_torque_nm"));

@@ -157,7 +157,7 @@ TEST_CASE("malformed cycle files give InputError with file and line", "[drive_cy
 // A time of "inf" parses (std::from_chars accepts it), passes "t_s increases" and reaches
 // LinearTable, whose finiteness WB_CHECK throws InternalError ("a bug in weighbridge", exit 3)
 // instead of an InputError naming the file and line.
-TEST_CASE("a non-finite time gives InputError with file and line", "[drive_cycle][!mayfail]") {
+TEST_CASE("a non-finite time gives InputError with file and line", "[drive_cycle]") {
   ScratchDir dir;
   const std::string path = dir.write("inf.csv", "t_s,speed_kmh\n0,0\ninf,5\n");
   CHECK_THROWS_AS(DriveCycle::load_csv(path), InputError);
@@ -166,7 +166,7 @@ TEST_CASE("a non-finite time gives InputError with file and line", "[drive_cycle
 
 // "nan" as the first time is accepted (there is nothing to compare it with); the next row is then
 // blamed: "line 3: t_s does not increase", although line 2 is the bad one.
-TEST_CASE("a NaN first time is blamed on its own line", "[drive_cycle][!mayfail]") {
+TEST_CASE("a NaN first time is blamed on its own line", "[drive_cycle]") {
   ScratchDir dir;
   const std::string path = dir.write("nan_time.csv", "t_s,speed_kmh\nnan,0\n1,5\n");
   CHECK_THROWS_WITH(DriveCycle::load_csv(path), Contains(path + ":2:"));
