@@ -16,19 +16,6 @@
 namespace wb {
 namespace {
 
-DriverView make_view(const LongitudinalPlant& plant, const TruthSample& now) {
-  const WheelForceRange range = plant.wheel_force_range();
-  DriverView view;
-  view.t_s = now.t_s;
-  view.speed_mps = now.speed_mps;
-  view.engine_speed_radps = now.engine_speed_radps;
-  view.gear = now.gear;
-  view.shifting = plant.shifting();
-  view.grade_rad = now.grade_rad;
-  view.wheel_force_pedal_up_n = range.pedal_up_n;
-  view.wheel_force_pedal_down_n = range.pedal_down_n;
-  return view;
-}
 
 void write_truth_row(std::ostream& out, const TruthSample& s, double target_mps) {
   fmt::memory_buffer b;
@@ -46,6 +33,20 @@ void write_estimate_row(std::ostream& out, double t_s, const std::string& name, 
 }
 
 }  // namespace
+
+DriverView make_driver_view(const LongitudinalPlant& plant, const TruthSample& now) {
+  const WheelForceRange range = plant.wheel_force_range();
+  DriverView view;
+  view.t_s = now.t_s;
+  view.speed_mps = now.speed_mps;
+  view.engine_speed_radps = now.engine_speed_radps;
+  view.gear = now.gear;
+  view.shifting = plant.shifting();
+  view.grade_rad = now.grade_rad;
+  view.wheel_force_pedal_up_n = range.pedal_up_n;
+  view.wheel_force_pedal_down_n = range.pedal_down_n;
+  return view;
+}
 
 std::string truth_csv_header() {
   return "t_s,distance_m,speed_mps,accel_mps2,mass_kg,grade_rad,engine_speed_rpm,engine_torque_nm,gear,"
@@ -84,7 +85,7 @@ RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
   try {
     for (long k = 0; k < ticks; ++k) {
       const double t_end = static_cast<double>(k + 1) * dt;
-      const Controls controls = driver.calc_controls(make_view(plant, before), dt);
+      const Controls controls = driver.calc_controls(make_driver_view(plant, before), dt);
       plant.advance(controls, t_end);
       const TruthSample after = plant.truth();
       frames.clear();

@@ -16,6 +16,8 @@
 #include <vector>
 
 #include "can/candump_log.hpp"
+#include "drivers/speed_profile_driver.hpp"
+#include "plant/longitudinal_plant.hpp"
 #include "scenarios/run_metrics.hpp"
 #include "scenarios/scenario.hpp"
 
@@ -39,6 +41,9 @@ struct RunResult {
   std::uint64_t frames = 0;                ///< CAN frames sent
   long integrator_steps = 0;               ///< CVODE internal steps
 };
+
+/// What the driver sees of the plant as it stands (step 1 of the tick).
+DriverView make_driver_view(const LongitudinalPlant& plant, const TruthSample& now);
 
 /// Runs `scenario` to its end. A run that diverges is returned with ok = false and its reason; it
 /// does not throw. Input errors have been caught by the loader before.

@@ -1,6 +1,5 @@
 #include "core/staged_directory.hpp"
 
-#include <unistd.h>
 
 #include <algorithm>
 #include <catch2/catch.hpp>
@@ -10,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/temp_dir.hpp"
+
 #include "core/error.hpp"
 
 namespace fs = std::filesystem;
@@ -18,27 +19,7 @@ namespace wb {
 namespace {
 
 /// An empty scratch directory per test, removed afterwards. Each test builds its output inside it,
-/// so "nothing left behind" can be checked by listing the parent.
-class ScratchDir {
- public:
-  ScratchDir() {
-    static int counter = 0;
-    path_ = fs::temp_directory_path() /
-            ("wb_staged_directory_test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using ScratchDir = test::TempDir;
 
 void write_text(const fs::path& path, const std::string& text) {
   std::ofstream out(path);

@@ -1,12 +1,13 @@
 #include "drivers/drive_cycle.hpp"
 
-#include <unistd.h>
 
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
 #include <string>
+
+#include "tests/support/temp_dir.hpp"
 
 #include "core/error.hpp"
 #include "core/units.hpp"
@@ -20,32 +21,7 @@ using Catch::Contains;
 
 const std::string kUdds = std::string(WB_CYCLES_DIR) + "/udds_hdv_heavy_duty.csv";
 
-/// A scratch directory for malformed cycle files, removed afterwards.
-class ScratchDir {
- public:
-  ScratchDir() {
-    static int counter = 0;
-    path_ = fs::temp_directory_path() /
-            ("wb_drive_cycle_test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  /// Writes `text` into a file `name` and returns its path.
-  std::string write(const std::string& name, const std::string& text) const {
-    const fs::path path = path_ / name;
-    std::ofstream(path) << text;
-    return path.string();
-  }
-
- private:
-  fs::path path_;
-};
+using ScratchDir = test::TempDir;
 
 /// ∫v dt of a cycle sampled on whole seconds: the table is linear between breakpoints, so the
 /// trapezoid rule over 1 s steps is exact for 1 Hz data.

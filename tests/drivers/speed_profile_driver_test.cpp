@@ -10,6 +10,7 @@
 #include "core/units.hpp"
 #include "plant/longitudinal_plant.hpp"
 #include "road_profiles/road.hpp"
+#include "scenarios/closed_loop_runner.hpp"
 #include "tests/support/test_vehicle.hpp"
 
 namespace wb {
@@ -33,20 +34,6 @@ SpeedProfileDriverParams truck_driver(const VehicleParams& v) {
   return d;
 }
 
-/// The view a driver has of the plant, as scenarios/closed_loop_runner.cpp's make_view builds it.
-DriverView make_view(const LongitudinalPlant& plant, const TruthSample& now) {
-  const WheelForceRange range = plant.wheel_force_range();
-  DriverView view;
-  view.t_s = now.t_s;
-  view.speed_mps = now.speed_mps;
-  view.engine_speed_radps = now.engine_speed_radps;
-  view.gear = now.gear;
-  view.shifting = plant.shifting();
-  view.grade_rad = now.grade_rad;
-  view.wheel_force_pedal_up_n = range.pedal_up_n;
-  view.wheel_force_pedal_down_n = range.pedal_down_n;
-  return view;
-}
 
 DriveCycle constant_cycle(double speed_mps) { return DriveCycle("constant", LinearTable({0.0, 100.0}, {speed_mps, speed_mps})); }
 
@@ -195,7 +182,7 @@ TEST_CASE("in closed loop with the plant a truck follows a gentle cycle, shiftin
   int max_gear = 0, upshifts = 0, last_gear = 0;
   for (long k = 0; k < ticks; ++k) {
     const double t_end = static_cast<double>(k + 1) * dt;
-    const Controls controls = driver.calc_controls(make_view(plant, before), dt);
+    const Controls controls = driver.calc_controls(make_driver_view(plant, before), dt);
     plant.advance(controls, t_end);
     const TruthSample after = plant.truth();
     const double error = driver.target_speed_mps(t_end) - after.speed_mps;

@@ -24,6 +24,8 @@ class TempDir {
   TempDir(const TempDir&) = delete;
   TempDir& operator=(const TempDir&) = delete;
 
+  /// The directory.
+  const std::filesystem::path& path() const { return path_; }
   /// Path of `name` inside the directory.
   std::string file(const std::string& name) const { return (path_ / name).string(); }
   /// Writes `text` to `name` and returns its path.
@@ -36,7 +38,9 @@ class TempDir {
   std::filesystem::path path_;
 };
 
+#ifdef WB_SOURCE_LIBRARY_DIR
 /// The shipped library folder (scenarios/library) of the source tree.
 inline std::string library_dir() { return WB_SOURCE_LIBRARY_DIR; }
+#endif
 
 }  // namespace wb::test
