@@ -15,20 +15,25 @@ std::vector<EstimatorInfo> build_catalog() {
   EstimatorInfo rls_mff;
   rls_mff.type = "rls_mff";
   rls_mff.summary =
-      "mass and grade by RLS with one forgetting factor per parameter, decoupled form "
-      "(Vahidi, Stefanopoulou & Peng 2005; seed 001 §3.5)";
+      "mass and grade by RLS with one forgetting factor per parameter, joint form with full covariance "
+      "(multiple forgetting after Vahidi, Stefanopoulou & Peng 2005; seed 001 §3.5)";
   rls_mff.options = {
       {"lambda_mass", d.lambda_mass, 0.9, 1.0, "forgetting factor of 1/m per 10 Hz update [-] (seed 001 §3.7)"},
       {"lambda_grade", d.lambda_grade, 0.5, 1.0,
        "forgetting factor of C_r·cos θ + sin θ per 10 Hz update [-] (seed 001 §3.7)"},
       {"initial_mass_kg", d.initial_mass_kg, 0.0, 1.0e6,
-       "start mass [kg]; 0 = midway between nominal unladen and max mass; projected onto [0.5·unladen, 2·max]"},
+       "start mass [kg]; 0 = midway between nominal unladen and max mass (not the truth); projected onto "
+       "[0.5·unladen, 2·max]"},
       {"initial_grade_deg", d.initial_grade_rad / kDegToRad, -25.0, 25.0, "start grade, positive uphill [deg]"},
-      {"p0_inv_mass_per_n2", d.p0_inv_mass, 1e-16, 1e-2, "initial P of 1/m [1/N²]"},
-      {"p0_grade_term_s4_per_m2", d.p0_grade_term, 1e-8, 1e2, "initial P of the grade term [s⁴/m²]"},
-      {"p_min_inv_mass_per_n2", d.p_min_inv_mass, 0.0, 1e-2, "lower clamp of P of 1/m (keeps the gain alive) [1/N²]"},
+      {"p0_inv_mass_per_n2", d.p0_inv_mass, 1e-16, 1e-2,
+       "initial P of 1/m [1/N²]: prior variance of 1/m over the mass band / equation-error variance, "
+       "(2.3e-5)²/0.07² for the 4x2 truck"},
+      {"p0_grade_term_s4_per_m2", d.p0_grade_term, 1e-8, 1e2,
+       "initial P of the grade term [s⁴/m²], about 100× its steady state (1 − lambda_grade)/g²"},
+      {"p_min_inv_mass_per_n2", d.p_min_inv_mass, 0.0, 1e-2,
+       "lower clamp of P of 1/m (keeps the gain alive; inactive by default) [1/N²]"},
       {"p_max_inv_mass_per_n2", d.p_max_inv_mass, 1e-16, 1e-2,
-       "upper clamp of P of 1/m (against covariance wind-up) [1/N²]"},
+       "upper clamp of P of 1/m (against covariance wind-up; = the initial P) [1/N²]"},
       {"p_min_grade_term_s4_per_m2", d.p_min_grade_term, 0.0, 1e2, "lower clamp of P of the grade term [s⁴/m²]"},
       {"p_max_grade_term_s4_per_m2", d.p_max_grade_term, 1e-8, 1e2,
        "upper clamp of P of the grade term (against wind-up) [s⁴/m²]"},

@@ -1,7 +1,10 @@
 #include "estimators/multi_forgetting_rls.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+
+#include <Eigen/Cholesky>
 
 #include "core/error.hpp"
 
@@ -40,7 +43,17 @@ template <int N>
 void MultiForgettingRls<N>::reset(const Vector& theta0) {
   for (int i = 0; i < N; ++i) WB_CHECK(std::isfinite(theta0(i)), setting("theta0", i, theta0(i)) + " is not finite");
   theta_ = theta0.cwiseMax(options_.theta_min).cwiseMin(options_.theta_max);
-  p_ = options_.p0;
+  p_ = options_.p0.asDiagonal();
+}
+
+template <int N>
+void MultiForgettingRls<N>::repair_p() {
+  ++p_losses_;
+  Vector d = p_.diagonal();
+  for (int i = 0; i < N; ++i) {
+    if (!std::isfinite(d(i)) || d(i) <= 0.0) d(i) = options_.p0(i);
+  }
+  p_ = d.asDiagonal();
 }
 
 template <int N>
@@ -52,27 +65,33 @@ typename MultiForgettingRls<N>::UpdateResult MultiForgettingRls<N>::update(const
     return result;
   }
   ++updates_;
+  p_.diagonal().array() /= options_.lambda.array();  // forgetting: random-walk time update
+  const Vector p_phi = p_ * phi;
+  const Vector gain = p_phi / (1.0 + phi.dot(p_phi));
+  const bool gain_ok = gain.allFinite();  // false only on overflow (P or φ near the double range)
+  if (gain_ok) {
+    theta_ += gain * result.error;
+    p_ -= gain * p_phi.transpose();
+    p_ = 0.5 * (p_ + p_.transpose()).eval();
+  }
+  const Eigen::LDLT<Matrix> ldlt(p_);
+  if (!gain_ok || !p_.allFinite() || ldlt.info() != Eigen::Success || !(ldlt.vectorD().array() > 0.0).all()) {
+    repair_p();  // θ̂ is left as it was when the gain was not finite
+    result.p_lost = true;
+    result.p_clamped = (1u << N) - 1u;
+  }
   for (int i = 0; i < N; ++i) {
     const auto ui = static_cast<std::size_t>(i);
-    const double denom = options_.lambda(i) + phi(i) * phi(i) * p_(i);
-    const double gain = p_(i) * phi(i) / denom;
-    theta_(i) += gain * result.error;
-    double p_new = p_(i) / denom;
-    if (!std::isfinite(p_new) || p_new <= 0.0) {
-      ++p_losses_[ui];
-      p_new = options_.p_max(i) < std::numeric_limits<double>::infinity() ? options_.p_max(i) : options_.p0(i);
-      result.p_clamped |= 1u << ui;
-    }
-    if (p_new > options_.p_max(i)) {
-      p_new = options_.p_max(i);
-      ++p_clamps_[ui];
-      result.p_clamped |= 1u << ui;
-    } else if (p_new < options_.p_min(i)) {
-      p_new = options_.p_min(i);
+    const double pii = p_(i, i);
+    const double bound = std::clamp(pii, options_.p_min(i), options_.p_max(i));
+    if (bound != pii) {
+      const double scale = std::sqrt(bound / pii);  // congruence: P stays positive definite
+      p_.row(i) *= scale;
+      p_.col(i) *= scale;
+      p_(i, i) = bound;
       ++p_clamps_[ui];
       result.p_clamped |= 1u << ui;
     }
-    p_(i) = p_new;
     if (theta_(i) > options_.theta_max(i)) {
       theta_(i) = options_.theta_max(i);
       ++projections_[ui];

@@ -23,7 +23,8 @@
 ///    including the part another, fast parameter explains, so the slow parameter converges like n^−r;
 ///  - vector-type forgetting P ← Λ^−½·P·Λ^−½: a congruence keeps the correlations, so an old
 ///    measurement of a combination turns, as the fast parameter is forgotten, into a measurement of
-///    the slow parameter alone; on the demo study the mass stayed biased by up to +15 %.
+///    the slow parameter alone; replaying the demo study's samples, the mass still ended up to
+///    +15 % off (P0 = 1e-8) or +6 % (1e-6), worse with steeper grades.
 ///
 /// Why the P clamp: with forgetting, P_ii grows as λ_i^−n whenever parameter i is not excited
 /// (φ_i ≈ 0, or φ_i in a fixed ratio to a faster parameter's regressor). The first sample after such
@@ -32,8 +33,9 @@
 /// after long strongly-excited stretches. A clamp scales row and column i by √(bound/P_ii), which
 /// keeps P positive definite and the correlations unchanged. Every clamp is counted and reported,
 /// not hidden (STYLE.md §8). A P that is not finite or not positive definite (impossible in exact
-/// arithmetic) is counted as a loss and replaced by its diagonal (non-positive or non-finite
-/// entries by p0), then clamped.
+/// arithmetic; the update above keeps P symmetric positive definite) is counted as a loss and
+/// replaced by its diagonal (non-positive or non-finite entries by p0), then clamped; when the gain
+/// itself is not finite (overflow) θ̂ is not updated either.
 ///
 /// P here is the normalised covariance: Cov(θ̂ − θ) ≈ σ_e²·P for white equation error of variance
 /// σ_e². Its unit is [θ_i]·[θ_j]/[y]².

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <utility>
-#include <cstdio>
-#include <cstdlib>
 
 #include "core/error.hpp"
 #include "core/units.hpp"
@@ -78,8 +76,6 @@ void RlsMff::update(double t_s, const SignalSnapshot& signals) {
   if (!regression_.update(t_s, signals)) return;  // the common tick: no new wheel-speed sample
   ++diagnostics_.samples;
   const RegressionSample& s = regression_.sample();
-  { static FILE* dbg = std::getenv("WB_DUMP") ? std::fopen(std::getenv("WB_DUMP"), "w") : nullptr;
-    if (dbg) std::fprintf(dbg, "%.3f %d %.6f %.9f %.3f %d\n", s.t_s, s.accept ? 1 : 0, s.force_n, s.accel_mps2, s.reflected_mass_kg, s.gear); }
   if (!s.accept) return;
   const double inv_mass = rls_.theta()(MassGradeState::kInvMass);
   const double grade_term = rls_.theta()(MassGradeState::kGradeTerm);
@@ -97,6 +93,7 @@ void RlsMff::update(double t_s, const SignalSnapshot& signals) {
   if (result.projected & kMassBit) ++diagnostics_.mass_projections;
   if (result.p_clamped & kMassBit) ++diagnostics_.p_clamps_inv_mass;
   if (result.p_clamped & kGradeBit) ++diagnostics_.p_clamps_grade_term;
+  if (result.p_lost) ++diagnostics_.p_losses;
 
   const double phi1 = phi(MassGradeState::kInvMass);
   if (!have_phi_mean_) {
@@ -119,8 +116,11 @@ void RlsMff::refresh_estimate(bool projected) {
   const double grade_term = rls_.theta()(MassGradeState::kGradeTerm);
   diagnostics_.inv_mass = inv_mass;
   diagnostics_.grade_term = grade_term;
-  diagnostics_.p_inv_mass = rls_.p()(MassGradeState::kInvMass);
-  diagnostics_.p_grade_term = rls_.p()(MassGradeState::kGradeTerm);
+  constexpr int m = MassGradeState::kInvMass;
+  constexpr int g = MassGradeState::kGradeTerm;
+  diagnostics_.p_inv_mass = rls_.p()(m, m);
+  diagnostics_.p_grade_term = rls_.p()(g, g);
+  diagnostics_.p_correlation = rls_.p()(m, g) / std::sqrt(rls_.p()(m, m) * rls_.p()(g, g));
   const bool mass_ok = inv_mass > 0.0 && std::isfinite(inv_mass);
   if (mass_ok) last_good_mass_kg_ = 1.0 / inv_mass;
   estimate_.mass_kg = last_good_mass_kg_;

@@ -36,6 +36,8 @@ TEST_CASE("estimator registry: catalog lists rls_mff with every option", "[estim
   for (const wb::EstimatorOption& o : info->options) {
     if (o.key == "lambda_mass") CHECK(o.default_value == d.lambda_mass);
     if (o.key == "lambda_grade") CHECK(o.default_value == d.lambda_grade);
+    if (o.key == "p0_inv_mass_per_n2") CHECK(o.default_value == d.p0_inv_mass);
+    if (o.key == "p_max_inv_mass_per_n2") CHECK(o.default_value == d.p_max_inv_mass);
     if (o.key == "min_speed_kmh") CHECK(o.default_value == Approx(10.0));
   }
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <complex>
 #include <functional>
+#include <iterator>
 
 #include "core/error.hpp"
 #include "core/units.hpp"
@@ -42,6 +43,72 @@ TruckScript excitation_script(const wb::NominalVehicle& truck) {
   const double amplitude = kExcitationAccel * (kMass + truck.reflected_mass_kg(kGear)) / force_per_nm;
   s.net_torque_nm = [=](double t) { return t0 + amplitude * std::sin(2.0 * wb::kPi * kExcitationHz * t); };
   s.gear = [](double) { return kGear; };
+  return s;
+}
+
+/// One phase of the stop-and-go cycle.
+struct CityPhase {
+  double from_s, to_s;  // within the cycle [s]
+  int gear;
+  bool clutch;          // pressed
+  double accel_mps2;    // planned acceleration (drive phases)
+  bool brake;
+};
+
+/// A city stop-and-go cycle of kCityCycleS, repeated: stand braked, launch in 1st, shift up to 4th
+/// (0.8 s of clutch per shift, no torque), accelerate with a falling demand, cruise at ≈ 35 km/h,
+/// brake to a stop (≈ 11 s) and stand. About 40 % of the time passes the estimator's gate.
+constexpr double kCityCycleS = 70.0;
+constexpr CityPhase kCity[] = {
+    {0.0, 6.0, 1, true, 0.0, true},       // standing, clutch pressed, brake held
+    {6.0, 10.0, 1, false, 0.9, false},    // launch (gated below 10 km/h)
+    {10.0, 10.8, 2, true, 0.0, false},    // shift
+    {10.8, 16.0, 2, false, 0.6, false},
+    {16.0, 16.8, 3, true, 0.0, false},
+    {16.8, 24.0, 3, false, 0.3, false},
+    {24.0, 24.8, 4, true, 0.0, false},
+    {24.8, 32.0, 4, false, 0.1, false},
+    {32.0, 50.0, 4, false, 0.0, false},   // cruise
+    {50.0, 70.0, 4, true, -1.0, true},    // brake to a stop, then stand
+};
+
+const CityPhase& city_phase(double t) {
+  const double tau = std::fmod(t, kCityCycleS);
+  for (const CityPhase& p : kCity) {
+    if (tau < p.to_s) return p;
+  }
+  return kCity[std::size(kCity) - 1];
+}
+
+/// Stop-and-go driving (kCity) of a truck of `mass_kg` on a constant `grade_pct`. The torque is the
+/// feed-forward of the planned acceleration (true mass and grade, aero at the planned speed) plus a
+/// driver's modulation of ±0.05 m/s² (0.15 Hz and 0.4 Hz): the force is dominated by its slowly
+/// varying part, as on the road, and its variation within the grade memory (2 s) is small.
+TruckScript city_script(const wb::NominalVehicle& truck, double mass_kg, double grade_pct) {
+  TruckScript s;
+  s.mass_kg = mass_kg;
+  s.grade_rad = std::atan(grade_pct / 100.0);
+  s.initial_speed_mps = 0.0;
+  s.hold_at_standstill = true;
+  const double resist = mass_kg * wb::kGravity *
+                        (truck.rolling_resistance_coeff * std::cos(s.grade_rad) + std::sin(s.grade_rad));
+  const double air = 0.5 * truck.air_density_kgpm3 * truck.drag_area_m2;
+  s.net_torque_nm = [=](double t) {
+    const CityPhase& p = city_phase(t);
+    if (p.clutch || p.brake) return 0.0;
+    const double tau = std::fmod(t, kCityCycleS);
+    double v_plan = 0.0;
+    for (const CityPhase& q : kCity) {
+      if (!q.clutch && !q.brake && q.from_s < tau) v_plan += q.accel_mps2 * (std::min(tau, q.to_s) - q.from_s);
+    }
+    const double modulation = 0.03 * std::sin(2.0 * wb::kPi * 0.15 * t) + 0.02 * std::sin(2.0 * wb::kPi * 0.4 * t + 1.0);
+    const double force = (mass_kg + truck.reflected_mass_kg(p.gear)) * (p.accel_mps2 + modulation) + resist +
+                         air * v_plan * v_plan;
+    return force * truck.wheel_radius_m / (truck.overall_ratio(p.gear) * truck.driveline_efficiency(p.gear));
+  };
+  s.gear = [](double t) { return city_phase(t).gear; };
+  s.clutch = [](double t) { return city_phase(t).clutch; };
+  s.brake_force_n = [mass_kg](double t) { return city_phase(t).brake ? 1.0 * mass_kg : 0.0; };
   return s;
 }
 
@@ -94,7 +161,7 @@ Errors excitation_run(RlsMff& est, const BusNoise& noise, double duration_s, dou
 }
 
 /// Predicted steady-state σ of the relative mass error and of the grade error [rad] for the
-/// excitation run (derivation in the test below), given P1 at the end of the run.
+/// excitation run (derivation in the test below), given P11 at the end of the run.
 struct Prediction {
   double sigma_mass_rel = 0.0;
   double sigma_grade = 0.0;
@@ -102,7 +169,7 @@ struct Prediction {
   std::complex<double> hp;
 };
 
-Prediction predict(const wb::NominalVehicle& truck, const RlsMffOptions& options, const BusNoise& noise, double p1) {
+Prediction predict(const wb::NominalVehicle& truck, const RlsMffOptions& options, const BusNoise& noise, double p11) {
   const double T = options.regression.speed_period_s;
   const double lambda2 = options.lambda_grade;
   const double g = wb::kGravity;
@@ -123,7 +190,7 @@ Prediction predict(const wb::NominalVehicle& truck, const RlsMffOptions& options
   const std::complex<double> hp = (1.0 - z_inv) / (1.0 - lambda2 * z_inv);
   const double s_e = std::pow(h.calc_magnitude(kExcitationHz), 2) *
                      (var_v / (T * T) * std::norm(1.0 - z_inv) + torque_gain2 * var_f);
-  const double var_eps1 = p1 * std::norm(hp) * s_e / (2.0 * hp.real());
+  const double var_eps1 = p11 * std::norm(hp) * s_e / 2.0;
   const double sigma_mass_rel = kMass * std::sqrt(var_eps1);
 
   // impulse responses of S'·H·(1 − z⁻¹) and S'·H
@@ -178,9 +245,9 @@ TEST_CASE("RlsMff: invalid options throw", "[rls_mff]") {
 
 TEST_CASE("RlsMff: noise-free bus recovers mass and grade", "[rls_mff]") {
   // Quantisation only (1/256 km/h, 1 % torque). Issue requirement: mass within 0.5 %, grade 0.05°.
-  // 900 s: the decoupled mass term converges like n^-r before forgetting takes over (see
-  // rls_mff.hpp); here r ≈ Re(HP)·var(φ1)/E[φ1²] ≈ 0.93·1.6e7/2.6e7 ≈ 0.57.
-  RlsMff est("mff", wb::test::truck_4x2_19t(), RlsMffOptions{});
+  const wb::NominalVehicle truck = wb::test::truck_4x2_19t();
+  const RlsMffOptions options;
+  RlsMff est("mff", truck, options);
   const Errors e = excitation_run(est, BusNoise{}, /* duration_s = */ 900.0, /* window_s = */ 60.0);
   INFO("mass error " << 100.0 * e.max_mass_rel << " %, grade error " << e.max_grade_rad / wb::kDegToRad << " deg");
   CHECK(e.max_mass_rel < 0.005);
@@ -188,6 +255,20 @@ TEST_CASE("RlsMff: noise-free bus recovers mass and grade", "[rls_mff]") {
   CHECK(e.valid_at_end);
   CHECK(est.diagnostics().mass_projections == 0);
   CHECK(est.diagnostics().p_clamps_inv_mass == 0);
+  CHECK(est.diagnostics().p_losses == 0);
+  // The joint form's mass information is the force variation the grade term cannot absorb: P11 in
+  // steady state is (1 − λ_mass)/E[HP[φ1]²], HP(z) = (1 − z⁻¹)/(1 − λ_grade·z⁻¹), and HP removes
+  // the constant part m·g·θ2 of φ1. Here φ1 = Φ·sin + const with Φ = 0.3 m/s²·m·|H(f_e)|, so
+  // E[HP[φ1]²] = |HP(f_e)|²·Φ²/2 = 1.5e7 N². (The decoupled form's P1 counted E[φ1²] = 2.6e7 N²,
+  // constant part included: 40 % smaller, and the mass converged like n^−0.57.) The approximation
+  // (linearised, periodic steady state) is good to a few %; 10 % tolerance.
+  const wb::LowPassFilter h(options.regression.filter_cutoff_hz, options.regression.speed_period_s);
+  const std::complex<double> z_inv = std::polar(1.0, -2.0 * wb::kPi * kExcitationHz * options.regression.speed_period_s);
+  const std::complex<double> hp = (1.0 - z_inv) / (1.0 - options.lambda_grade * z_inv);
+  const double amplitude = kExcitationAccel * kMass * h.calc_magnitude(kExcitationHz);
+  const double p11 = (1.0 - options.lambda_mass) / (std::norm(hp) * amplitude * amplitude / 2.0);
+  INFO("P11 = " << est.diagnostics().p_inv_mass << " 1/N², predicted " << p11);
+  CHECK(est.diagnostics().p_inv_mass == Approx(p11).epsilon(0.1));
 }
 
 TEST_CASE("RlsMff: error with the default bus noise stays within the derived bound", "[rls_mff]") {
@@ -205,15 +286,16 @@ TEST_CASE("RlsMff: error with the default bus noise stays within the derived bou
   //   var(ε2) = σ_v²/(g²T²)·Σ c_n² + (θ1/(1+θ1 m_rot))²·σ_F²/g²·Σ d_n² + (θ2/θ1)²·var(ε1)
   // with c, d the impulse responses of S'·H·(1 − z⁻¹) and S'·H (computed below with the real
   // filter), and the last term the slow mass error the grade term absorbs (E[φ1] = m·g·θ2).
-  // Mass term: the fast θ2 removes the slow part of e before θ1 sees it: θ1's error signal is
-  // HP[e], HP(z) = 1 − z⁻¹·S'(z) = (1 − z⁻¹)/(1 − λ2·z⁻¹). Only the sinusoidal part of φ1 (power
-  // Φ²/2) correlates with HP[φ1] (gain Re HP(f_e)), while P1 ≈ (1 − λ1)/E[φ1²] counts all of φ1.
-  // The linearised θ1 recursion ε1 ← (1 − P1·Re(HP)·Φ²/2)·ε1 + P1·φ1·HP[e] then has
-  //   var(ε1) = P1·|HP(f_e)|²·S_e/(2·Re HP(f_e)),
-  // which for HP = 1 and white noise is the textbook (1 − λ)/(1 + λ)·σ_e²/E[φ²]. P1 is read from the
+  // Mass term: with the full covariance the fast θ2 removes the slow part of both the error and the
+  // regressor before θ1 learns from them; in steady state θ1 is an RLS with λ1 on ψ = HP[φ1] and
+  // HP[e], HP(z) = 1 − z⁻¹·S'(z) = (1 − z⁻¹)/(1 − λ2·z⁻¹), with P11 ≈ (1 − λ1)/E[ψ²] (checked in the
+  // noise-free test). ψ is a sinusoid of power |HP(f_e)|²·Φ²/2; the linearised recursion
+  // ε1 ← (1 − P11·ψ²)·ε1 + P11·ψ·HP[e] is driven at DC by the spectrum of HP[e] at f_e, so
+  //   var(ε1) = P11·|HP(f_e)|²·S_e/2,
+  // which for HP = 1 and white noise is the textbook (1 − λ)/(1 + λ)·σ_e²/E[φ²]. P11 is read from the
   // estimator at the end of the run (it does not depend on the noise). Relative mass error σ = m·σ_ε1.
   // Assertions, against the noise-free run of the same script (quantisation and transient floor):
-  // - mass, one value at the end (the mass error is correlated over ~1/((1−λ1)·r) ≈ 180 s, longer
+  // - mass, one value at the end (the mass error is correlated over ~1/(1−λ1) updates = 100 s, longer
   //   than the window): |error| ≤ floor + 4σ (two-sided P ≈ 6e-5);
   // - grade, RMS over the last 60 s (600 updates, N_eff ≥ 600/39 ≥ 15 independent values, so the
   //   RMS has a relative sampling σ ≤ 1/√(2·15) = 0.18): rms ≤ floor_rms + σ·(1 + 4·0.18);
@@ -231,7 +313,7 @@ TEST_CASE("RlsMff: error with the default bus noise stays within the derived bou
 
   const Prediction pred = predict(truck, options, noise, noisy_est.diagnostics().p_inv_mass);
   const double sigma_mass_rel = pred.sigma_mass_rel, sigma_grade = pred.sigma_grade;
-  INFO("P1 = " << noisy_est.diagnostics().p_inv_mass << " 1/N², S_e = " << pred.s_e << " (m/s²)², HP = " << pred.hp);
+  INFO("P11 = " << noisy_est.diagnostics().p_inv_mass << " 1/N², S_e = " << pred.s_e << " (m/s²)², HP = " << pred.hp);
   INFO("predicted σ: mass " << 100.0 * sigma_mass_rel << " %, grade " << sigma_grade / wb::kDegToRad << " deg");
   INFO("noise-free: mass " << 100.0 * floor.final_mass_rel << " %, grade " << floor.max_grade_rad / wb::kDegToRad
                            << " deg (max over " << kWindow << " s)");
@@ -276,6 +358,45 @@ TEST_CASE("RlsMff: the noise prediction against an ensemble of seeds", "[.][vali
   CHECK(std::sqrt(sum_m2 / kSeeds) < 2.0 * pred.sigma_mass_rel);
   CHECK(std::sqrt(sum_m2 / kSeeds) > 0.5 * pred.sigma_mass_rel);
   CHECK(std::abs(bias_sum / kSeeds) < 4.0 * pred.sigma_mass_rel / std::sqrt(kSeeds));  // no noise-induced bias
+}
+
+TEST_CASE("RlsMff: stop-and-go city driving converges from the default start mass", "[rls_mff]") {
+  // Pins the closed-loop failure of the decoupled form (see rls_mff.hpp): on the demo study's UDDS
+  // it ended 9 % low for the laden truck and 8 % high for the empty one, without noise. Here: a
+  // synthetic city cycle, quantisation only (this is about convergence; noise has its own test),
+  // the default start 13 250 kg (laden: 30 % low, empty: 77 % high); requirement: valid and within
+  // 2 % from 300 s (4 cycles, ≈ 110 s of accepted updates) to the end (900 s). Measured: the joint
+  // form is within 0.5 % from 300 s on; the decoupled form ended −8.7 % / −8.5 % (laden, 0 / 2 %) and
+  // +15 % / +39 % (empty), up to 54 % off after 300 s.
+  const wb::NominalVehicle truck = wb::test::truck_4x2_19t();
+  for (const double mass : {19000.0, 7500.0}) {
+    for (const double grade_pct : {0.0, 2.0}) {
+      INFO("mass " << mass << " kg, grade " << grade_pct << " %");
+      const TruckScript script = city_script(truck, mass, grade_pct);
+      TruckSignalSimulator sim(truck, script, BusNoise{});
+      SignalSnapshot bus;
+      RlsMff est("mff", truck, RlsMffOptions{});
+      double max_err = 0.0, max_torque = 0.0;
+      bool always_valid = true;
+      run(est, sim, bus, 0.0, 900.0, [&](double t) {
+        max_torque = std::max(max_torque, script.net_torque_nm(t) / truck.reference_torque_nm + script.friction_fraction);
+        if (t < 300.0) return;
+        max_err = std::max(max_err, std::abs(est.estimate().mass_kg - mass) / mass);
+        always_valid = always_valid && est.estimate().valid;
+      });
+      const double accepted_s = 0.1 * static_cast<double>(est.diagnostics().accepted_updates);
+      INFO("max |mass error| after 300 s " << 100.0 * max_err << " %, final "
+           << 100.0 * (est.estimate().mass_kg - mass) / mass << " %, accepted " << accepted_s << " s of 900 s");
+      CHECK(max_err < 0.02);
+      CHECK(always_valid);
+      CHECK(est.diagnostics().p_losses == 0);
+      // the script is a plausible drive: the engine within its reference torque, the gate cutting
+      // the drive into short pieces without cutting it out
+      CHECK(max_torque <= 1.0);
+      CHECK(accepted_s > 250.0);
+      CHECK(accepted_s < 450.0);
+    }
+  }
 }
 
 TEST_CASE("RlsMff: braking, clutch and neutral hold the estimate", "[rls_mff]") {

@@ -88,6 +88,7 @@ void TruckSignalSimulator::advance_to(std::int64_t t_ms, SignalSnapshot& bus) {
     const double k3 = accel(t + 0.5 * h, v_ + 0.5 * h * k2, gear, clutch);
     const double k4 = accel(t + h, v_ + h * k3, gear, clutch);
     v_ += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    if (v_ < 0.0 && script_.hold_at_standstill) v_ = 0.0;  // stopped: the brakes hold it
     ++now_ms_;
     emit(now_ms_, bus);
   }

@@ -6,6 +6,7 @@
 /// Plant:  (m + m_rot(g))·v̇ = F_t − m·g·(C_r·cos θ + sin θ) − ½·ρ·C_dA·v² − F_brake,
 ///         F_t = T_net·i_g·i_0·η/r_w (η → 1/η for T_net < 0), F_t = 0 in neutral or with the clutch
 ///         pressed (then m_rot = J_w/r_w²), the same equations and parameters the estimator assumes.
+///         Optionally held at v = 0 once stopped (TruckScript::hold_at_standstill).
 /// Bus (period, phase [ms]): wheel speed 100/3 (1/256 km/h steps), actual torque 20/7 (1 % steps),
 /// engine speed 20/7, friction torque 250/11 (1 % steps), pedal 50/9, brake, clutch and gear 100/5.
 
@@ -31,6 +32,9 @@ struct TruckScript {
   std::function<int(double)> gear = [](double) { return 4; };          ///< gear(t), 0 = neutral
   std::function<bool(double)> clutch = [](double) { return false; };   ///< clutch pressed
   std::function<double(double)> brake_force_n = [](double) { return 0.0; };  ///< F_brake [N]; > 0 sets the switch
+  /// Clamp v ≥ 0: a vehicle that comes to rest stays there (brakes or static friction hold it)
+  /// instead of rolling backwards; for stop-and-go scripts.
+  bool hold_at_standstill = false;
   /// Optional fault: returns true when the frame of `id` at t should carry NaN.
   std::function<bool(SignalId, double)> nan_frame = [](SignalId, double) { return false; };
   /// Optional fault: returns true when the frame of `id` at t should not be sent at all.
