@@ -45,6 +45,17 @@ grep -q "bad.toml:[0-9]*:[0-9]*: key 'road.grade_pct': expected a number" "$work
 [ "$(wc -l < "$work/err.txt")" -eq 1 ] || fail "expected one line of error"
 [ ! -e "$work/bad_out" ] || fail "a failed run left an output directory"
 ls -a "$work" | grep -q partial && fail "a failed run left a partial directory"
+# Each kind of malformation: one line naming file:line:column and the key, exit 2, nothing written.
+check_bad() {  # description sed-expression expected-message-part
+  sed "s#\"vehicles/#\"$lib/vehicles/#; s#\"cycles/#\"$lib/cycles/#" "$lib/truck_udds_hdv.toml" | sed "$2" > "$work/bad2.toml"
+  expect_exit 2 "$1" "$wb" run "$work/bad2.toml" -o "$work/bad_out"
+  grep -q "bad2.toml:[0-9]*:[0-9]*: key '.*': .*$3" "$work/err.txt" || { fail "$1: message lacks location, key or '$3'"; cat "$work/err.txt"; }
+  [ ! -e "$work/bad_out" ] || fail "$1 left an output directory"
+}
+check_bad "unknown key" 's/^grade_pct = 2.0/grade_pcent = 2.0/' "unknown key"
+check_bad "out-of-range value" 's/^payload_kg = 11000/payload_kg = -5/' "is outside"
+check_bad "missing vehicle file" 's#truck_4x2_19t.toml#no_such_truck.toml#' "cannot open"
+check_bad "missing cycle file" 's#udds_hdv_heavy_duty.csv#no_such_cycle.csv#' "cannot open"
 expect_exit 2 "run of a missing file" "$wb" run "$work/none.toml" -o "$work/bad_out"
 [ ! -e "$work/bad_out" ] || fail "a missing scenario left an output directory"
 expect_exit 2 "unknown verb" "$wb" fly
