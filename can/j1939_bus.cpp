@@ -1,5 +1,7 @@
 #include "can/j1939_bus.hpp"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 #include "core/parameter_check.hpp"
@@ -62,7 +64,8 @@ void J1939Bus::schedule(std::size_t m) {
   Schedule& s = schedule_[m];
   const double jitter_s =
       timing.jitter_s > 0.0 ? (2.0 * jitter_.uniform() - 1.0) * timing.jitter_s : 0.0;
-  s.next_t_s = static_cast<double>(s.next_k) * timing.period_s + timing.phase_s + jitter_s;
+  // The bus starts at t = 0: a jitter cannot move frame 0 before it.
+  s.next_t_s = std::max(0.0, static_cast<double>(s.next_k) * timing.period_s + timing.phase_s + jitter_s);
 }
 
 void J1939Bus::emit(const TruthSample& before, const TruthSample& after,
@@ -73,8 +76,11 @@ void J1939Bus::emit(const TruthSample& before, const TruthSample& after,
       if (schedule_[i].next_t_s < schedule_[m].next_t_s) m = i;
     }
     const double t_s = schedule_[m].next_t_s;
-    if (t_s > after.t_s) return;
-    if (t_s > before.t_s) {
+    if (t_s > after.t_s) {
+      first_interval_ = false;
+      return;
+    }
+    if (t_s > before.t_s || (first_interval_ && t_s >= before.t_s)) {  // the first call covers its start too
       const double drop_probability = options_.messages[m].drop_probability;
       if (drop_probability > 0.0 && drop_.uniform() < drop_probability) {
         ++dropped_frames_;

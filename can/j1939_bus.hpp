@@ -60,8 +60,9 @@ class J1939Bus {
   J1939Bus(const BusOptions& bus, const SensorOptions& sensors, double reference_torque_nm,
            std::uint64_t run_seed);
 
-  /// Appends, in time order, the frames whose time falls in (before.t_s, after.t_s]. Calls must
-  /// cover consecutive intervals; frames at or before before.t_s that were not emitted are lost.
+  /// Appends, in time order, the frames whose time falls in (before.t_s, after.t_s] — the first call
+  /// also takes a frame at before.t_s itself (a phase of 0). Calls must cover consecutive intervals;
+  /// frames at or before before.t_s that were not emitted are lost.
   void emit(const TruthSample& before, const TruthSample& after, std::vector<CanFrame>& out);
 
   /// Frames lost to drop_probability so far.
@@ -83,6 +84,7 @@ class J1939Bus {
   RandomStream jitter_;
   RandomStream drop_;
   std::uint64_t dropped_frames_ = 0;
+  bool first_interval_ = true;  // the first emit covers [before, after], later ones (before, after]
 };
 
 }  // namespace wb

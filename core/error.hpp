@@ -48,6 +48,12 @@ class RunFailure : public std::runtime_error {
 /// Formats "file:line:column: key: " for a location (parts that are unknown are left out).
 std::string format_location(const SourceLocation& where);
 
+/// Throws InputError(what) unless `condition` holds: for options and values a user gave.
+inline void require_input(bool condition, const std::string& what) {
+  if (!condition) throw InputError(what);
+}
+
+/// Throws InternalError for a failed WB_CHECK (use the macro, which adds the place).
 [[noreturn]] void fail_check(const char* condition, const char* file, int line, const std::string& what);
 
 }  // namespace wb

@@ -21,8 +21,8 @@ struct Estimate {
 class Estimator {
  public:
   virtual ~Estimator() = default;
-  /// Called every tick at time t_s after the decoder has applied the frames received up to t_s.
-  /// Implementations look at SignalValue::count to tell new data from held data.
+  /// Called after each decoded frame, at the frame's time t_s, with the snapshot holding every frame
+  /// up to it. Implementations look at SignalValue::count to tell new data from held data.
   virtual void update(double t_s, const SignalSnapshot& signals) = 0;
   /// The current estimate.
   virtual Estimate estimate() const = 0;

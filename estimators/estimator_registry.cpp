@@ -82,7 +82,7 @@ std::unique_ptr<Estimator> make_rls_mff(const std::string& name, const Estimator
   o.regression.settle_s = option(info, v, "settle_s");
   o.min_excitation_mps2 = option(info, v, "min_excitation_mps2");
   const double n = option(info, v, "min_excited_updates");
-  WB_CHECK(n == std::floor(n), "rls_mff: min_excited_updates = " + std::to_string(n) + " must be an integer");
+  require_input(n == std::floor(n), "rls_mff: min_excited_updates = " + std::to_string(n) + " must be an integer");
   o.min_excited_updates = static_cast<std::uint32_t>(n);
   return std::make_unique<RlsMff>(name, vehicle, o);
 }

@@ -39,7 +39,8 @@ const std::vector<EstimatorInfo>& estimator_catalog();
 const EstimatorInfo* find_estimator(const std::string& type);
 
 /// Builds an estimator of `type` called `name`. `options` must hold only keys of that type, within
-/// range (the loader has checked them); missing keys take defaults. Throws InternalError otherwise.
+/// range (the loader has checked them; InternalError otherwise); missing keys take defaults.
+/// Throws InputError for a combination the ranges cannot express (e.g. p0 above its clamp).
 std::unique_ptr<Estimator> make_estimator(const std::string& type, const std::string& name,
                                           const EstimatorOptionValues& options, const NominalVehicle& vehicle);
 

@@ -9,12 +9,12 @@
 namespace wb {
 
 void LongitudinalRegression::Options::validate() const {
-  WB_CHECK(std::isfinite(speed_period_s) && speed_period_s > 0.0,
+  require_input(std::isfinite(speed_period_s) && speed_period_s > 0.0,
            "longitudinal regression: speed_period_s = " + std::to_string(speed_period_s) + " must be > 0");
-  WB_CHECK(std::isfinite(filter_cutoff_hz) && filter_cutoff_hz > 0.0 && filter_cutoff_hz < 0.5 / speed_period_s,
+  require_input(std::isfinite(filter_cutoff_hz) && filter_cutoff_hz > 0.0 && filter_cutoff_hz < 0.5 / speed_period_s,
            "longitudinal regression: filter_cutoff_hz = " + std::to_string(filter_cutoff_hz) +
                " must be in (0, 0.5/speed_period_s)");
-  WB_CHECK(std::isfinite(min_speed_mps) && min_speed_mps >= 0.0,
+  require_input(std::isfinite(min_speed_mps) && min_speed_mps >= 0.0,
            "longitudinal regression: min_speed_mps = " + std::to_string(min_speed_mps) + " must be >= 0");
   UpdateGate::Options{shift_hold_s, settle_s}.validate();
 }

@@ -70,7 +70,7 @@ class LongitudinalRegression {
     double min_speed_mps = 10.0 / 3.6;  ///< no update below this speed [m/s], ≥ 0
     double shift_hold_s = 1.0;      ///< no update this long after a gear change or clutch release [s]
     double settle_s = 2.0;          ///< the gate conditions must hold this long first [s]
-    /// Throws InternalError naming the first invalid setting.
+    /// Throws InputError naming the first invalid setting.
     void validate() const;
   };
 

@@ -11,10 +11,10 @@ namespace wb {
 
 LowPassFilter::LowPassFilter(double cutoff_hz, double sample_period_s)
     : cutoff_hz_(cutoff_hz), sample_period_s_(sample_period_s) {
-  WB_CHECK(std::isfinite(sample_period_s) && sample_period_s > 0.0,
+  require_input(std::isfinite(sample_period_s) && sample_period_s > 0.0,
            "low-pass filter: sample_period_s = " + std::to_string(sample_period_s) + " must be > 0");
   const double nyquist_hz = 0.5 / sample_period_s;
-  WB_CHECK(std::isfinite(cutoff_hz) && cutoff_hz > 0.0 && cutoff_hz < nyquist_hz,
+  require_input(std::isfinite(cutoff_hz) && cutoff_hz > 0.0 && cutoff_hz < nyquist_hz,
            "low-pass filter: cutoff_hz = " + std::to_string(cutoff_hz) + " must be in (0, " +
                std::to_string(nyquist_hz) + ") Hz (Nyquist of the sample period)");
   const double k = std::tan(kPi * cutoff_hz * sample_period_s);

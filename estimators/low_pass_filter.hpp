@@ -23,7 +23,7 @@ namespace wb {
 /// Second-order Butterworth low-pass, bilinear transform with pre-warping (see file comment).
 class LowPassFilter {
  public:
-  /// A filter with cut-off `cutoff_hz` for samples `sample_period_s` apart. Throws InternalError
+  /// A filter with cut-off `cutoff_hz` for samples `sample_period_s` apart. Throws InputError
   /// unless 0 < cutoff_hz < 0.5/sample_period_s (Nyquist) and sample_period_s > 0.
   LowPassFilter(double cutoff_hz, double sample_period_s);
 

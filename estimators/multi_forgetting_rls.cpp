@@ -20,15 +20,15 @@ std::string setting(const char* name, int i, double value) {
 template <int N>
 void MultiForgettingRls<N>::Options::validate() const {
   for (int i = 0; i < N; ++i) {
-    WB_CHECK(std::isfinite(lambda(i)) && lambda(i) > 0.0 && lambda(i) <= 1.0,
+    require_input(std::isfinite(lambda(i)) && lambda(i) > 0.0 && lambda(i) <= 1.0,
              setting("lambda", i, lambda(i)) + " is outside (0, 1]");
-    WB_CHECK(!std::isnan(p_min(i)) && p_min(i) >= 0.0 && std::isfinite(p_min(i)),
+    require_input(!std::isnan(p_min(i)) && p_min(i) >= 0.0 && std::isfinite(p_min(i)),
              setting("p_min", i, p_min(i)) + " must be finite and >= 0");
-    WB_CHECK(!std::isnan(p_max(i)) && p_max(i) >= p_min(i) && p_max(i) > 0.0,
+    require_input(!std::isnan(p_max(i)) && p_max(i) >= p_min(i) && p_max(i) > 0.0,
              setting("p_max", i, p_max(i)) + " must be > 0 and >= p_min");
-    WB_CHECK(std::isfinite(p0(i)) && p0(i) > 0.0, setting("p0", i, p0(i)) + " must be finite and > 0");
-    WB_CHECK(p0(i) >= p_min(i) && p0(i) <= p_max(i), setting("p0", i, p0(i)) + " is outside [p_min, p_max]");
-    WB_CHECK(!std::isnan(theta_min(i)) && !std::isnan(theta_max(i)) && theta_min(i) <= theta_max(i),
+    require_input(std::isfinite(p0(i)) && p0(i) > 0.0, setting("p0", i, p0(i)) + " must be finite and > 0");
+    require_input(p0(i) >= p_min(i) && p0(i) <= p_max(i), setting("p0", i, p0(i)) + " is outside [p_min, p_max]");
+    require_input(!std::isnan(theta_min(i)) && !std::isnan(theta_max(i)) && theta_min(i) <= theta_max(i),
              setting("theta_min", i, theta_min(i)) + " must be <= theta_max");
   }
 }

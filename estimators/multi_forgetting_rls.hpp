@@ -68,7 +68,7 @@ class MultiForgettingRls {
     Vector p_max = Vector::Constant(std::numeric_limits<double>::infinity());  ///< upper clamp of the P diagonal
     Vector theta_min = Vector::Constant(-std::numeric_limits<double>::infinity());  ///< projection, lower
     Vector theta_max = Vector::Constant(std::numeric_limits<double>::infinity());   ///< projection, upper
-    /// Throws InternalError naming the first setting that is NaN or out of its domain.
+    /// Throws InputError naming the first setting that is NaN or out of its domain.
     void validate() const;
   };
 

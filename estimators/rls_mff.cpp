@@ -13,7 +13,7 @@ namespace {
 constexpr double kMaxGradeTerm = 0.5;  // |C_r·cos θ + sin θ| ≤ 0.5: grades up to about ±29°
 
 void check(bool ok, const char* key, double value, const char* range) {
-  WB_CHECK(ok, std::string("rls_mff: ") + key + " = " + std::to_string(value) + " is outside " + range);
+  require_input(ok, std::string("rls_mff: ") + key + " = " + std::to_string(value) + " is outside " + range);
 }
 
 }  // namespace

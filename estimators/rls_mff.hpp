@@ -92,7 +92,7 @@ struct RlsMffOptions {
   LongitudinalRegression::Options regression;  ///< pre-filter cut-off, speed period, gate
   double min_excitation_mps2 = 0.05; ///< an update counts as excited above this |φ1 − φ̄1|/m̂ [m/s²]
   std::uint32_t min_excited_updates = 100;  ///< excited updates before the estimate is valid [-]
-  /// Throws InternalError naming the first invalid option.
+  /// Throws InputError naming the first invalid option.
   void validate() const;
 };
 

@@ -8,8 +8,8 @@
 namespace wb {
 
 void UpdateGate::Options::validate() const {
-  WB_CHECK(std::isfinite(hold_s) && hold_s >= 0.0, "update gate: hold_s = " + std::to_string(hold_s) + " must be >= 0");
-  WB_CHECK(std::isfinite(settle_s) && settle_s >= 0.0,
+  require_input(std::isfinite(hold_s) && hold_s >= 0.0, "update gate: hold_s = " + std::to_string(hold_s) + " must be >= 0");
+  require_input(std::isfinite(settle_s) && settle_s >= 0.0,
            "update gate: settle_s = " + std::to_string(settle_s) + " must be >= 0");
 }
 

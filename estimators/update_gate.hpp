@@ -22,7 +22,7 @@ class UpdateGate {
   struct Options {
     double hold_s = 1.0;    ///< time after a gear change or clutch release with no update [s], ≥ 0
     double settle_s = 2.0;  ///< time the conditions must hold before updates are accepted [s], ≥ 0
-    /// Throws InternalError for a NaN or negative time.
+    /// Throws InputError for a NaN or negative time.
     void validate() const;
   };
 

@@ -1,8 +1,11 @@
 #include "montecarlo/study.hpp"
 
+#include <algorithm>
+
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "core/parameter_check.hpp"
 #include "core/random_stream.hpp"
 #include "road_profiles/road.hpp"
 #include "scenarios/scenario_loader.hpp"
@@ -27,11 +30,20 @@ StudySpec load_study(const std::string& path) {
     s.base = read_scenario(scenario_root);
   }
   TomlTable factors = root.table("factors");
-  const double max_payload = 2.0 * (s.base.vehicle.max_mass_kg - s.base.vehicle.unladen_mass_kg);
-  s.payload_kg = factors.has("payload_kg") ? factors.numbers("payload_kg", 0.0, max_payload, "kg")
+  s.payload_kg = factors.has("payload_kg") ? factors.numbers("payload_kg", 0.0, max_payload_kg(s.base.vehicle), "kg")
                                            : std::vector<double>{s.base.truth.payload_kg};
   s.grade_pct = factors.has("grade_pct") ? factors.numbers("grade_pct", -40.0, 40.0, "%")
                                          : std::vector<double>{grade_rad_to_pct(s.base.road_grade_rad.front())};
+  // A repeated level would merge two cells into one in the summary.
+  const auto reject_repeats = [&](const std::string& key, const std::vector<double>& levels) {
+    for (std::size_t i = 1; i < levels.size(); ++i) {
+      if (std::find(levels.begin(), levels.begin() + static_cast<long>(i), levels[i]) != levels.begin() + static_cast<long>(i)) {
+        throw InputError(factors.where(key), "level " + format_number(levels[i]) + " is given twice");
+      }
+    }
+  };
+  reject_repeats("payload_kg", s.payload_kg);
+  reject_repeats("grade_pct", s.grade_pct);
   factors.finish();
   root.finish();
   return s;

@@ -93,12 +93,13 @@ RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
       for (const CanFrame& f : frames) {
         decoder.decode(f, snapshot);
         if (sinks.bus_log) sinks.bus_log->write(f);
+        // Every frame reaches the estimators before the next can overwrite it, whatever the tick.
+        for (auto& estimator : estimators) estimator->update(f.t_s, snapshot);
       }
       result.frames += frames.size();
       const bool trace = (k + 1) % trace_every == 0;
       if (trace && sinks.truth_csv) write_truth_row(*sinks.truth_csv, after, driver.target_speed_mps(t_end));
       for (std::size_t i = 0; i < estimators.size(); ++i) {
-        estimators[i]->update(t_end, snapshot);
         const Estimate e = estimators[i]->estimate();
         accumulators[i].add(after, e);
         if (trace && sinks.estimates_csv) write_estimate_row(*sinks.estimates_csv, t_end, estimators[i]->name(), e);

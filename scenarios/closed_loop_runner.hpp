@@ -6,8 +6,9 @@
 ///      clutch lock and standstill);
 ///   3. the bus emits every frame due in (t, t + Δt], each sampled from the truth interpolated at its
 ///      own time by the sensors, with noise and J1939 quantisation;
-///   4. the decoder applies the frames to the SignalSnapshot, in time order;
-///   5. every estimator updates from the snapshot at t + Δt;
+///   4. the decoder applies the frames to the SignalSnapshot, in time order, and after each frame
+///      every estimator updates at the frame's time (so results do not depend on the tick);
+///   5. every estimator's estimate is read at t + Δt;
 ///   6. metrics accumulate truth against estimate; traces are written at their own period.
 
 #include <cstdint>

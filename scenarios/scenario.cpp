@@ -4,13 +4,17 @@
 
 namespace wb {
 
+double max_payload_kg(const VehicleModel& v) {
+  return std::min(2.0 * (v.max_mass_kg - v.unladen_mass_kg), 2e5 - v.unladen_mass_kg);
+}
+
 VehicleParams true_vehicle(const ScenarioSpec& scenario) {
   const TruthDeviation& d = scenario.truth;
   VehicleParams p{scenario.vehicle.body, scenario.vehicle.driveline};
   p.body.mass_kg = scenario.vehicle.unladen_mass_kg + d.payload_kg;
   p.body.rolling_resistance_coeff *= d.rolling_resistance_scale;
   p.body.drag_area_m2 *= d.drag_area_scale;
-  p.driveline.final_drive_efficiency = std::min(1.0, p.driveline.final_drive_efficiency * d.driveline_efficiency_scale);
+  p.driveline.final_drive_efficiency *= d.driveline_efficiency_scale;  // ≤ 1: the loader bounds the scale
   p.driveline.accessory_torque_nm += d.accessory_torque_nm;
   return p;
 }

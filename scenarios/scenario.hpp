@@ -71,6 +71,9 @@ struct ScenarioSpec {
   double trace_period_s = 0.1;        ///< period of truth.csv and estimates.csv rows [s]
 };
 
+/// Largest payload a scenario may load: twice the rated payload (overload studies), and a total
+/// mass within what the plant accepts (BodyParams: 2e5 kg).
+double max_payload_kg(const VehicleModel& vehicle);
 /// The true vehicle of a scenario: the nominal one with its payload and deviations applied.
 VehicleParams true_vehicle(const ScenarioSpec& scenario);
 /// What the calibration engineer believes: the nominal vehicle, for estimators.

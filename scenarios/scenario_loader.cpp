@@ -3,11 +3,18 @@
 #include <cmath>
 #include <filesystem>
 
+#include "core/parameter_check.hpp"
 #include "core/units.hpp"
 #include "road_profiles/road.hpp"
 
 namespace wb {
 namespace {
+
+// x is a whole multiple of step, up to rounding.
+bool is_multiple(double x, double step) {
+  const double n = x / step;
+  return n >= 1.0 - 1e-9 && std::abs(n - std::round(n)) <= 1e-6 * n;
+}
 
 std::vector<double> scaled(std::vector<double> values, double factor) {
   for (double& v : values) v *= factor;
@@ -40,6 +47,17 @@ void read_optional_table(TomlTable& parent, const std::string& key, Fn&& fn) {
   if (auto t = parent.table_if(key)) {
     fn(*t);
     t->finish();
+  }
+}
+
+// Runs a parameter struct's validate() and reports a failure at the table it was read from: the
+// per-key ranges above are the first line, validate() sees what they cannot (combinations).
+template <typename Fn>
+void revalidate(const SourceLocation& where, Fn&& validate) {
+  try {
+    validate();
+  } catch (const InputError& e) {
+    throw InputError(where, e.what());
   }
 }
 
@@ -81,11 +99,12 @@ void read_road(TomlTable& t, ScenarioSpec& s) {
 
 void read_truth(TomlTable& t, ScenarioSpec& s) {
   TruthDeviation& d = s.truth;
-  const double max_payload = 2.0 * (s.vehicle.max_mass_kg - s.vehicle.unladen_mass_kg);
-  d.payload_kg = t.number_or("payload_kg", d.payload_kg, 0.0, max_payload, "kg");
+  d.payload_kg = t.number_or("payload_kg", d.payload_kg, 0.0, max_payload_kg(s.vehicle), "kg");
   d.rolling_resistance_scale = t.number_or("rolling_resistance_scale", d.rolling_resistance_scale, 0.2, 5.0, "");
   d.drag_area_scale = t.number_or("drag_area_scale", d.drag_area_scale, 0.2, 5.0, "");
-  d.driveline_efficiency_scale = t.number_or("driveline_efficiency_scale", d.driveline_efficiency_scale, 0.5, 1.2, "");
+  // The true efficiency must stay a fraction: the scale's upper end is 1 / nominal efficiency.
+  const double max_scale = 1.0 / s.vehicle.driveline.final_drive_efficiency;
+  d.driveline_efficiency_scale = t.number_or("driveline_efficiency_scale", d.driveline_efficiency_scale, 0.5, max_scale, "");
   d.accessory_torque_nm = t.number_or("accessory_torque_nm", d.accessory_torque_nm, 0.0, 1000.0, "N·m");
 }
 
@@ -128,18 +147,16 @@ void read_bus(TomlTable& t, BusOptions& bus) {
       MessageTiming& timing = bus.messages[i];
       timing.period_s = mt.number_or("period_s", timing.period_s, 0.001, 10.0, "s");
       timing.phase_s = mt.number_or("phase_s", timing.phase_s, 0.0, timing.period_s, "s");
+      if (timing.phase_s >= timing.period_s) throw InputError(mt.where("phase_s"), "must be below period_s");
       timing.jitter_s = mt.number_or("jitter_s", timing.jitter_s, 0.0, 0.5 * timing.period_s, "s");
+      if (timing.jitter_s >= 0.5 * timing.period_s) throw InputError(mt.where("jitter_s"), "must be below period_s / 2");
       timing.drop_probability = mt.number_or("drop_probability", timing.drop_probability, 0.0, 1.0, "");
     });
   }
-  try {
-    bus.validate();  // the open ends of the ranges (a phase below its period) are checked here
-  } catch (const InputError& e) {
-    throw InputError(t.where(""), e.what());
-  }
+  revalidate(t.where(""), [&] { bus.validate(); });
 }
 
-EstimatorSpec read_estimator(TomlTable& t) {
+EstimatorSpec read_estimator(TomlTable& t, const VehicleModel& vehicle) {
   EstimatorSpec e;
   e.type = t.string("type");
   const EstimatorInfo* info = find_estimator(e.type);
@@ -151,6 +168,13 @@ EstimatorSpec read_estimator(TomlTable& t) {
   e.name = t.string_or("name", e.type);
   for (const EstimatorOption& o : info->options) {
     e.options[o.key] = t.number_or(o.key, o.default_value, o.min, o.max, "");
+  }
+  // Build it once: combinations the per-key ranges cannot express (p0 above its clamp, a cut-off
+  // above Nyquist, a fraction where an integer is due) are reported here, at the table.
+  try {
+    make_estimator(e.type, e.name, e.options, nominal_vehicle(vehicle));
+  } catch (const InputError& error) {
+    throw InputError(t.where(""), error.what());
   }
   return e;
 }
@@ -168,7 +192,7 @@ VehicleModel read_vehicle(TomlTable& v) {
   m.name = v.string("name");
   m.description = v.string_or("description", "");
   m.unladen_mass_kg = v.number("unladen_mass_kg", 100.0, 200000.0, "kg");
-  m.max_mass_kg = v.number("max_mass_kg", m.unladen_mass_kg, 400000.0, "kg");
+  m.max_mass_kg = v.number("max_mass_kg", m.unladen_mass_kg, 200000.0, "kg");
   read_table(v, "body", [&](TomlTable& t) {
     BodyParams& b = m.body;
     b.mass_kg = m.unladen_mass_kg;
@@ -194,11 +218,7 @@ VehicleModel read_vehicle(TomlTable& v) {
   });
   v.finish();
   // The loaders' ranges are the user-facing checks; validate() catches combinations they cannot see.
-  try {
-    VehicleParams{m.body, m.driveline}.validate();
-  } catch (const InputError& e) {
-    throw InputError(v.where(""), e.what());
-  }
+  revalidate(v.where(""), [&] { VehicleParams{m.body, m.driveline}.validate(); });
   return m;
 }
 
@@ -206,10 +226,12 @@ ScenarioSpec read_scenario(TomlTable& root) {
   ScenarioSpec s;
   s.source_file = root.file();
   double duration_s = 0.0;
+  SourceLocation duration_key;
   read_table(root, "scenario", [&](TomlTable& t) {
     s.name = t.string("name");
-    s.tick_s = t.number_or("tick_s", s.tick_s, 1e-4, 0.1, "s");
+    s.tick_s = t.number_or("tick_s", s.tick_s, 1e-4, 0.01, "s");  // 10 ms or less (DESIGN.md decision 5)
     duration_s = t.number_or("duration_s", 0.0, 0.0, 1e6, "s");
+    duration_key = t.where(t.has("duration_s") ? "duration_s" : "");
     s.seed = static_cast<std::uint64_t>(t.integer_or("seed", 1, 0, std::numeric_limits<long long>::max()));
     if (t.has("vehicle") == root.has("vehicle")) {
       throw InputError(t.where(""), "give the vehicle either as 'scenario.vehicle = \"file.toml\"' or as an inline [vehicle] table, once");
@@ -231,10 +253,18 @@ ScenarioSpec read_scenario(TomlTable& root) {
     s.road_grade_rad = {0.0};
   }
   read_table(root, "driver", [&](TomlTable& t) { read_driver(t, s); });
-  read_optional_table(root, "sensors", [&](TomlTable& t) { read_sensors(t, s.sensors); });
+  s.duration_s = duration_s > 0.0 ? duration_s : s.cycle->duration_s();
+  if (!is_multiple(s.duration_s, s.tick_s)) {
+    throw InputError(duration_key, "duration_s = " + format_number(s.duration_s) + " is not a whole number of ticks of " +
+                                       format_number(s.tick_s) + " s");
+  }
+  read_optional_table(root, "sensors", [&](TomlTable& t) {
+    read_sensors(t, s.sensors);
+    revalidate(t.where(""), [&] { s.sensors.validate(); });
+  });
   read_optional_table(root, "bus", [&](TomlTable& t) { read_bus(t, s.bus); });
   for (TomlTable& t : root.tables("estimator")) {
-    s.estimators.push_back(read_estimator(t));
+    s.estimators.push_back(read_estimator(t, s.vehicle));
     for (std::size_t i = 0; i + 1 < s.estimators.size(); ++i) {
       if (s.estimators[i].name == s.estimators.back().name) {
         throw InputError(t.where("name"), "estimator name '" + s.estimators.back().name + "' is used twice; give each a distinct name");
@@ -244,10 +274,13 @@ ScenarioSpec read_scenario(TomlTable& root) {
   }
   if (s.estimators.empty()) throw InputError(root.where(""), "no [[estimator]] given; a scenario needs at least one");
   read_optional_table(root, "metrics", [&](TomlTable& t) {
-    s.metrics.score_after_s = t.number_or("score_after_s", s.metrics.score_after_s, 0.0, 1e6, "s");
+    s.metrics.score_after_s = t.number_or("score_after_s", s.metrics.score_after_s, 0.0, s.duration_s - s.tick_s, "s");
   });
   read_optional_table(root, "output", [&](TomlTable& t) {
     s.trace_period_s = t.number_or("trace_period_s", s.trace_period_s, s.tick_s, 100.0, "s");
+    if (!is_multiple(s.trace_period_s, s.tick_s)) {
+      throw InputError(t.where("trace_period_s"), "must be a whole number of ticks (tick_s = " + format_number(s.tick_s) + " s)");
+    }
   });
   root.finish();
 
@@ -260,7 +293,7 @@ ScenarioSpec read_scenario(TomlTable& root) {
   for (const double ratio : s.vehicle.driveline.gearbox.ratios) {
     s.driver.engine_speed_per_speed.push_back(ratio * s.vehicle.driveline.final_drive_ratio / s.vehicle.body.wheel_radius_m);
   }
-  s.duration_s = duration_s > 0.0 ? duration_s : s.cycle->duration_s();
+  revalidate(root.where("driver"), [&] { s.driver.validate(); });
   return s;
 }
 

@@ -58,12 +58,8 @@ SourceLocation TomlTable::where(const std::string& key) const {
   return location_of(*table_, file_, key.empty() ? prefix_ : path_of(key));
 }
 
-bool TomlTable::has(const std::string& key) const { return table_->get(key) != nullptr; }
+bool TomlTable::has(const std::string& key) { return lookup(key) != nullptr; }
 
-std::string TomlTable::type_of(const std::string& key) const {
-  const toml::node* node = table_->get(key);
-  return node ? type_name(*node) : "nothing";
-}
 
 const toml::node* TomlTable::lookup(const std::string& key) {
   if (std::find(asked_.begin(), asked_.end(), key) == asked_.end()) asked_.push_back(key);

@@ -45,10 +45,8 @@ class TomlTable {
   std::optional<TomlTable> table_if(const std::string& key);
   /// An optional array of tables ([[key]]); empty when absent.
   std::vector<TomlTable> tables(const std::string& key);
-  /// True when the key is present (marks nothing as read).
-  bool has(const std::string& key) const;
-  /// The node's type name for a present key ("string", "table", ...).
-  std::string type_of(const std::string& key) const;
+  /// True when the key is present; the key counts as accepted here.
+  bool has(const std::string& key);
   /// Throws InputError for the first key present but never looked up, listing the accepted keys.
   void finish() const;
 

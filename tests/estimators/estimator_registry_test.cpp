@@ -60,9 +60,9 @@ TEST_CASE("estimator registry: make_estimator applies defaults and checks keys",
 
   CHECK_THROWS_AS(wb::make_estimator("rls_mff", "x", {{"lambda", 0.99}}, truck), wb::InternalError);
   CHECK_THROWS_AS(wb::make_estimator("rls_mff", "x", {{"lambda_mass", 1.5}}, truck), wb::InternalError);
-  CHECK_THROWS_AS(wb::make_estimator("rls_mff", "x", {{"min_excited_updates", 2.5}}, truck), wb::InternalError);
+  CHECK_THROWS_AS(wb::make_estimator("rls_mff", "x", {{"min_excited_updates", 2.5}}, truck), wb::InputError);
   CHECK_THROWS_AS(wb::make_estimator("rls_mff", "x", {{"p0_inv_mass_per_n2", 1e-6}}, truck),
-                  wb::InternalError);  // p0 above the default p_max
+                  wb::InputError);  // p0 above the default p_max
   CHECK_THROWS_AS(wb::make_estimator("kalman", "x", {}, truck), wb::InternalError);
   wb::NominalVehicle broken = truck;
   broken.wheel_radius_m = 0.0;

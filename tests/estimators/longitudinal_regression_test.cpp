@@ -23,13 +23,13 @@ TEST_CASE("LongitudinalRegression: construction and invalid options", "[longitud
   CHECK_FALSE(model.update(0.01, SignalSnapshot{}));  // nothing ever received: no sample, no crash
   auto bad = defaults();
   bad.filter_cutoff_hz = 5.0;  // Nyquist of 0.1 s
-  CHECK_THROWS_AS(LongitudinalRegression(truck, bad), wb::InternalError);
+  CHECK_THROWS_AS(LongitudinalRegression(truck, bad), wb::InputError);
   bad = defaults();
   bad.min_speed_mps = -1.0;
-  CHECK_THROWS_AS(LongitudinalRegression(truck, bad), wb::InternalError);
+  CHECK_THROWS_AS(LongitudinalRegression(truck, bad), wb::InputError);
   bad = defaults();
   bad.settle_s = -1.0;
-  CHECK_THROWS_AS(LongitudinalRegression(truck, bad), wb::InternalError);
+  CHECK_THROWS_AS(LongitudinalRegression(truck, bad), wb::InputError);
 }
 
 TEST_CASE("LongitudinalRegression: steady climb matches the hand calculation", "[longitudinal_regression]") {

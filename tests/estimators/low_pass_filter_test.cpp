@@ -17,11 +17,11 @@ TEST_CASE("LowPassFilter: construction and defaults", "[low_pass_filter]") {
 }
 
 TEST_CASE("LowPassFilter: invalid parameters throw", "[low_pass_filter]") {
-  CHECK_THROWS_AS(LowPassFilter(0.0, 0.1), wb::InternalError);
-  CHECK_THROWS_AS(LowPassFilter(-1.0, 0.1), wb::InternalError);
-  CHECK_THROWS_AS(LowPassFilter(5.0, 0.1), wb::InternalError);  // at Nyquist
-  CHECK_THROWS_AS(LowPassFilter(1.0, 0.0), wb::InternalError);
-  CHECK_THROWS_AS(LowPassFilter(std::nan(""), 0.1), wb::InternalError);
+  CHECK_THROWS_AS(LowPassFilter(0.0, 0.1), wb::InputError);
+  CHECK_THROWS_AS(LowPassFilter(-1.0, 0.1), wb::InputError);
+  CHECK_THROWS_AS(LowPassFilter(5.0, 0.1), wb::InputError);  // at Nyquist
+  CHECK_THROWS_AS(LowPassFilter(1.0, 0.0), wb::InputError);
+  CHECK_THROWS_AS(LowPassFilter(std::nan(""), 0.1), wb::InputError);
 }
 
 TEST_CASE("LowPassFilter: DC gain is 1", "[low_pass_filter]") {

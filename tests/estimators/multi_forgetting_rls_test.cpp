@@ -38,15 +38,15 @@ TEST_CASE("MultiForgettingRls: invalid options throw", "[multi_forgetting_rls]")
     edit(o);
     return Rls2(o, Rls2::Vector::Zero());
   };
-  CHECK_THROWS_AS(make([](Rls2::Options& o) { o.lambda(0) = 0.0; }), wb::InternalError);
-  CHECK_THROWS_AS(make([](Rls2::Options& o) { o.lambda(1) = -0.5; }), wb::InternalError);
-  CHECK_THROWS_AS(make([](Rls2::Options& o) { o.lambda(1) = 1.0001; }), wb::InternalError);
-  CHECK_THROWS_AS(make([](Rls2::Options& o) { o.lambda(0) = std::nan(""); }), wb::InternalError);
-  CHECK_THROWS_AS(make([](Rls2::Options& o) { o.p0(0) = -1.0; }), wb::InternalError);
-  CHECK_THROWS_AS(make([](Rls2::Options& o) { o.p0(1) = 0.0; }), wb::InternalError);
-  CHECK_THROWS_AS(make([](Rls2::Options& o) { o.p_min(0) = -1e-9; }), wb::InternalError);
-  CHECK_THROWS_AS(make([](Rls2::Options& o) { o.p_max(0) = 0.5; }), wb::InternalError);  // p0 = 1 > p_max
-  CHECK_THROWS_AS(make([](Rls2::Options& o) { o.theta_min(1) = 1.0; o.theta_max(1) = 0.0; }), wb::InternalError);
+  CHECK_THROWS_AS(make([](Rls2::Options& o) { o.lambda(0) = 0.0; }), wb::InputError);
+  CHECK_THROWS_AS(make([](Rls2::Options& o) { o.lambda(1) = -0.5; }), wb::InputError);
+  CHECK_THROWS_AS(make([](Rls2::Options& o) { o.lambda(1) = 1.0001; }), wb::InputError);
+  CHECK_THROWS_AS(make([](Rls2::Options& o) { o.lambda(0) = std::nan(""); }), wb::InputError);
+  CHECK_THROWS_AS(make([](Rls2::Options& o) { o.p0(0) = -1.0; }), wb::InputError);
+  CHECK_THROWS_AS(make([](Rls2::Options& o) { o.p0(1) = 0.0; }), wb::InputError);
+  CHECK_THROWS_AS(make([](Rls2::Options& o) { o.p_min(0) = -1e-9; }), wb::InputError);
+  CHECK_THROWS_AS(make([](Rls2::Options& o) { o.p_max(0) = 0.5; }), wb::InputError);  // p0 = 1 > p_max
+  CHECK_THROWS_AS(make([](Rls2::Options& o) { o.theta_min(1) = 1.0; o.theta_max(1) = 0.0; }), wb::InputError);
   CHECK_NOTHROW(make([](Rls2::Options& o) { o.lambda(0) = 1.0; o.lambda(1) = 0.01; }));
   CHECK_THROWS_AS(Rls2(Rls2::Options{}, Rls2::Vector(std::nan(""), 0.0)), wb::InternalError);
 }

@@ -235,12 +235,12 @@ TEST_CASE("RlsMff: invalid options throw", "[rls_mff]") {
     edit(o);
     return RlsMff("x", truck, o);
   };
-  CHECK_THROWS_AS(make([](RlsMffOptions& o) { o.lambda_mass = 0.0; }), wb::InternalError);
-  CHECK_THROWS_AS(make([](RlsMffOptions& o) { o.lambda_grade = 1.1; }), wb::InternalError);
-  CHECK_THROWS_AS(make([](RlsMffOptions& o) { o.p0_inv_mass = -1e-9; }), wb::InternalError);
-  CHECK_THROWS_AS(make([](RlsMffOptions& o) { o.p0_grade_term = 1.0; }), wb::InternalError);  // > p_max
-  CHECK_THROWS_AS(make([](RlsMffOptions& o) { o.initial_mass_kg = std::nan(""); }), wb::InternalError);
-  CHECK_THROWS_AS(make([](RlsMffOptions& o) { o.regression.filter_cutoff_hz = 6.0; }), wb::InternalError);
+  CHECK_THROWS_AS(make([](RlsMffOptions& o) { o.lambda_mass = 0.0; }), wb::InputError);
+  CHECK_THROWS_AS(make([](RlsMffOptions& o) { o.lambda_grade = 1.1; }), wb::InputError);
+  CHECK_THROWS_AS(make([](RlsMffOptions& o) { o.p0_inv_mass = -1e-9; }), wb::InputError);
+  CHECK_THROWS_AS(make([](RlsMffOptions& o) { o.p0_grade_term = 1.0; }), wb::InputError);  // > p_max
+  CHECK_THROWS_AS(make([](RlsMffOptions& o) { o.initial_mass_kg = std::nan(""); }), wb::InputError);
+  CHECK_THROWS_AS(make([](RlsMffOptions& o) { o.regression.filter_cutoff_hz = 6.0; }), wb::InputError);
 }
 
 TEST_CASE("RlsMff: noise-free bus recovers mass and grade", "[rls_mff]") {

@@ -12,8 +12,8 @@ TEST_CASE("UpdateGate: construction and invalid options", "[update_gate]") {
   CHECK(gate.options().hold_s == 1.0);
   CHECK(gate.options().settle_s == 2.0);
   CHECK_FALSE(gate.conditions_holding());
-  CHECK_THROWS_AS(UpdateGate(UpdateGate::Options{-1.0, 1.0}), wb::InternalError);
-  CHECK_THROWS_AS(UpdateGate(UpdateGate::Options{1.0, std::nan("")}), wb::InternalError);
+  CHECK_THROWS_AS(UpdateGate(UpdateGate::Options{-1.0, 1.0}), wb::InputError);
+  CHECK_THROWS_AS(UpdateGate(UpdateGate::Options{1.0, std::nan("")}), wb::InputError);
 }
 
 TEST_CASE("UpdateGate: settle, hold and close", "[update_gate]") {
