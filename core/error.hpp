@@ -39,6 +39,12 @@ class InternalError : public std::logic_error {
   using std::logic_error::logic_error;
 };
 
+/// Writing an output failed (disk full, permissions changed under us): a runtime failure, exit 3.
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// A run that cannot go on (solver failure, NaN state). Recorded as a failed run, not fatal to a study.
 class RunFailure : public std::runtime_error {
  public:

@@ -18,15 +18,38 @@ std::string unique_suffix() {
   return std::to_string(now) + "-" + std::to_string(counter++);
 }
 
+// True for the working directory and every folder above it: replacing one would pull the floor away.
+bool holds_working_directory(const fs::path& target) {
+  std::error_code ec;
+  const fs::path t = fs::weakly_canonical(target, ec);
+  fs::path cwd = fs::current_path(ec);
+  for (; !cwd.empty(); cwd = cwd.parent_path()) {
+    if (cwd == t) return true;
+    if (cwd == cwd.parent_path()) break;
+  }
+  return false;
+}
+
+void check_replaceable(const fs::path& target, const std::string& marker) {
+  std::error_code ec;
+  if (!fs::exists(target, ec)) return;
+  const std::string name = target.string();
+  if (!fs::is_directory(target, ec)) throw InputError("output path '" + name + "' exists and is not a directory");
+  if (holds_working_directory(target)) {
+    throw InputError("output directory '" + name + "' is the working directory or above it; give a new directory");
+  }
+  if (fs::is_empty(target, ec) || fs::exists(target / marker, ec)) return;
+  throw InputError("output directory '" + name + "' exists and is not an earlier weighbridge output (it has no " +
+                   marker + "); give a new or empty directory");
+}
+
 }  // namespace
 
-StagedDirectory::StagedDirectory(std::string final_path) : final_path_(std::move(final_path)) {
-  fs::path target = fs::path(final_path_).lexically_normal();
+StagedDirectory::StagedDirectory(std::string final_path, std::string marker) {
+  fs::path target = fs::path(final_path).lexically_normal();
   if (target.filename().empty()) target = target.parent_path();  // "out/" → "out"
   final_path_ = target.string();
-  if (fs::exists(target) && !fs::is_directory(target)) {
-    throw InputError("output path '" + final_path_ + "' exists and is not a directory");
-  }
+  check_replaceable(target, marker);
   const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::error_code ec;
   fs::create_directories(parent, ec);
@@ -42,7 +65,24 @@ StagedDirectory::~StagedDirectory() {
   fs::remove_all(staging_path_, ec);
 }
 
-std::string StagedDirectory::file(const std::string& name) const { return (fs::path(staging_path_) / name).string(); }
+std::string StagedDirectory::path_of(const std::string& name) const { return (fs::path(staging_path_) / name).string(); }
+
+std::ofstream StagedDirectory::open(const std::string& name) const {
+  std::ofstream out(path_of(name));
+  if (!out) throw OutputError("cannot write '" + name + "' beside '" + final_path_ + "'");
+  return out;
+}
+
+void StagedDirectory::close(std::ofstream& out, const std::string& name) const {
+  out.close();
+  if (!out) throw OutputError("writing '" + name + "' into '" + final_path_ + "' failed (disk full?)");
+}
+
+void StagedDirectory::write(const std::string& name, const std::function<void(std::ostream&)>& fill) const {
+  std::ofstream out = open(name);
+  fill(out);
+  close(out, name);
+}
 
 void StagedDirectory::commit() {
   std::error_code ec;
@@ -50,10 +90,14 @@ void StagedDirectory::commit() {
   if (fs::exists(final_path_)) {
     old_path = staging_path_ + ".old";
     fs::rename(final_path_, old_path, ec);
-    if (ec) throw InputError("cannot replace '" + final_path_ + "': " + ec.message());
+    if (ec) throw OutputError("cannot replace '" + final_path_ + "': " + ec.message());
   }
   fs::rename(staging_path_, final_path_, ec);
-  if (ec) throw InputError("cannot move the output into '" + final_path_ + "': " + ec.message());
+  if (ec) {
+    std::error_code restore;
+    if (!old_path.empty()) fs::rename(old_path, final_path_, restore);  // put the earlier output back
+    throw OutputError("cannot move the output into '" + final_path_ + "': " + ec.message());
+  }
   committed_ = true;
   if (!old_path.empty()) fs::remove_all(old_path, ec);
 }

@@ -2,7 +2,11 @@
 /// @file
 /// An output directory that appears whole or not at all (DESIGN.md decision 7): files are written
 /// into a hidden sibling, and commit() swaps it into place. Destroyed uncommitted, it leaves no trace.
+/// It never deletes what it did not write: an existing directory is replaced only when it is empty
+/// or holds the marker file of an earlier output of the same kind.
 
+#include <fstream>
+#include <functional>
 #include <string>
 
 namespace wb {
@@ -10,18 +14,25 @@ namespace wb {
 /// A directory being written; `final_path` is untouched until commit().
 class StagedDirectory {
  public:
-  /// Creates the staging sibling of `final_path` (its parent must exist or be creatable).
-  explicit StagedDirectory(std::string final_path);
+  /// Creates the staging sibling of `final_path`. Throws InputError if `final_path` is a file, the
+  /// working directory or one of its parents, or a non-empty directory without `marker` in it.
+  StagedDirectory(std::string final_path, std::string marker);
   ~StagedDirectory();
   StagedDirectory(const StagedDirectory&) = delete;
   StagedDirectory& operator=(const StagedDirectory&) = delete;
 
-  /// Path of a file inside the staging directory.
-  std::string file(const std::string& name) const;
-  /// Replaces `final_path` (and whatever it held) with the staged directory.
+  /// Opens file `name` in the staging directory; throws OutputError if it cannot.
+  std::ofstream open(const std::string& name) const;
+  /// Closes a file opened by open(); throws OutputError if anything written to it was lost.
+  void close(std::ofstream& out, const std::string& name) const;
+  /// Writes file `name` through `fill` (open, fill, close).
+  void write(const std::string& name, const std::function<void(std::ostream&)>& fill) const;
+  /// Replaces `final_path` with the staged directory (the old one is restored if that fails).
   void commit();
 
  private:
+  std::string path_of(const std::string& name) const;
+
   std::string final_path_;
   std::string staging_path_;
   bool committed_ = false;

@@ -1,6 +1,7 @@
 #include "drivers/drive_cycle.hpp"
 
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <vector>
@@ -68,6 +69,16 @@ DriveCycle DriveCycle::load_csv(const std::string& path) {
   }
   if (t.size() < 2) throw InputError(SourceLocation{path, line_number, 0, ""}, "a drive cycle needs at least two rows");
   return DriveCycle(stem(path), LinearTable(std::move(t), std::move(v)));
+}
+
+void write_cycle_csv(std::ostream& out, const DriveCycle& cycle) {
+  const LinearTable& table = cycle.table();
+  out << "t_s,speed_kmh\n";
+  char row[64];
+  for (std::size_t i = 0; i < table.x().size(); ++i) {
+    std::snprintf(row, sizeof row, "%.17g,%.17g\n", table.x()[i], table.y()[i] / kKmhToMps);
+    out << row;
+  }
 }
 
 double DriveCycle::accel_mps2(double t_s, double half_window_s) const {

@@ -3,6 +3,7 @@
 /// A drive cycle as data: target speed against time, read from a CSV file `t_s,speed_kmh`
 /// (the format of ../shared/data/cycles/ and scenarios/library/cycles/).
 
+#include <ostream>
 #include <string>
 
 #include "core/linear_table.hpp"
@@ -24,6 +25,8 @@ class DriveCycle {
   double accel_mps2(double t_s, double half_window_s) const;
   /// Time of the last breakpoint [s].
   double duration_s() const { return speed_.x().back(); }
+  /// The breakpoints: time [s] and speed [m/s].
+  const LinearTable& table() const { return speed_; }
   /// Name (the file's stem).
   const std::string& name() const { return name_; }
 
@@ -31,5 +34,8 @@ class DriveCycle {
   std::string name_;
   LinearTable speed_;
 };
+
+/// Writes a cycle as `t_s,speed_kmh` rows, the format load_csv() reads.
+void write_cycle_csv(std::ostream& out, const DriveCycle& cycle);
 
 }  // namespace wb

@@ -11,11 +11,6 @@
 namespace wb {
 namespace {
 
-std::ofstream open_output(const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw InputError("cannot write '" + path + "'");
-  return out;
-}
 
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
@@ -42,25 +37,22 @@ nlohmann::json metrics_json(const ScenarioSpec& scenario, const RunResult& r) {
 }  // namespace
 
 RunResult run_to_directory(const ScenarioSpec& scenario, const std::string& directory) {
-  StagedDirectory dir(directory);
-  {
-    std::ofstream resolved = open_output(dir.file("scenario.resolved.toml"));
-    write_resolved_scenario(resolved, scenario);
-    std::ofstream dbc = open_output(dir.file("bus.dbc"));
-    write_dbc(dbc);
-  }
-  std::ofstream truth = open_output(dir.file("truth.csv"));
-  std::ofstream estimates = open_output(dir.file("estimates.csv"));
-  std::ofstream log = open_output(dir.file("bus.log"));
+  StagedDirectory dir(directory, "metrics.json");
+  // The cycle travels with the run, so the directory re-runs anywhere: weighbridge run DIR/scenario.resolved.toml.
+  ScenarioSpec resolved = scenario;
+  resolved.cycle_path = "cycle.csv";
+  dir.write("cycle.csv", [&](std::ostream& out) { write_cycle_csv(out, *scenario.cycle); });
+  dir.write("scenario.resolved.toml", [&](std::ostream& out) { write_resolved_scenario(out, resolved); });
+  dir.write("bus.dbc", [&](std::ostream& out) { write_dbc(out); });
+  std::ofstream truth = dir.open("truth.csv");
+  std::ofstream estimates = dir.open("estimates.csv");
+  std::ofstream log = dir.open("bus.log");
   CandumpWriter bus_log(log);
   const RunResult result = run_closed_loop(scenario, RunSinks{&truth, &estimates, &bus_log});
-  for (std::ofstream* f : {&truth, &estimates, &log}) {
-    f->close();
-    if (!*f) throw InputError("writing the traces into '" + directory + "' failed (disk full?)");
-  }
-  std::ofstream metrics = open_output(dir.file("metrics.json"));
-  metrics << metrics_json(scenario, result).dump(2) << '\n';
-  metrics.close();
+  dir.close(truth, "truth.csv");
+  dir.close(estimates, "estimates.csv");
+  dir.close(log, "bus.log");
+  dir.write("metrics.json", [&](std::ostream& out) { out << metrics_json(scenario, result).dump(2) << '\n'; });
   dir.commit();
   return result;
 }

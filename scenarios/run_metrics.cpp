@@ -21,8 +21,9 @@ void MetricsAccumulator::add(const TruthSample& truth, const Estimate& estimate)
   const bool valid = estimate.valid && std::isfinite(estimate.mass_kg);
   const double error_pct = valid ? (estimate.mass_kg - truth.mass_kg) / truth.mass_kg * 100.0 : std::nan("");
   last_error_pct_ = error_pct;
-  inside_5_now_ = valid && std::abs(error_pct) <= 5.0;
-  if (!inside_5_now_) last_outside_5_s_ = truth.t_s;
+  const bool inside_5 = valid && std::abs(error_pct) <= 5.0;
+  if (inside_5 && !inside_5_now_) entered_5_s_ = truth.t_s;  // entered (again) at this tick
+  inside_5_now_ = inside_5;
   if (truth.t_s < options_.score_after_s) return;
   ++scored_;
   if (!valid) return;
@@ -40,7 +41,7 @@ EstimatorMetrics MetricsAccumulator::result() const {
   EstimatorMetrics m;
   m.final_mass_error_pct = last_error_pct_;
   if (valid_ > 0) m.rms_mass_error_pct = std::sqrt(sum_sq_mass_ / static_cast<double>(valid_));
-  if (inside_5_now_) m.time_to_5pct_s = last_outside_5_s_;
+  if (inside_5_now_) m.time_to_5pct_s = entered_5_s_;
   if (scored_ > 0) {
     m.share_within_10pct = static_cast<double>(within_10_) / static_cast<double>(scored_);
     m.valid_share = static_cast<double>(valid_) / static_cast<double>(scored_);

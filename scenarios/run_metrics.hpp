@@ -54,7 +54,7 @@ class MetricsAccumulator {
   double sum_sq_mass_ = 0.0;
   double sum_sq_grade_ = 0.0;
   double last_error_pct_ = std::nan("");
-  double last_outside_5_s_ = 0.0;  // time of the last tick not valid or outside ±5 %
+  double entered_5_s_ = 0.0;  // first tick of the current stretch valid and within ±5 %
   bool inside_5_now_ = false;
 };
 

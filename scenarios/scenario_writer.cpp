@@ -1,6 +1,5 @@
 #include "scenarios/scenario_writer.hpp"
 
-#include <filesystem>
 #include <toml++/toml.h>
 
 #include "core/units.hpp"
@@ -86,7 +85,7 @@ void write_resolved_scenario(std::ostream& out, const ScenarioSpec& s) {
                             {"driveline_efficiency_scale", s.truth.driveline_efficiency_scale},
                             {"accessory_torque_nm", s.truth.accessory_torque_nm}}},
       {"road", toml::table{{"distance_m", to_array(s.road_distance_m)}, {"grade_pct", to_array(grade_pct)}}},
-      {"driver", toml::table{{"cycle", std::filesystem::absolute(s.cycle_path).lexically_normal().string()},
+      {"driver", toml::table{{"cycle", s.cycle_path},
                              {"speed_gain_per_s", d.speed_gain_per_s},
                              {"integral_gain_per_s2", d.integral_gain_per_s2},
                              {"accel_window_s", d.accel_window_s},

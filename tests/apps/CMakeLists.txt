@@ -3,6 +3,6 @@ add_test(NAME cli_verbs_and_exit_codes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:weighbridge> ${PROJECT_SOURCE_DIR}/scenarios/library
                  ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
 add_test(NAME run_outputs_read_by_python_can_and_canmatrix
-         COMMAND ${CMAKE_COMMAND} -E env /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_run_outputs.py
-                 ${CMAKE_CURRENT_BINARY_DIR}/cli_work/run)
-set_tests_properties(run_outputs_read_by_python_can_and_canmatrix PROPERTIES DEPENDS cli_verbs_and_exit_codes)
+         COMMAND sh -c "\"$1\" run \"$2\" -o \"$3\" && /usr/bin/python3 \"$4\" \"$3\"" check
+                 $<TARGET_FILE:weighbridge> ${PROJECT_SOURCE_DIR}/scenarios/library/truck_udds_hdv.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/python_check_run ${CMAKE_CURRENT_SOURCE_DIR}/check_run_outputs.py)

@@ -50,6 +50,7 @@ check_bad() {  # description sed-expression expected-message-part
   sed "s#\"vehicles/#\"$lib/vehicles/#; s#\"cycles/#\"$lib/cycles/#" "$lib/truck_udds_hdv.toml" | sed "$2" > "$work/bad2.toml"
   expect_exit 2 "$1" "$wb" run "$work/bad2.toml" -o "$work/bad_out"
   grep -q "bad2.toml:[0-9]*:[0-9]*: key '.*': .*$3" "$work/err.txt" || { fail "$1: message lacks location, key or '$3'"; cat "$work/err.txt"; }
+  [ "$(wc -l < "$work/err.txt")" -eq 1 ] || fail "$1: expected one line of error"
   [ ! -e "$work/bad_out" ] || fail "$1 left an output directory"
 }
 check_bad "unknown key" 's/^grade_pct = 2.0/grade_pcent = 2.0/' "unknown key"
@@ -58,6 +59,12 @@ check_bad "missing vehicle file" 's#truck_4x2_19t.toml#no_such_truck.toml#' "can
 check_bad "missing cycle file" 's#udds_hdv_heavy_duty.csv#no_such_cycle.csv#' "cannot open"
 expect_exit 2 "run of a missing file" "$wb" run "$work/none.toml" -o "$work/bad_out"
 [ ! -e "$work/bad_out" ] || fail "a missing scenario left an output directory"
+# An output path that is not an earlier weighbridge output is never replaced.
+mkdir -p "$work/precious" && echo "keep me" > "$work/precious/notes.txt"
+expect_exit 2 "run into a foreign directory" "$wb" run "$lib/truck_udds_hdv.toml" -o "$work/precious"
+grep -q "not an earlier weighbridge output" "$work/err.txt" || fail "no clear message for a foreign output directory"
+[ "$(cat "$work/precious/notes.txt")" = "keep me" ] || fail "a foreign directory was touched"
+expect_exit 0 "run into an earlier run" "$wb" run "$lib/truck_udds_hdv.toml" -o "$work/run"
 expect_exit 2 "unknown verb" "$wb" fly
 expect_exit 2 "missing -o" "$wb" run "$lib/truck_udds_hdv.toml"
 expect_exit 2 "bad thread count" "$wb" sweep "$lib/truck_mass_grade_demo.toml" -o "$work/x" --threads 0

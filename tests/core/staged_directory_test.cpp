@@ -39,18 +39,23 @@ std::vector<std::string> list(const fs::path& dir) {
   return names;
 }
 
+/// Writes `text` as file `name` of the staged directory.
+void put(const StagedDirectory& staged, const std::string& name, const std::string& text) {
+  staged.write(name, [&](std::ostream& out) { out << text; });
+}
+
 }  // namespace
 
 TEST_CASE("staged files appear in the final directory only after commit", "[staged_directory]") {
   ScratchDir scratch;
   const fs::path final_dir = scratch.path() / "run_0001";
-  StagedDirectory staged(final_dir.string());
-  const fs::path truth = staged.file("truth.csv");
-  CHECK(truth.parent_path() != final_dir);
-  CHECK(truth.parent_path().parent_path() == scratch.path());  // a sibling, so rename stays on one filesystem
-  write_text(truth, "t_s,speed_mps\n0,0\n");
-  write_text(staged.file("metrics.json"), "{}");
+  StagedDirectory staged(final_dir.string(), "metrics.json");
+  put(staged, "truth.csv", "t_s,speed_mps\n0,0\n");
+  put(staged, "metrics.json", "{}");
   CHECK_FALSE(fs::exists(final_dir));
+  const auto names = list(scratch.path());
+  REQUIRE(names.size() == 1);
+  CHECK(names.front().rfind(".run_0001.partial-", 0) == 0);  // a hidden sibling, so rename stays on one filesystem
 
   staged.commit();
   REQUIRE(fs::is_directory(final_dir));
@@ -63,47 +68,70 @@ TEST_CASE("an uncommitted staged directory leaves nothing behind", "[staged_dire
   ScratchDir scratch;
   const fs::path final_dir = scratch.path() / "out";
   {
-    StagedDirectory staged(final_dir.string());
-    write_text(staged.file("partial.csv"), "half a file");
-    fs::create_directories(fs::path(staged.file("sub")) / "deeper");
+    StagedDirectory staged(final_dir.string(), "metrics.json");
+    std::ofstream half = staged.open("partial.csv");
+    half << "half a file";
     CHECK(list(scratch.path()).size() == 1);  // the hidden staging sibling exists while writing
   }
   CHECK_FALSE(fs::exists(final_dir));
   CHECK(list(scratch.path()).empty());  // neither the final directory nor a hidden ".out.partial-*"
 }
 
-TEST_CASE("an uncommitted staged directory leaves an existing directory untouched", "[staged_directory]") {
+TEST_CASE("an uncommitted staged directory leaves an earlier output untouched", "[staged_directory]") {
   ScratchDir scratch;
   const fs::path final_dir = scratch.path() / "out";
   fs::create_directories(final_dir);
-  write_text(final_dir / "old.csv", "old");
+  write_text(final_dir / "metrics.json", "old");
   {
-    StagedDirectory staged(final_dir.string());
-    write_text(staged.file("new.csv"), "new");
-    CHECK(list(final_dir) == std::vector<std::string>{"old.csv"});
+    StagedDirectory staged(final_dir.string(), "metrics.json");
+    put(staged, "new.csv", "new");
+    CHECK(list(final_dir) == std::vector<std::string>{"metrics.json"});
   }
-  CHECK(list(final_dir) == std::vector<std::string>{"old.csv"});
+  CHECK(list(final_dir) == std::vector<std::string>{"metrics.json"});
   CHECK(list(scratch.path()) == std::vector<std::string>{"out"});
 }
 
-TEST_CASE("commit replaces an existing directory's contents", "[staged_directory]") {
+TEST_CASE("commit replaces an earlier output of the same kind", "[staged_directory]") {
   ScratchDir scratch;
   const fs::path final_dir = scratch.path() / "out";
-  fs::create_directories(final_dir / "old_sub");
-  write_text(final_dir / "old.csv", "old");
+  fs::create_directories(final_dir);
+  write_text(final_dir / "metrics.json", "old");
   write_text(final_dir / "shared.csv", "old version");
-  StagedDirectory staged(final_dir.string());
-  write_text(staged.file("shared.csv"), "new version");
+  StagedDirectory staged(final_dir.string(), "metrics.json");
+  put(staged, "shared.csv", "new version");
   staged.commit();
   CHECK(list(final_dir) == std::vector<std::string>{"shared.csv"});
   CHECK(read_text(final_dir / "shared.csv") == "new version");
   CHECK(list(scratch.path()) == std::vector<std::string>{"out"});  // the ".old" copy is removed
 }
 
+TEST_CASE("a directory that is not an earlier output is never replaced", "[staged_directory]") {
+  ScratchDir scratch;
+  const fs::path precious = scratch.path() / "home";
+  fs::create_directories(precious);
+  write_text(precious / "thesis.tex", "years of work");
+  CHECK_THROWS_WITH(StagedDirectory(precious.string(), "metrics.json"),
+                    Catch::Contains(precious.string()) && Catch::Contains("not an earlier weighbridge output"));
+  CHECK(read_text(precious / "thesis.tex") == "years of work");
+  CHECK(list(scratch.path()) == std::vector<std::string>{"home"});
+  CHECK_THROWS_WITH(StagedDirectory(".", "metrics.json"), Catch::Contains("working directory"));
+  CHECK_THROWS_WITH(StagedDirectory("..", "metrics.json"), Catch::Contains("working directory"));
+}
+
+TEST_CASE("an empty existing directory is filled", "[staged_directory]") {
+  ScratchDir scratch;
+  const fs::path empty = scratch.path() / "out";
+  fs::create_directories(empty);
+  StagedDirectory staged(empty.string(), "metrics.json");
+  put(staged, "a.txt", "a");
+  staged.commit();
+  CHECK(read_text(empty / "a.txt") == "a");
+}
+
 TEST_CASE("a trailing slash names the same directory", "[staged_directory]") {
   ScratchDir scratch;
-  StagedDirectory staged((scratch.path() / "out").string() + "/");
-  write_text(staged.file("a.txt"), "a");
+  StagedDirectory staged((scratch.path() / "out").string() + "/", "metrics.json");
+  put(staged, "a.txt", "a");
   staged.commit();
   CHECK(read_text(scratch.path() / "out" / "a.txt") == "a");
   CHECK(list(scratch.path()) == std::vector<std::string>{"out"});
@@ -112,8 +140,8 @@ TEST_CASE("a trailing slash names the same directory", "[staged_directory]") {
 TEST_CASE("a missing parent directory is created", "[staged_directory]") {
   ScratchDir scratch;
   const fs::path final_dir = scratch.path() / "study" / "runs" / "0001";
-  StagedDirectory staged(final_dir.string());
-  write_text(staged.file("a.txt"), "a");
+  StagedDirectory staged(final_dir.string(), "metrics.json");
+  put(staged, "a.txt", "a");
   staged.commit();
   CHECK(read_text(final_dir / "a.txt") == "a");
 }
@@ -122,9 +150,9 @@ TEST_CASE("a path that is an existing regular file throws InputError", "[staged_
   ScratchDir scratch;
   const fs::path file = scratch.path() / "out";
   write_text(file, "precious");
-  CHECK_THROWS_AS(StagedDirectory(file.string()), InputError);
-  CHECK_THROWS_WITH(StagedDirectory(file.string()), Catch::Contains(file.string()) &&
-                                                        Catch::Contains("not a directory"));
+  CHECK_THROWS_AS(StagedDirectory(file.string(), "metrics.json"), InputError);
+  CHECK_THROWS_WITH(StagedDirectory(file.string(), "metrics.json"),
+                    Catch::Contains(file.string()) && Catch::Contains("not a directory"));
   CHECK(read_text(file) == "precious");
   CHECK(list(scratch.path()) == std::vector<std::string>{"out"});
 }
