@@ -40,7 +40,7 @@ BENCHMARK(BM_PlantTick);
 // Sensors and J1939 encoding of one 10 ms tick (about one frame on average).
 void BM_BusEmitTick(benchmark::State& state) {
   const wb::ScenarioSpec& s = highway();
-  wb::J1939Bus bus(s.bus, s.sensors, 700.0, 1);
+  wb::J1939Bus bus(s.bus, s.sensors, s.vehicle.driveline.engine.reference_torque_nm, 1);
   wb::TruthSample a, b;
   a.speed_mps = b.speed_mps = 22.0;
   a.engine_speed_radps = b.engine_speed_radps = 190.0;
@@ -60,7 +60,7 @@ BENCHMARK(BM_BusEmitTick);
 // Decoding one frame into the snapshot.
 void BM_DecodeFrame(benchmark::State& state) {
   const wb::ScenarioSpec& s = highway();
-  wb::J1939Bus bus(s.bus, s.sensors, 700.0, 1);
+  wb::J1939Bus bus(s.bus, s.sensors, s.vehicle.driveline.engine.reference_torque_nm, 1);
   wb::TruthSample a, b;
   b.t_s = 1.0;
   std::vector<wb::CanFrame> frames;

@@ -26,6 +26,5 @@ double LinearTable::operator()(double x) const {
   return y_[i] + w * (y_[i + 1] - y_[i]);
 }
 
-double LinearTable::max_y() const { return *std::max_element(y_.begin(), y_.end()); }
 
 }  // namespace wb

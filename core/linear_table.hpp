@@ -21,8 +21,6 @@ class LinearTable {
   const std::vector<double>& x() const { return x_; }
   /// The breakpoints' ordinates.
   const std::vector<double>& y() const { return y_; }
-  /// Largest y over the breakpoints.
-  double max_y() const;
 
  private:
   std::vector<double> x_;

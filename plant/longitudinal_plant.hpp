@@ -60,6 +60,8 @@ class LongitudinalPlant {
   ClutchState clutch_state() const { return clutch_; }
   /// Internal CVODE steps so far (for benchmarks).
   long integrator_steps() const { return integrator_->steps(); }
+  /// CVODE re-initialisations so far: one per jump of the right-hand side (for benchmarks).
+  long integrator_reinits() const { return integrator_->reinits(); }
   /// The true parameters.
   const VehicleParams& params() const { return params_; }
 

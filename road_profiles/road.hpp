@@ -21,8 +21,6 @@ class Road {
 
   /// Grade at distance s [rad], positive uphill.
   double grade_rad(double distance_m) const { return grade_(distance_m); }
-  /// The breakpoints, for writing the road back out.
-  const LinearTable& grade_breakpoints() const { return grade_; }
 
  private:
   explicit Road(LinearTable grade) : grade_(std::move(grade)) {}

@@ -112,6 +112,7 @@ RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
     result.failure = failure.what();
   }
   result.integrator_steps = plant.integrator_steps();
+  result.integrator_reinits = plant.integrator_reinits();
   for (const MetricsAccumulator& a : accumulators) result.metrics.push_back(a.result());
   return result;
 }

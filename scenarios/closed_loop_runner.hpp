@@ -41,6 +41,7 @@ struct RunResult {
   std::vector<EstimatorMetrics> metrics;   ///< one per estimator, in scenario order
   std::uint64_t frames = 0;                ///< CAN frames sent
   long integrator_steps = 0;               ///< CVODE internal steps
+  long integrator_reinits = 0;             ///< CVODE re-initialisations (gear, clutch, standstill)
 };
 
 /// What the driver sees of the plant as it stands (step 1 of the tick).

@@ -24,6 +24,7 @@ nlohmann::json metrics_json(const ScenarioSpec& scenario, const RunResult& r) {
   j["true_mass_kg"] = r.true_mass_kg;
   j["frames"] = r.frames;
   j["integrator_steps"] = r.integrator_steps;
+  j["integrator_reinits"] = r.integrator_reinits;
   nlohmann::json estimators = nlohmann::json::object();
   for (std::size_t i = 0; i < r.metrics.size(); ++i) {
     nlohmann::json m;

@@ -10,6 +10,16 @@
 namespace wb::test {
 
 /// A truck accelerating gently: every continuous quantity linear in time, so interpolation is exact.
+/// Sensor options with every noise off (biases stay 0): values are exact up to quantisation.
+inline SensorOptions noise_free() {
+  SensorOptions options;
+  options.wheel_speed_sigma_mps = 0.0;
+  options.engine_speed_sigma_radps = 0.0;
+  options.actual_torque_sigma = 0.0;
+  options.accelerator_pedal_sigma = 0.0;
+  return options;
+}
+
 inline TruthSample ramp_truth(double t_s) {
   TruthSample truth;
   truth.t_s = t_s;

@@ -15,14 +15,6 @@ namespace {
 constexpr double kReferenceTorqueNm = 2000.0;
 constexpr std::uint64_t kSeed = 11;
 
-SensorOptions noise_free() {
-  SensorOptions options;
-  options.wheel_speed_sigma_mps = 0.0;
-  options.engine_speed_sigma_radps = 0.0;
-  options.actual_torque_sigma = 0.0;
-  options.accelerator_pedal_sigma = 0.0;
-  return options;
-}
 
 // Half of each signal's resolution, in SI.
 double half_step_si(SignalId id) {
@@ -47,7 +39,7 @@ TEST_CASE("bus then decoder gives back the truth within quantisation", "[can][de
   TruthSample later = truth;
   later.t_s = 1.0;
 
-  J1939Bus bus(BusOptions{}, noise_free(), kReferenceTorqueNm, kSeed);
+  J1939Bus bus(BusOptions{}, test::noise_free(), kReferenceTorqueNm, kSeed);
   std::vector<CanFrame> frames;
   bus.emit(truth, later, frames);
   J1939Decoder decoder;

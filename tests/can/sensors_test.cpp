@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "tests/can/bus_test_support.hpp"
 
 namespace wb {
 namespace {
@@ -27,14 +28,6 @@ TruthSample cruising_truth() {
   return truth;
 }
 
-SensorOptions noise_free() {
-  SensorOptions options;
-  options.wheel_speed_sigma_mps = 0.0;
-  options.engine_speed_sigma_radps = 0.0;
-  options.actual_torque_sigma = 0.0;
-  options.accelerator_pedal_sigma = 0.0;
-  return options;
-}
 
 TEST_CASE("sensor defaults", "[can][sensors]") {
   const SensorOptions options;
@@ -48,7 +41,7 @@ TEST_CASE("sensor defaults", "[can][sensors]") {
 }
 
 TEST_CASE("zero noise measures the truth exactly", "[can][sensors]") {
-  Sensors sensors(noise_free(), kReferenceTorqueNm, kSeed);
+  Sensors sensors(test::noise_free(), kReferenceTorqueNm, kSeed);
   const TruthSample truth = cruising_truth();
   CHECK(sensors.measure(SignalId::kWheelSpeed, truth) == 20.0);
   CHECK(sensors.measure(SignalId::kEngineSpeed, truth) == 150.0);
@@ -62,7 +55,7 @@ TEST_CASE("zero noise measures the truth exactly", "[can][sensors]") {
 }
 
 TEST_CASE("biases add to the truth", "[can][sensors]") {
-  SensorOptions options = noise_free();
+  SensorOptions options = test::noise_free();
   options.wheel_speed_bias_mps = 0.1;
   options.actual_torque_bias = -0.02;
   Sensors sensors(options, kReferenceTorqueNm, kSeed);

@@ -25,7 +25,6 @@ TEST_CASE("a table returns its values at the breakpoints", "[linear_table]") {
   CHECK(table(25.0) == -1.0);
   CHECK(table.x() == V{0.0, 10.0, 20.0, 25.0});
   CHECK(table.y() == V{1.0, 3.0, -1.0, -1.0});
-  CHECK(table.max_y() == 3.0);
 }
 
 TEST_CASE("a table interpolates linearly between breakpoints", "[linear_table]") {
@@ -55,7 +54,6 @@ TEST_CASE("a single-point table is constant", "[linear_table]") {
     CAPTURE(x);
     CHECK(table(x) == -0.25);
   }
-  CHECK(table.max_y() == -0.25);
 }
 
 TEST_CASE("invalid tables throw InternalError", "[linear_table]") {

@@ -15,7 +15,6 @@ TEST_CASE("a constant-grade road has the same grade everywhere", "[road]") {
     CAPTURE(s);
     CHECK(road.grade_rad(s) == 0.03);
   }
-  CHECK(road.grade_breakpoints().x().size() == 1);
 }
 
 TEST_CASE("a grade table interpolates linearly and is constant past its ends", "[road]") {
@@ -28,8 +27,6 @@ TEST_CASE("a grade table interpolates linearly and is constant past its ends", "
   CHECK(road.grade_rad(250.0) == Approx(-0.0025).margin(1e-15));
   CHECK(road.grade_rad(-5.0) == 0.0);
   CHECK(road.grade_rad(1e6) == -0.01);
-  CHECK(road.grade_breakpoints().x() == std::vector<double>{0.0, 100.0, 300.0});
-  CHECK(road.grade_breakpoints().y() == std::vector<double>{0.0, 0.02, -0.01});
 }
 
 TEST_CASE("an invalid grade table is an internal error", "[road]") {

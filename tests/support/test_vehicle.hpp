@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// A truck-like vehicle for unit tests, built in code so plant tests do not depend on the loaders.
-/// Numbers follow scenarios/library/vehicles/truck_4x2_19t.toml where it matters.
+/// The numbers are those of scenarios/library/vehicles/truck_4x2_19t.toml at rated payload;
+/// tests/scenarios/scenario_test.cpp holds the two together.
 
 #include "core/units.hpp"
 #include "plant/vehicle_params.hpp"
@@ -19,9 +20,11 @@ inline VehicleParams truck_params() {
   p.body.wheel_inertia_kgm2 = 75.0;
   p.body.max_brake_force_n = 120000.0;
   EngineParams& e = p.driveline.engine;
-  for (double rpm : {600.0, 1000.0, 1200.0, 2000.0, 2400.0, 2600.0}) e.speed_radps.push_back(rpm * kRpmToRadPerS);
-  e.full_load_torque_nm = {350.0, 600.0, 700.0, 700.0, 593.0, 0.0};
-  e.friction_torque_nm = {45.0, 50.0, 53.0, 64.0, 72.0, 76.0};
+  for (double rpm : {600.0, 800.0, 1000.0, 1200.0, 2000.0, 2200.0, 2400.0, 2600.0}) {
+    e.speed_radps.push_back(rpm * kRpmToRadPerS);
+  }
+  e.full_load_torque_nm = {350.0, 450.0, 600.0, 700.0, 700.0, 645.0, 593.0, 0.0};
+  e.friction_torque_nm = {49.0, 51.0, 53.0, 55.0, 67.0, 70.0, 73.0, 77.0};
   e.idle_speed_radps = 600.0 * kRpmToRadPerS;
   e.launch_speed_radps = 1000.0 * kRpmToRadPerS;
   e.inertia_kgm2 = 1.35;
