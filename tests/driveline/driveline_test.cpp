@@ -39,16 +39,16 @@ TEST_CASE("overall ratio and efficiency combine gearbox and final drive", "[driv
 
 TEST_CASE("locked clutch, driving: ω_e = R·ω_w and T_w = (T_net − T_acc)·R·η", "[driveline]") {
   const Driveline d(truck_driveline());
-  // Wheel speed chosen so the engine runs at 1100 rpm, where T_full = 650 and T_fric = 51.5 N·m.
+  // Wheel speed chosen so the engine runs at 1100 rpm, where T_full = 650 and T_fric = 54.0 N·m.
   const double engine_speed = 1100.0 * kRpmToRadPerS;  // 115.19 rad/s
   const double wheel_speed = engine_speed / kR3;       // 9.960 rad/s
   const DrivelineOutput out = d.evaluate(ClutchState::kLocked, 3, wheel_speed, /* pedal = */ 0.5);
-  // T_net = 0.5·(650 + 51.5) − 51.5 = 299.25 N·m; T_w = (299.25 − 20)·11.5659·0.912 = 2945.557 N·m.
+  // T_net = 0.5·(650 + 54.0) − 54.0 = 298 N·m; T_w = (298 − 20)·11.5659·0.912 = 2932.372 N·m.
   // Tolerance 1e-9 relative: the only error is floating-point rounding.
   CHECK(out.engine_speed_radps == Approx(engine_speed).epsilon(1e-12));
-  CHECK(out.engine_torque_nm == Approx(299.25).epsilon(1e-9));
-  CHECK(out.wheel_torque_nm == Approx(2945.5571484).epsilon(1e-9));
-  CHECK(out.wheel_torque_nm == Approx((299.25 - 20.0) * kR3 * kEta3).epsilon(1e-9));
+  CHECK(out.engine_torque_nm == Approx(298).epsilon(1e-9));
+  CHECK(out.wheel_torque_nm == Approx(2932.3720224).epsilon(1e-9));
+  CHECK(out.wheel_torque_nm == Approx((298 - 20.0) * kR3 * kEta3).epsilon(1e-9));
   // J_d = (J_e + J_gb)·R² = (1.35 + 0.15)·11.5659² = 200.655 kg·m².
   CHECK(out.reflected_inertia_kgm2 == Approx(200.655064215).epsilon(1e-9));
 }
@@ -57,25 +57,25 @@ TEST_CASE("locked clutch, motoring: the losses divide, T_w = (T_net − T_acc)·
   const Driveline d(truck_driveline());
   const double wheel_speed = 1100.0 * kRpmToRadPerS / kR3;
   const DrivelineOutput out = d.evaluate(ClutchState::kLocked, 3, wheel_speed, /* pedal = */ 0.0);
-  // T_net = −51.5 N·m; T_w = (−51.5 − 20)·11.5659/0.912 = −906.756 N·m (the wheels drive the engine,
+  // T_net = −54.0 N·m; T_w = (−54.0 − 20)·11.5659/0.912 = −938.461 N·m (the wheels drive the engine,
   // so the gear losses add to the drag).
-  CHECK(out.engine_torque_nm == Approx(-51.5).epsilon(1e-12));
-  CHECK(out.wheel_torque_nm == Approx(-906.75641447).epsilon(1e-9));
-  CHECK(out.wheel_torque_nm == Approx((-51.5 - 20.0) * kR3 / kEta3).epsilon(1e-9));
+  CHECK(out.engine_torque_nm == Approx(-54.0).epsilon(1e-12));
+  CHECK(out.wheel_torque_nm == Approx(-938.46118421).epsilon(1e-9));
+  CHECK(out.wheel_torque_nm == Approx((-54.0 - 20.0) * kR3 / kEta3).epsilon(1e-9));
   CHECK(out.reflected_inertia_kgm2 == Approx(1.5 * kR3 * kR3).epsilon(1e-12));
 }
 
 TEST_CASE("locked clutch, the sign of the input torque picks η or 1/η", "[driveline]") {
   const Driveline d(truck_driveline());
   const double wheel_speed = 1100.0 * kRpmToRadPerS / kR3;
-  // The engine torque just covers the accessories at p* = (20 + 51.5)/(650 + 51.5) = 0.101925...:
+  // The engine torque just covers the accessories at p* = (20 + 54.0)/(650 + 54.0) = 0.101925...:
   // below it the wheel torque is negative, above it positive, and it is continuous through 0.
-  const double p_zero = (20.0 + 51.5) / (650.0 + 51.5);
+  const double p_zero = (20.0 + 54.0) / (650.0 + 54.0);
   CHECK(d.evaluate(ClutchState::kLocked, 3, wheel_speed, p_zero).wheel_torque_nm == Approx(0.0).margin(1e-9));
   CHECK(d.evaluate(ClutchState::kLocked, 3, wheel_speed, p_zero - 0.01).wheel_torque_nm ==
-        Approx(-0.01 * 701.5 * kR3 / kEta3).epsilon(1e-6));
+        Approx(-0.01 * 704.0 * kR3 / kEta3).epsilon(1e-6));
   CHECK(d.evaluate(ClutchState::kLocked, 3, wheel_speed, p_zero + 0.01).wheel_torque_nm ==
-        Approx(0.01 * 701.5 * kR3 * kEta3).epsilon(1e-6));
+        Approx(0.01 * 704.0 * kR3 * kEta3).epsilon(1e-6));
 }
 
 TEST_CASE("slipping clutch: the engine holds launch speed and never pulls backwards", "[driveline]") {
@@ -83,20 +83,20 @@ TEST_CASE("slipping clutch: the engine holds launch speed and never pulls backwa
   for (const double wheel_speed : {0.0, 0.5, 2.0}) {
     CAPTURE(wheel_speed);
     const DrivelineOutput out = d.evaluate(ClutchState::kSlipping, 1, wheel_speed, /* pedal = */ 0.5);
-    // At launch (1000 rpm): T_full = 600, T_fric = 50 → T_net = 0.5·650 − 50 = 275 N·m,
-    // T_w = (275 − 20)·36.6525·0.912 = 8523.905 N·m; J_d = J_gb·R² = 0.15·36.6525² (the engine turns
+    // At launch (1000 rpm): T_full = 600, T_fric = 53 → T_net = 0.5·653 − 53 = 273.5 N·m,
+    // T_w = (273.5 − 20)·36.6525·0.912 = 8473.765 N·m; J_d = J_gb·R² = 0.15·36.6525² (the engine turns
     // at its own speed, so its inertia does not move with the wheels).
     CHECK(out.engine_speed_radps == Approx(1000.0 * kRpmToRadPerS).epsilon(1e-12));
-    CHECK(out.engine_torque_nm == Approx(275.0).epsilon(1e-12));
-    CHECK(out.wheel_torque_nm == Approx(255.0 * kR1 * kEta1).epsilon(1e-9));
-    CHECK(out.wheel_torque_nm == Approx(8523.9054).epsilon(1e-9));
+    CHECK(out.engine_torque_nm == Approx(273.5).epsilon(1e-12));
+    CHECK(out.wheel_torque_nm == Approx(253.5 * kR1 * kEta1).epsilon(1e-9));
+    CHECK(out.wheel_torque_nm == Approx(8473.76478).epsilon(1e-9));
     CHECK(out.reflected_inertia_kgm2 == Approx(0.15 * kR1 * kR1).epsilon(1e-12));
   }
-  for (const double pedal : {0.0, 0.05, 0.1}) {  // T_net − T_acc < 0 for p < 70/650
+  for (const double pedal : {0.0, 0.05, 0.1}) {  // T_net − T_acc < 0 for p < 73/653
     CAPTURE(pedal);
     const DrivelineOutput out = d.evaluate(ClutchState::kSlipping, 1, 0.3, pedal);
     CHECK(out.wheel_torque_nm == 0.0);
-    CHECK(out.engine_torque_nm == Approx(pedal * 650.0 - 50.0).margin(1e-9));
+    CHECK(out.engine_torque_nm == Approx(pedal * 653.0 - 53.0).margin(1e-9));
   }
 }
 

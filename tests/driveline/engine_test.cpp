@@ -22,13 +22,13 @@ double rpm(double value) { return value * kRpmToRadPerS; }
 TEST_CASE("the engine maps interpolate the tables", "[engine]") {
   const Engine engine(truck_engine());
   // Hand calculation at 1100 rpm, halfway between the 1000 and 1200 rpm breakpoints:
-  // full load (600 + 700)/2 = 650 N·m, friction (50 + 53)/2 = 51.5 N·m. Tolerance 1e-9 N·m.
+  // full load (600 + 700)/2 = 650 N·m, friction (53 + 55)/2 = 54 N·m. Tolerance 1e-9 N·m.
   CHECK(engine.full_load_torque(rpm(1100.0)) == Approx(650.0).margin(1e-9));
-  CHECK(engine.friction_torque(rpm(1100.0)) == Approx(51.5).margin(1e-9));
+  CHECK(engine.friction_torque(rpm(1100.0)) == Approx(54.0).margin(1e-9));
   CHECK(engine.full_load_torque(rpm(2000.0)) == Approx(700.0).margin(1e-9));
   // Past the last breakpoint the map holds its last value (0 N·m at full load: the governor).
   CHECK(engine.full_load_torque(rpm(3000.0)) == 0.0);
-  CHECK(engine.friction_torque(rpm(3000.0)) == 76.0);
+  CHECK(engine.friction_torque(rpm(3000.0)) == 77.0);
   CHECK(engine.full_load_torque(rpm(300.0)) == 350.0);
 }
 
@@ -38,7 +38,7 @@ TEST_CASE("with the pedal up the net torque is minus the friction", "[engine]") 
     CAPTURE(r);
     CHECK(engine.net_torque(rpm(r), 0.0) == -engine.friction_torque(rpm(r)));
   }
-  CHECK(engine.net_torque(rpm(1100.0), 0.0) == Approx(-51.5).margin(1e-9));
+  CHECK(engine.net_torque(rpm(1100.0), 0.0) == Approx(-54.0).margin(1e-9));
 }
 
 TEST_CASE("with the pedal down the net torque is the full-load torque", "[engine]") {
@@ -53,8 +53,8 @@ TEST_CASE("with the pedal down the net torque is the full-load torque", "[engine
 TEST_CASE("the net torque is linear in the pedal", "[engine]") {
   const Engine engine(truck_engine());
   const double w = rpm(1100.0);
-  // Hand calculation at 1100 rpm, p = 0.5: 0.5·(650 + 51.5) − 51.5 = 299.25 N·m.
-  CHECK(engine.net_torque(w, 0.5) == Approx(299.25).margin(1e-9));
+  // Hand calculation at 1100 rpm, p = 0.5: 0.5·(650 + 54.0) − 54.0 = 298 N·m.
+  CHECK(engine.net_torque(w, 0.5) == Approx(298).margin(1e-9));
   const double up = engine.net_torque(w, 0.0);
   const double down = engine.net_torque(w, 1.0);
   for (const double p : {0.1, 0.25, 0.5, 0.8, 0.95}) {
@@ -89,8 +89,8 @@ TEST_CASE("invalid engine parameters throw InputError naming the parameter", "[e
   SECTION("friction table shorter than the speed table") {
     p.friction_torque_nm.pop_back();
     CHECK_THROWS_AS(Engine(p), InputError);
-    CHECK_THROWS_WITH(Engine(p), Contains("engine.friction_torque_nm") && Contains("5 entries") &&
-                                     Contains("expected 6"));
+    CHECK_THROWS_WITH(Engine(p), Contains("engine.friction_torque_nm") && Contains("7 entries") &&
+                                     Contains("expected 8"));
   }
   SECTION("full-load table shorter than the speed table") {
     p.full_load_torque_nm.pop_back();
@@ -114,9 +114,7 @@ TEST_CASE("invalid engine parameters throw InputError naming the parameter", "[e
   }
 }
 
-// The full-load table has 5 entries against 6 speeds, but the message blames the speeds:
-// "engine.speed_radps has 6 entries; expected 5" (check_table is given full_load_torque_nm.size()
-// as the expected size). It should name engine.full_load_torque_nm, as the friction check does.
+// A full-load table shorter than the speed table is blamed on itself, not on the speeds.
 TEST_CASE("a short full-load table is named in the message", "[engine]") {
   EngineParams p = truck_engine();
   p.full_load_torque_nm.pop_back();
