@@ -26,9 +26,15 @@ void write_truth_row(std::ostream& out, const TruthSample& s, double target_mps)
   out.write(b.data(), static_cast<std::streamsize>(b.size()));
 }
 
+// A fixed-point number, or NaN spelled as MATLAB, pandas and numpy read it.
+std::string fixed_or_nan(double value, int decimals) {
+  return std::isfinite(value) ? fmt::format("{:.{}f}", value, decimals) : "NaN";
+}
+
 void write_estimate_row(std::ostream& out, double t_s, const std::string& name, const Estimate& e) {
   fmt::memory_buffer b;
-  fmt::format_to(std::back_inserter(b), "{:.3f},{},{:.2f},{:.7f},{}\n", t_s, name, e.mass_kg, e.grade_rad, e.valid ? 1 : 0);
+  fmt::format_to(std::back_inserter(b), "{:.3f},{},{},{},{}\n", t_s, name, fixed_or_nan(e.mass_kg, 2),
+                 fixed_or_nan(e.grade_rad, 7), e.valid ? 1 : 0);
   out.write(b.data(), static_cast<std::streamsize>(b.size()));
 }
 
