@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <thread>
 
 #include "core/error.hpp"
 #include "estimators/estimator_registry.hpp"
@@ -116,7 +117,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   std::string scenario_path, out_dir, study_path, what;
-  int threads = 2;
+  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   int repeats = 3;
   std::string bench_scenario = library_dir() + "/truck_highway_30min.toml";
 
@@ -127,7 +128,7 @@ int main(int argc, char** argv) {
   CLI::App* sweep = app.add_subcommand("sweep", "a grid study over payload and grade, runs in parallel");
   sweep->add_option("study", study_path, "study file (TOML)")->required();
   sweep->add_option("-o,--output", out_dir, "output directory (replaced when the study completes)")->required();
-  sweep->add_option("--threads", threads, "worker threads")->check(CLI::Range(1, 1024));
+  sweep->add_option("--threads", threads, "worker threads (default: the cores of this machine)")->check(CLI::Range(1, 1024));
 
   CLI::App* list = app.add_subcommand("list", "list the shipped vehicles or the estimators");
   list->add_option("what", what, "vehicles or estimators")->required()->check(CLI::IsMember({"vehicles", "estimators"}));
