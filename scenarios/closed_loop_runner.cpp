@@ -100,7 +100,10 @@ RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
         decoder.decode(f, snapshot);
         if (sinks.bus_log) sinks.bus_log->write(f);
         // Every frame reaches the estimators before the next can overwrite it, whatever the tick.
-        for (auto& estimator : estimators) estimator->update(f.t_s, snapshot);
+        for (std::size_t i = 0; i < estimators.size(); ++i) {
+          estimators[i]->update(f.t_s, snapshot);
+          if (sinks.after_update) sinks.after_update(i, *estimators[i], snapshot);
+        }
       }
       result.frames += frames.size();
       const bool trace = (k + 1) % trace_every == 0;

@@ -12,6 +12,7 @@
 ///   6. metrics accumulate truth against estimate; traces are written at their own period.
 
 #include <cstdint>
+#include <functional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -24,11 +25,15 @@
 
 namespace wb {
 
+/// Called after each update of estimator `index` (scenario order), with the snapshot it read.
+using EstimatorObserver = std::function<void(std::size_t index, const Estimator& estimator, const SignalSnapshot& signals)>;
+
 /// Where a run writes its traces; any may be null (a sweep writes none).
 struct RunSinks {
   std::ostream* truth_csv = nullptr;      ///< truth.csv
   std::ostream* estimates_csv = nullptr;  ///< estimates.csv
   CandumpWriter* bus_log = nullptr;       ///< bus.log
+  EstimatorObserver after_update;         ///< sees estimator internals, e.g. for tests (may be empty)
 };
 
 /// The outcome of one run.

@@ -49,7 +49,7 @@ RunResult run_to_directory(const ScenarioSpec& scenario, const std::string& dire
   std::ofstream estimates = dir.open("estimates.csv");
   std::ofstream log = dir.open("bus.log");
   CandumpWriter bus_log(log);
-  const RunResult result = run_closed_loop(scenario, RunSinks{&truth, &estimates, &bus_log});
+  const RunResult result = run_closed_loop(scenario, RunSinks{&truth, &estimates, &bus_log, {}});
   dir.close(truth, "truth.csv");
   dir.close(estimates, "estimates.csv");
   dir.close(log, "bus.log");

@@ -13,14 +13,14 @@ TEST_CASE("the same scenario and seed give the same run, another seed another", 
   ScenarioSpec s = load_scenario(test::library_dir() + "/truck_udds_hdv.toml");
   s.duration_s = 300.0;
   std::ostringstream a_truth, a_est, b_truth, b_est;
-  const RunResult a = run_closed_loop(s, RunSinks{&a_truth, &a_est, nullptr});
-  const RunResult b = run_closed_loop(s, RunSinks{&b_truth, &b_est, nullptr});
+  const RunResult a = run_closed_loop(s, RunSinks{&a_truth, &a_est, nullptr, {}});
+  const RunResult b = run_closed_loop(s, RunSinks{&b_truth, &b_est, nullptr, {}});
   REQUIRE(a.ok);
   CHECK(a_truth.str() == b_truth.str());
   CHECK(a_est.str() == b_est.str());
   s.seed = 2;
   std::ostringstream c_est;
-  run_closed_loop(s, RunSinks{nullptr, &c_est, nullptr});
+  run_closed_loop(s, RunSinks{nullptr, &c_est, nullptr, {}});
   CHECK(c_est.str() != a_est.str());  // sensor noise follows the seed
 }
 
@@ -29,7 +29,7 @@ TEST_CASE("traces have the documented columns and the metrics their ranges", "[s
   s.duration_s = 120.0;
   s.metrics.score_after_s = 0.0;
   std::ostringstream truth, est;
-  const RunResult r = run_closed_loop(s, RunSinks{&truth, &est, nullptr});
+  const RunResult r = run_closed_loop(s, RunSinks{&truth, &est, nullptr, {}});
   REQUIRE(r.ok);
   CHECK(truth.str().rfind(truth_csv_header(), 0) == 0);
   CHECK(est.str().rfind(estimates_csv_header(), 0) == 0);

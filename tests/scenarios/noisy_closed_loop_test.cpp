@@ -13,14 +13,9 @@
 #include <memory>
 #include <vector>
 
-#include "can/j1939_bus.hpp"
-#include "can/j1939_decoder.hpp"
 #include "core/units.hpp"
-#include "drivers/speed_profile_driver.hpp"
 #include "estimators/low_pass_filter.hpp"
 #include "estimators/rls_mff.hpp"
-#include "plant/longitudinal_plant.hpp"
-#include "road_profiles/road.hpp"
 #include "scenarios/closed_loop_runner.hpp"
 #include "scenarios/scenario_loader.hpp"
 #include "tests/support/temp_dir.hpp"
@@ -46,57 +41,32 @@ struct RecordedRun {
   std::vector<UpdateRecord> updates;
 };
 
-/// run_closed_loop's steps 1–4 (same order), with the single rls_mff of the scenario observed
-/// after each of its updates.
+/// One run of the scenario's single rls_mff, observed after each of its accepted updates.
 RecordedRun run_recorded(const ScenarioSpec& scenario) {
   REQUIRE(scenario.estimators.size() == 1);
-  const VehicleParams truth_params = true_vehicle(scenario);
-  const NominalVehicle nominal = nominal_vehicle(scenario.vehicle);
-  const Road road = Road::grade_table(scenario.road_distance_m, scenario.road_grade_rad);
-  LongitudinalPlant plant(truth_params, road);
-  SpeedProfileDriver driver(scenario.driver, *scenario.cycle);
-  J1939Bus bus(scenario.bus, scenario.sensors, truth_params.driveline.engine.reference_torque_nm, scenario.seed);
-  J1939Decoder decoder;
-  SignalSnapshot snapshot;
-  const EstimatorSpec& spec = scenario.estimators.front();
-  std::unique_ptr<Estimator> estimator = make_estimator(spec.type, spec.name, spec.options, nominal);
-  const auto* mff = dynamic_cast<const RlsMff*>(estimator.get());
-  REQUIRE(mff != nullptr);
-
   RecordedRun run;
-  run.true_mass_kg = truth_params.body.mass_kg;
-  run.options = mff->options();
-  const double dt = scenario.tick_s;
-  const auto ticks = static_cast<long>(std::llround(scenario.duration_s / dt));
-  std::vector<CanFrame> frames;
-  TruthSample before = plant.truth();
   std::uint64_t seen = 0;
-  for (long k = 0; k < ticks; ++k) {
-    const double t_end = static_cast<double>(k + 1) * dt;
-    const Controls controls = driver.calc_controls(make_driver_view(plant, before), dt);
-    plant.advance(controls, t_end);
-    const TruthSample after = plant.truth();
-    frames.clear();
-    bus.emit(before, after, frames);
-    for (const CanFrame& f : frames) {
-      decoder.decode(f, snapshot);
-      estimator->update(f.t_s, snapshot);
-      const RlsMffDiagnostics& d = mff->diagnostics();
-      if (d.accepted_updates == seen) continue;
-      seen = d.accepted_updates;
-      UpdateRecord u;
-      u.sample = d.samples;
-      u.phi1 = d.phi_inv_mass;
-      const double p12 = d.p_correlation * std::sqrt(d.p_inv_mass * d.p_grade_term);
-      u.p << d.p_inv_mass, p12, p12, d.p_grade_term;
-      u.gear = static_cast<int>(std::lround(snapshot.value(SignalId::kCurrentGear)));
-      run.updates.push_back(u);
-    }
-    before = after;
-  }
-  run.final_mass_kg = mff->estimate().mass_kg;
-  run.valid_at_end = mff->estimate().valid;
-  run.diagnostics = mff->diagnostics();
+  RunSinks sinks;
+  sinks.after_update = [&](std::size_t, const Estimator& estimator, const SignalSnapshot& snapshot) {
+    const auto& mff = dynamic_cast<const RlsMff&>(estimator);
+    run.options = mff.options();
+    run.diagnostics = mff.diagnostics();
+    run.final_mass_kg = mff.estimate().mass_kg;
+    run.valid_at_end = mff.estimate().valid;
+    const RlsMffDiagnostics& d = run.diagnostics;
+    if (d.accepted_updates == seen) return;
+    seen = d.accepted_updates;
+    UpdateRecord u;
+    u.sample = d.samples;
+    u.phi1 = d.phi_inv_mass;
+    const double p12 = d.p_correlation * std::sqrt(d.p_inv_mass * d.p_grade_term);
+    u.p << d.p_inv_mass, p12, p12, d.p_grade_term;
+    u.gear = static_cast<int>(std::lround(snapshot.value(SignalId::kCurrentGear)));
+    run.updates.push_back(u);
+  };
+  const RunResult result = run_closed_loop(scenario, sinks);
+  REQUIRE(result.ok);
+  run.true_mass_kg = result.true_mass_kg;
   return run;
 }
 
