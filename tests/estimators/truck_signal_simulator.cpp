@@ -4,27 +4,11 @@
 #include <utility>
 
 #include "core/units.hpp"
+#include "tests/support/test_vehicle.hpp"
 
 namespace wb::test {
 
-NominalVehicle truck_4x2_19t() {
-  NominalVehicle v;
-  v.unladen_mass_kg = 7500.0;
-  v.max_mass_kg = 19000.0;
-  v.rolling_resistance_coeff = 0.0065;
-  v.drag_area_m2 = 5.25;
-  v.air_density_kgpm3 = 1.2;
-  v.wheel_radius_m = 0.5;
-  v.final_drive_ratio = 5.43;
-  v.final_drive_efficiency = 0.95;
-  v.gear_ratios = {6.75, 3.60, 2.13, 1.39, 1.00, 0.78};
-  v.gear_efficiencies = {0.96, 0.96, 0.96, 0.96, 0.98, 0.965};
-  v.engine_inertia_kgm2 = 1.35;
-  v.gearbox_inertia_kgm2 = 0.15;
-  v.wheel_inertia_kgm2 = 75.0;
-  v.reference_torque_nm = 700.0;
-  return v;
-}
+NominalVehicle truck_4x2_19t() { return truck_nominal(); }
 
 TruckSignalSimulator::TruckSignalSimulator(const NominalVehicle& vehicle, TruckScript script, BusNoise noise)
     : vehicle_(vehicle), script_(std::move(script)), noise_(noise), rng_(noise.seed), v_(script_.initial_speed_mps) {}

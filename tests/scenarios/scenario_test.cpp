@@ -34,6 +34,9 @@ TEST_CASE("the unit tests' truck is the shipped vehicle file at rated payload", 
   CHECK(file.driveline.gearbox.efficiencies == code.driveline.gearbox.efficiencies);
   CHECK(file.driveline.final_drive_ratio == code.driveline.final_drive_ratio);
   CHECK(file.driveline.final_drive_efficiency == code.driveline.final_drive_efficiency);
+  const NominalVehicle nominal = nominal_vehicle(demo_base().vehicle);
+  CHECK(nominal.unladen_mass_kg == test::truck_nominal().unladen_mass_kg);
+  CHECK(nominal.max_mass_kg == test::truck_nominal().max_mass_kg);
 }
 
 TEST_CASE("the truth departs from the nominal as the scenario says, the estimators' vehicle does not",
