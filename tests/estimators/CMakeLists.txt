@@ -6,5 +6,6 @@ add_executable(wb_estimators_tests
   longitudinal_regression_test.cpp
   rls_mff_test.cpp
   estimator_registry_test.cpp)
-target_link_libraries(wb_estimators_tests PRIVATE wb_estimators Catch2::Catch2WithMain)
+# wb_scenarios maps the shared test truck to its nominal vehicle, as a scenario does.
+target_link_libraries(wb_estimators_tests PRIVATE wb_estimators wb_scenarios Catch2::Catch2WithMain)
 catch_discover_tests(wb_estimators_tests)

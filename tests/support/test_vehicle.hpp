@@ -5,7 +5,7 @@
 /// tests/scenarios/scenario_test.cpp holds the two together.
 
 #include "core/units.hpp"
-#include "estimators/nominal_vehicle.hpp"
+#include "scenarios/scenario.hpp"
 #include "plant/vehicle_params.hpp"
 
 namespace wb::test {
@@ -41,25 +41,16 @@ inline VehicleParams truck_params() {
   return p;
 }
 
-/// What a calibration believes of the same truck: its nominal parameters (unladen 7.5 t, GVW 19 t).
+/// What a calibration believes of the same truck (unladen 7.5 t, GVW 19 t), mapped as every
+/// scenario maps its vehicle file (scenarios/scenario.hpp).
 inline NominalVehicle truck_nominal() {
   const VehicleParams p = truck_params();
-  NominalVehicle n;
-  n.unladen_mass_kg = 7500.0;
-  n.max_mass_kg = 19000.0;
-  n.rolling_resistance_coeff = p.body.rolling_resistance_coeff;
-  n.drag_area_m2 = p.body.drag_area_m2;
-  n.air_density_kgpm3 = p.body.air_density_kgpm3;
-  n.wheel_radius_m = p.body.wheel_radius_m;
-  n.final_drive_ratio = p.driveline.final_drive_ratio;
-  n.final_drive_efficiency = p.driveline.final_drive_efficiency;
-  n.gear_ratios = p.driveline.gearbox.ratios;
-  n.gear_efficiencies = p.driveline.gearbox.efficiencies;
-  n.engine_inertia_kgm2 = p.driveline.engine.inertia_kgm2;
-  n.gearbox_inertia_kgm2 = p.driveline.gearbox.inertia_kgm2;
-  n.wheel_inertia_kgm2 = p.body.wheel_inertia_kgm2;
-  n.reference_torque_nm = p.driveline.engine.reference_torque_nm;
-  return n;
+  VehicleModel model;
+  model.unladen_mass_kg = 7500.0;
+  model.max_mass_kg = 19000.0;
+  model.body = p.body;
+  model.driveline = p.driveline;
+  return nominal_vehicle(model);
 }
 
 }  // namespace wb::test
