@@ -2,6 +2,12 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "core/parameter_check.hpp"
+
 #include "core/units.hpp"
 #include "road_profiles/road.hpp"
 
@@ -58,6 +64,65 @@ toml::table bus_table(const BusOptions& bus) {
   return t;
 }
 
+// A double in the fewest digits that read back to it (core/parameter_check.hpp), always with a
+// decimal point or exponent so it stays a TOML float. toml++ itself writes 17 digits (0.1 → 0.10000000000000001).
+std::string toml_float(double v) {
+  std::string text = format_number(v);
+  if (text.find_first_of(".eEn") == std::string::npos) text += ".0";  // "n": inf and nan need no point
+  return text;
+}
+
+void write_value(std::ostream& out, const toml::node& node) {
+  if (const auto* f = node.as_floating_point()) {
+    out << toml_float(f->get());
+  } else if (const auto* a = node.as_array()) {
+    out << "[";
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      out << (i ? ", " : " ");
+      write_value(out, *a->get(i));
+    }
+    out << (a->empty() ? "]" : " ]");
+  } else if (const auto* s = node.as_string()) {
+    out << *s;  // quoted and escaped by toml++
+  } else if (const auto* i = node.as_integer()) {
+    out << i->get();
+  } else if (const auto* b = node.as_boolean()) {
+    out << (b->get() ? "true" : "false");
+  }
+}
+
+// Writes a table: its plain keys, then its sub-tables as [path.key], then arrays of tables as
+// [[path.key]]. At the root, `order` fixes the order of the top-level tables.
+void write_toml(std::ostream& out, const toml::table& table, const std::string& path,
+                const std::vector<std::string>& order = {}) {
+  std::vector<std::string> keys = order;
+  for (const auto& [key, node] : table) {
+    (void)node;
+    if (std::find(keys.begin(), keys.end(), std::string(key.str())) == keys.end()) keys.emplace_back(key.str());
+  }
+  const auto full = [&](const std::string& key) { return path.empty() ? key : path + "." + key; };
+  for (const std::string& key : keys) {
+    const toml::node* node = table.get(key);
+    if (!node || node->is_table() || node->is_array_of_tables()) continue;
+    out << key << " = ";
+    write_value(out, *node);
+    out << "\n";
+  }
+  for (const std::string& key : keys) {
+    const toml::node* node = table.get(key);
+    if (!node) continue;
+    if (const auto* sub = node->as_table()) {
+      out << "\n[" << full(key) << "]\n";
+      write_toml(out, *sub, full(key));
+    } else if (node->is_array_of_tables()) {
+      for (const toml::node& element : *node->as_array()) {
+        out << "\n[[" << full(key) << "]]\n";
+        write_toml(out, *element.as_table(), full(key));
+      }
+    }
+  }
+}
+
 }  // namespace
 
 void write_resolved_scenario(std::ostream& out, const ScenarioSpec& s) {
@@ -105,8 +170,8 @@ void write_resolved_scenario(std::ostream& out, const ScenarioSpec& s) {
       {"metrics", toml::table{{"score_after_s", s.metrics.score_after_s}}},
       {"output", toml::table{{"trace_period_s", s.trace_period_s}}},
   };
-  out << "# Resolved scenario: every default filled in, the vehicle inlined. weighbridge run reads it back.\n"
-      << doc << "\n";
+  out << "# Resolved scenario: every default filled in, the vehicle inlined. weighbridge run reads it back.\n";
+  write_toml(out, doc, "", {"scenario", "vehicle", "truth", "road", "driver", "sensors", "bus", "estimator", "metrics", "output"});
 }
 
 }  // namespace wb
