@@ -59,6 +59,7 @@ void LongitudinalPlant::reset(double t_s, double distance_m, double speed_mps) {
   y_[1] = speed_mps;
   at_rest_ = speed_mps <= 0.0;
   clutch_ = select_clutch_state(speed_mps);
+  integrated_gear_ = driveline_.gearbox().engaged();
   restart_integrator();
 }
 
@@ -117,13 +118,12 @@ void LongitudinalPlant::advance(const Controls& controls, double t_end_s) {
   controls_ = controls;
   gearbox.request(controls.gear_request, t_);
   bool restart = clutch_pedal_changed;
-  int gear = -1;  // forces the first pass to look at the clutch
   while (t_ < t_end_s) {
     gearbox.update(t_);
     const ClutchState clutch = select_clutch_state(y_[1]);
-    if (clutch != clutch_ || gearbox.engaged() != gear) restart = true;
+    if (clutch != clutch_ || gearbox.engaged() != integrated_gear_) restart = true;  // the RHS jumps
     clutch_ = clutch;
-    gear = gearbox.engaged();
+    integrated_gear_ = gearbox.engaged();
     const double t_stop = gearbox.shifting() ? std::min(t_end_s, gearbox.shift_end_s()) : t_end_s;
     if (at_rest_) {
       if (stays_at_rest()) {

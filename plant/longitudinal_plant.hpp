@@ -84,6 +84,7 @@ class LongitudinalPlant {
   std::unique_ptr<CvodeIntegrator> integrator_;
   Controls controls_;
   ClutchState clutch_ = ClutchState::kOpen;
+  int integrated_gear_ = 0;  // the gear the integrator's history was built with
   bool at_rest_ = true;
   double t_ = 0.0;
   double y_[2] = {0.0, 0.0};  // distance [m], speed [m/s]
