@@ -1,5 +1,6 @@
 #include "core/staged_directory.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <filesystem>
@@ -30,26 +31,34 @@ bool holds_working_directory(const fs::path& target) {
   return false;
 }
 
-void check_replaceable(const fs::path& target, const std::string& marker) {
-  std::error_code ec;
-  if (!fs::exists(target, ec)) return;
+void check_replaceable(const fs::path& target, const std::vector<std::string>& outputs) {
   const std::string name = target.string();
+  std::error_code ec;
+  if (fs::is_symlink(target, ec)) {
+    throw InputError("output path '" + name + "' is a symbolic link; give the directory itself");
+  }
+  if (!fs::exists(target, ec)) return;
   if (!fs::is_directory(target, ec)) throw InputError("output path '" + name + "' exists and is not a directory");
   if (holds_working_directory(target)) {
     throw InputError("output directory '" + name + "' is the working directory or above it; give a new directory");
   }
-  if (fs::is_empty(target, ec) || fs::exists(target / marker, ec)) return;
-  throw InputError("output directory '" + name + "' exists and is not an earlier weighbridge output (it has no " +
-                   marker + "); give a new or empty directory");
+  for (const auto& entry : fs::directory_iterator(target, ec)) {
+    const std::string file = entry.path().filename().string();
+    if (std::find(outputs.begin(), outputs.end(), file) == outputs.end()) {
+      throw InputError("output directory '" + name + "' holds '" + file +
+                       "', which is not a file this command writes; give a new or empty directory");
+    }
+  }
 }
 
 }  // namespace
 
-StagedDirectory::StagedDirectory(std::string final_path, std::string marker) {
+StagedDirectory::StagedDirectory(std::string final_path, const std::vector<std::string>& outputs) {
+  if (final_path.empty()) throw InputError("the output directory is empty; give a directory name");
   fs::path target = fs::path(final_path).lexically_normal();
   if (target.filename().empty()) target = target.parent_path();  // "out/" → "out"
   final_path_ = target.string();
-  check_replaceable(target, marker);
+  check_replaceable(target, outputs);
   const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::error_code ec;
   fs::create_directories(parent, ec);

@@ -3,20 +3,22 @@
 /// An output directory that appears whole or not at all (DESIGN.md decision 7): files are written
 /// into a hidden sibling, and commit() swaps it into place. Destroyed uncommitted, it leaves no trace.
 /// It never deletes what it did not write: an existing directory is replaced only when it is empty
-/// or holds the marker file of an earlier output of the same kind.
+/// or holds nothing but files an output of the same kind writes.
 
 #include <fstream>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace wb {
 
 /// A directory being written; `final_path` is untouched until commit().
 class StagedDirectory {
  public:
-  /// Creates the staging sibling of `final_path`. Throws InputError if `final_path` is a file, the
-  /// working directory or one of its parents, or a non-empty directory without `marker` in it.
-  StagedDirectory(std::string final_path, std::string marker);
+  /// Creates the staging sibling of `final_path`, whose output consists of the files `outputs`.
+  /// Throws InputError if `final_path` is empty, a file, a symbolic link, the working directory or
+  /// one of its parents, or a directory holding anything but `outputs`.
+  StagedDirectory(std::string final_path, const std::vector<std::string>& outputs);
   ~StagedDirectory();
   StagedDirectory(const StagedDirectory&) = delete;
   StagedDirectory& operator=(const StagedDirectory&) = delete;

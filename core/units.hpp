@@ -3,6 +3,8 @@
 /// Physical constants and the unit conversions used at the edges (files, CAN scaling).
 /// Everything inside weighbridge is SI: m, s, kg, N, N·m, rad, rad/s.
 
+#include <cmath>
+
 namespace wb {
 
 /// Standard gravity [m/s²].
@@ -17,5 +19,26 @@ inline constexpr double kKmhToMps = 1.0 / 3.6;
 inline constexpr double kDegToRad = kPi / 180.0;
 /// percent → fraction.
 inline constexpr double kPercent = 0.01;
+
+/// The value in file units that converts back into exactly `si` through `to_si` (the loader's
+/// conversion). The plain inverse can miss by an ulp, and a file read back would then give a run
+/// that differs in its last digits; the doubles next to it are tried in turn.
+template <typename ToFile, typename ToSi>
+double exact_file_value(double si, ToFile to_file, ToSi to_si) {
+  const double first = to_file(si);
+  double up = first, down = first;
+  for (int i = 0; i < 64; ++i) {
+    if (to_si(up) == si) return up;
+    if (to_si(down) == si) return down;
+    up = std::nextafter(up, HUGE_VAL);
+    down = std::nextafter(down, -HUGE_VAL);
+  }
+  return first;  // no double converts back exactly: the nearest is the best a file can say
+}
+
+/// exact_file_value() for a unit the loader multiplies by `si_per_unit` (kRpmToRadPerS, kKmhToMps, kPercent).
+inline double exact_in_units(double si, double si_per_unit) {
+  return exact_file_value(si, [&](double x) { return x / si_per_unit; }, [&](double x) { return x * si_per_unit; });
+}
 
 }  // namespace wb

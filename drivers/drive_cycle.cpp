@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/parameter_check.hpp"
 #include "core/units.hpp"
 
 namespace wb {
@@ -74,10 +75,8 @@ DriveCycle DriveCycle::load_csv(const std::string& path) {
 void write_cycle_csv(std::ostream& out, const DriveCycle& cycle) {
   const LinearTable& table = cycle.table();
   out << "t_s,speed_kmh\n";
-  char row[64];
   for (std::size_t i = 0; i < table.x().size(); ++i) {
-    std::snprintf(row, sizeof row, "%.17g,%.17g\n", table.x()[i], table.y()[i] / kKmhToMps);
-    out << row;
+    out << format_number(table.x()[i]) << ',' << format_number(exact_in_units(table.y()[i], kKmhToMps)) << '\n';
   }
 }
 

@@ -6,7 +6,7 @@
 
 namespace wb {
 SweepOutcome sweep_to_directory(const StudySpec& study, int threads, const std::string& directory) {
-  StagedDirectory dir(directory, "study.json");
+  StagedDirectory dir(directory, {"runs.csv", "summary.csv", "study.json"});
   const StudyResult result = run_study(study, threads);
   SweepOutcome outcome{summarise(result), 0};
   nlohmann::json failures = nlohmann::json::array();

@@ -4,10 +4,13 @@
 
 #include <cmath>
 
+#include "core/parameter_check.hpp"
+
 namespace wb {
 namespace {
 
-// CSV numbers: 6 significant digits, NaN spelled as MATLAB, pandas and numpy read it.
+// CSV metrics: 6 significant digits, NaN spelled as MATLAB, pandas and numpy read it. Factor levels
+// are written exactly (format_number), so distinct levels never print alike.
 std::string csv_number(double value) { return std::isfinite(value) ? fmt::format("{:.6g}", value) : "NaN"; }
 
 MetricSummary summarise_values(const std::vector<double>& values) {
@@ -41,7 +44,7 @@ void write_runs_csv(std::ostream& out, const StudyResult& study) {
     const RunPlan& p = study.plans[i];
     const RunResult& r = study.results[i];
     for (std::size_t e = 0; e < r.metrics.size(); ++e) {
-      out << fmt::format("{},{},{},{},{},{},{},{}", p.index, csv_number(p.payload_kg), csv_number(p.grade_pct),
+      out << fmt::format("{},{},{},{},{},{},{},{}", p.index, format_number(p.payload_kg), format_number(p.grade_pct),
                          p.replicate, p.seed, csv_number(r.true_mass_kg), r.estimator_names[e],
                          r.ok ? "ok" : "failed");
       for (const MetricField& f : metric_fields()) out << ',' << csv_number(r.metrics[e].*f.member);
@@ -89,7 +92,7 @@ void write_summary_csv(std::ostream& out, const std::vector<CellSummary>& cells)
   for (const MetricField& f : metric_fields()) out << ",mean_" << f.name << ",std_" << f.name << ",finite_" << f.name;
   out << '\n';
   for (const CellSummary& c : cells) {
-    out << fmt::format("{},{},{},{},{},{}", csv_number(c.payload_kg), csv_number(c.grade_pct), csv_number(c.true_mass_kg),
+    out << fmt::format("{},{},{},{},{},{}", format_number(c.payload_kg), format_number(c.grade_pct), csv_number(c.true_mass_kg),
                        c.estimator, c.runs, c.failed);
     for (const MetricSummary& m : c.metrics) out << ',' << csv_number(m.mean) << ',' << csv_number(m.std) << ',' << m.finite;
     out << '\n';

@@ -4,10 +4,12 @@
 ///   1. synchronise: the driver reads the plant as it stands at t (DriverView) and sets Controls;
 ///   2. the plant advances to t + Δt with the controls held (CVODE inside, events at shifts,
 ///      clutch lock and standstill);
-///   3. the bus emits every frame due in (t, t + Δt], each sampled from the truth interpolated at its
-///      own time by the sensors, with noise and J1939 quantisation;
+///   3. the bus emits every frame due in (t, t + Δt] (the first tick also takes a frame at t = 0),
+///      each sampled from the truth interpolated at its own time by the sensors, with noise and
+///      J1939 quantisation;
 ///   4. the decoder applies the frames to the SignalSnapshot, in time order, and after each frame
-///      every estimator updates at the frame's time (so results do not depend on the tick);
+///      every estimator updates at the frame's time (so no frame is lost to the tick; the closed
+///      loop itself, driver and plant, still depends on the tick);
 ///   5. every estimator's estimate is read at t + Δt;
 ///   6. metrics accumulate truth against estimate; traces are written at their own period.
 

@@ -37,8 +37,14 @@ nlohmann::json metrics_json(const ScenarioSpec& scenario, const RunResult& r) {
 
 }  // namespace
 
+const std::vector<std::string>& run_output_files() {
+  static const std::vector<std::string> files = {"scenario.resolved.toml", "cycle.csv", "bus.dbc", "truth.csv",
+                                                 "estimates.csv", "bus.log", "metrics.json"};
+  return files;
+}
+
 RunResult run_to_directory(const ScenarioSpec& scenario, const std::string& directory) {
-  StagedDirectory dir(directory, "metrics.json");
+  StagedDirectory dir(directory, run_output_files());
   // The cycle travels with the run, so the directory re-runs anywhere: weighbridge run DIR/scenario.resolved.toml.
   ScenarioSpec resolved = scenario;
   resolved.cycle_path = "cycle.csv";

@@ -4,10 +4,14 @@
 /// scenario.resolved.toml, truth.csv, estimates.csv, bus.log (candump -L), bus.dbc, metrics.json.
 
 #include <string>
+#include <vector>
 
 #include "scenarios/closed_loop_runner.hpp"
 
 namespace wb {
+
+/// The files a run directory holds (and the only ones an earlier run directory may hold to be replaced).
+const std::vector<std::string>& run_output_files();
 
 /// Runs `scenario` and writes its files into `directory`, which appears only when all are written.
 RunResult run_to_directory(const ScenarioSpec& scenario, const std::string& directory);

@@ -1,5 +1,7 @@
 #include "scenarios/scenario_loader.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 
@@ -13,7 +15,7 @@ namespace {
 // x is a whole multiple of step, up to rounding.
 bool is_multiple(double x, double step) {
   const double n = x / step;
-  return n >= 1.0 - 1e-9 && std::abs(n - std::round(n)) <= 1e-6 * n;
+  return n >= 1.0 - 1e-9 && std::abs(n - std::round(n)) <= 1e-9 * std::max(1.0, n);
 }
 
 std::vector<double> scaled(std::vector<double> values, double factor) {
@@ -166,6 +168,11 @@ EstimatorSpec read_estimator(TomlTable& t, const VehicleModel& vehicle) {
     throw InputError(t.where("type"), "unknown estimator type '" + e.type + "'; known types: " + known);
   }
   e.name = t.string_or("name", e.type);
+  // Names become CSV fields and column values: letters, digits, '_', '-' and '.' only.
+  const bool plain = !e.name.empty() && std::all_of(e.name.begin(), e.name.end(), [](char ch) {
+    return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.';
+  });
+  if (!plain) throw InputError(t.where("name"), "'" + e.name + "' may hold only letters, digits, '_', '-' and '.'");
   for (const EstimatorOption& o : info->options) {
     e.options[o.key] = t.number_or(o.key, o.default_value, o.min, o.max, "");
   }
@@ -278,10 +285,12 @@ ScenarioSpec read_scenario(TomlTable& root) {
   });
   read_optional_table(root, "output", [&](TomlTable& t) {
     s.trace_period_s = t.number_or("trace_period_s", s.trace_period_s, s.tick_s, 100.0, "s");
-    if (!is_multiple(s.trace_period_s, s.tick_s)) {
-      throw InputError(t.where("trace_period_s"), "must be a whole number of ticks (tick_s = " + format_number(s.tick_s) + " s)");
-    }
   });
+  if (!is_multiple(s.trace_period_s, s.tick_s)) {  // the default too: it must fit the tick the file chose
+    throw InputError(root.where(root.has("output") ? "output" : "scenario"),
+                     "output.trace_period_s = " + format_number(s.trace_period_s) + " s is not a whole number of ticks (tick_s = " +
+                         format_number(s.tick_s) + " s)");
+  }
   root.finish();
 
   s.driver.mass_kg = s.vehicle.unladen_mass_kg + s.truth.payload_kg;  // the driver knows what was loaded

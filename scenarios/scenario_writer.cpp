@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -14,16 +15,16 @@
 namespace wb {
 namespace {
 
-toml::array to_array(const std::vector<double>& values, double scale = 1.0) {
+toml::array to_array(const std::vector<double>& values, double si_per_unit = 1.0) {
   toml::array a;
-  for (const double v : values) a.push_back(v * scale);
+  for (const double v : values) a.push_back(exact_in_units(v, si_per_unit));
   return a;
 }
 
 toml::table vehicle_table(const VehicleModel& v) {
   const EngineParams& e = v.driveline.engine;
   const GearboxParams& g = v.driveline.gearbox;
-  const double rpm = 1.0 / kRpmToRadPerS;
+  const double rpm = kRpmToRadPerS;
   return toml::table{
       {"name", v.name},
       {"description", v.description},
@@ -38,8 +39,8 @@ toml::table vehicle_table(const VehicleModel& v) {
       {"engine", toml::table{{"speed_rpm", to_array(e.speed_radps, rpm)},
                              {"full_load_torque_nm", to_array(e.full_load_torque_nm)},
                              {"friction_torque_nm", to_array(e.friction_torque_nm)},
-                             {"idle_speed_rpm", e.idle_speed_radps * rpm},
-                             {"launch_speed_rpm", e.launch_speed_radps * rpm},
+                             {"idle_speed_rpm", exact_in_units(e.idle_speed_radps, rpm)},
+                             {"launch_speed_rpm", exact_in_units(e.launch_speed_radps, rpm)},
                              {"inertia_kgm2", e.inertia_kgm2},
                              {"reference_torque_nm", e.reference_torque_nm}}},
       {"gearbox", toml::table{{"ratios", to_array(g.ratios)},
@@ -49,7 +50,7 @@ toml::table vehicle_table(const VehicleModel& v) {
       {"final_drive", toml::table{{"ratio", v.driveline.final_drive_ratio},
                                   {"efficiency", v.driveline.final_drive_efficiency}}},
       {"accessories", toml::table{{"torque_nm", v.driveline.accessory_torque_nm}}},
-      {"shift", toml::table{{"upshift_rpm", v.upshift_speed_radps * rpm}, {"downshift_rpm", v.downshift_speed_radps * rpm}}},
+      {"shift", toml::table{{"upshift_rpm", exact_in_units(v.upshift_speed_radps, rpm)}, {"downshift_rpm", exact_in_units(v.downshift_speed_radps, rpm)}}},
   };
 }
 
@@ -126,11 +127,11 @@ void write_toml(std::ostream& out, const toml::table& table, const std::string& 
 }  // namespace
 
 void write_resolved_scenario(std::ostream& out, const ScenarioSpec& s) {
-  const double rpm = 1.0 / kRpmToRadPerS;
-  const double kmh = 1.0 / kKmhToMps;
-  const double pct = 1.0 / kPercent;
-  std::vector<double> grade_pct;
-  for (const double g : s.road_grade_rad) grade_pct.push_back(grade_rad_to_pct(g));
+  const double rpm = kRpmToRadPerS;
+  const double kmh = kKmhToMps;
+  const double pct = kPercent;
+  toml::array grade_pct;
+  for (const double g : s.road_grade_rad) grade_pct.push_back(exact_file_value(g, grade_rad_to_pct, grade_pct_to_rad));
   toml::array estimators;
   for (const EstimatorSpec& e : s.estimators) {
     toml::table t{{"type", e.type}, {"name", e.name}};
@@ -149,22 +150,22 @@ void write_resolved_scenario(std::ostream& out, const ScenarioSpec& s) {
                             {"drag_area_scale", s.truth.drag_area_scale},
                             {"driveline_efficiency_scale", s.truth.driveline_efficiency_scale},
                             {"accessory_torque_nm", s.truth.accessory_torque_nm}}},
-      {"road", toml::table{{"distance_m", to_array(s.road_distance_m)}, {"grade_pct", to_array(grade_pct)}}},
+      {"road", toml::table{{"distance_m", to_array(s.road_distance_m)}, {"grade_pct", std::move(grade_pct)}}},
       {"driver", toml::table{{"cycle", s.cycle_path},
                              {"speed_gain_per_s", d.speed_gain_per_s},
                              {"integral_gain_per_s2", d.integral_gain_per_s2},
                              {"accel_window_s", d.accel_window_s},
-                             {"upshift_rpm", d.upshift_speed_radps * rpm},
-                             {"downshift_rpm", d.downshift_speed_radps * rpm},
+                             {"upshift_rpm", exact_in_units(d.upshift_speed_radps, rpm)},
+                             {"downshift_rpm", exact_in_units(d.downshift_speed_radps, rpm)},
                              {"min_shift_interval_s", d.min_shift_interval_s},
-                             {"stop_speed_kmh", d.stop_speed_mps * kmh},
+                             {"stop_speed_kmh", exact_in_units(d.stop_speed_mps, kmh)},
                              {"hold_brake_demand", d.hold_brake_demand}}},
-      {"sensors", toml::table{{"wheel_speed_sigma_kmh", s.sensors.wheel_speed_sigma_mps * kmh},
-                              {"wheel_speed_bias_kmh", s.sensors.wheel_speed_bias_mps * kmh},
-                              {"engine_speed_sigma_rpm", s.sensors.engine_speed_sigma_radps * rpm},
-                              {"actual_torque_sigma_pct", s.sensors.actual_torque_sigma * pct},
-                              {"actual_torque_bias_pct", s.sensors.actual_torque_bias * pct},
-                              {"accelerator_pedal_sigma_pct", s.sensors.accelerator_pedal_sigma * pct}}},
+      {"sensors", toml::table{{"wheel_speed_sigma_kmh", exact_in_units(s.sensors.wheel_speed_sigma_mps, kmh)},
+                              {"wheel_speed_bias_kmh", exact_in_units(s.sensors.wheel_speed_bias_mps, kmh)},
+                              {"engine_speed_sigma_rpm", exact_in_units(s.sensors.engine_speed_sigma_radps, rpm)},
+                              {"actual_torque_sigma_pct", exact_in_units(s.sensors.actual_torque_sigma, pct)},
+                              {"actual_torque_bias_pct", exact_in_units(s.sensors.actual_torque_bias, pct)},
+                              {"accelerator_pedal_sigma_pct", exact_in_units(s.sensors.accelerator_pedal_sigma, pct)}}},
       {"bus", bus_table(s.bus)},
       {"estimator", std::move(estimators)},
       {"metrics", toml::table{{"score_after_s", s.metrics.score_after_s}}},

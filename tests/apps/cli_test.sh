@@ -20,12 +20,21 @@ expect_exit 0 "list estimators" "$wb" list estimators
 grep -q "^rls_mff" "$work/out.txt" || fail "list estimators does not name rls_mff"
 
 expect_exit 0 "run" "$wb" run "$lib/truck_udds_hdv.toml" -o "$work/run"
-for f in scenario.resolved.toml truth.csv estimates.csv bus.log bus.dbc metrics.json; do
+run_files="scenario.resolved.toml cycle.csv truth.csv estimates.csv bus.log bus.dbc metrics.json"
+for f in $run_files; do
   [ -s "$work/run/$f" ] || fail "run did not write $f"
 done
-expect_exit 0 "run of the resolved scenario" "$wb" run "$work/run/scenario.resolved.toml" -o "$work/rerun"
-cmp -s "$work/run/truth.csv" "$work/rerun/truth.csv" || fail "the resolved scenario does not reproduce truth.csv"
-cmp -s "$work/run/estimates.csv" "$work/rerun/estimates.csv" || fail "the resolved scenario does not reproduce estimates.csv"
+# The resolved scenario reproduces the run byte for byte, read from another folder; also with a
+# grade and a tick whose unit conversions do not round-trip by themselves.
+check_rerun() {  # description directory
+  (cd / && "$wb" run "$2/scenario.resolved.toml" -o "$2.again" >/dev/null 2>"$work/err.txt") || fail "$1: re-run failed"
+  for f in $run_files; do cmp -s "$2/$f" "$2.again/$f" || fail "$1: the re-run changed $f"; done
+}
+check_rerun "resolved scenario" "$work/run"
+sed "s#\"vehicles/#\"$lib/vehicles/#; s#\"cycles/#\"$lib/cycles/#; s/^grade_pct = 2.0/grade_pct = 8.61/; s/^tick_s = 0.01/tick_s = 0.004/" \
+  "$lib/truck_udds_hdv.toml" | sed 's/^seed = 1/seed = 1\nduration_s = 600/' > "$work/odd.toml"
+expect_exit 0 "run with an odd grade and tick" "$wb" run "$work/odd.toml" -o "$work/odd"
+check_rerun "odd grade and tick" "$work/odd"
 
 expect_exit 0 "bench" "$wb" bench --repeat 1
 grep -q "real-time factor" "$work/out.txt" || fail "bench prints no real-time factor"
@@ -62,7 +71,7 @@ expect_exit 2 "run of a missing file" "$wb" run "$work/none.toml" -o "$work/bad_
 # An output path that is not an earlier weighbridge output is never replaced.
 mkdir -p "$work/precious" && echo "keep me" > "$work/precious/notes.txt"
 expect_exit 2 "run into a foreign directory" "$wb" run "$lib/truck_udds_hdv.toml" -o "$work/precious"
-grep -q "not an earlier weighbridge output" "$work/err.txt" || fail "no clear message for a foreign output directory"
+grep -q "notes.txt.*not a file this command writes" "$work/err.txt" || fail "no clear message for a foreign output directory"
 [ "$(cat "$work/precious/notes.txt")" = "keep me" ] || fail "a foreign directory was touched"
 expect_exit 0 "run into an earlier run" "$wb" run "$lib/truck_udds_hdv.toml" -o "$work/run"
 expect_exit 2 "unknown verb" "$wb" fly

@@ -39,6 +39,9 @@ std::vector<std::string> list(const fs::path& dir) {
   return names;
 }
 
+/// The files the staged outputs of these tests consist of.
+const std::vector<std::string> kOutputs = {"truth.csv", "metrics.json", "shared.csv", "partial.csv", "new.csv", "a.txt"};
+
 /// Writes `text` as file `name` of the staged directory.
 void put(const StagedDirectory& staged, const std::string& name, const std::string& text) {
   staged.write(name, [&](std::ostream& out) { out << text; });
@@ -49,7 +52,7 @@ void put(const StagedDirectory& staged, const std::string& name, const std::stri
 TEST_CASE("staged files appear in the final directory only after commit", "[staged_directory]") {
   ScratchDir scratch;
   const fs::path final_dir = scratch.path() / "run_0001";
-  StagedDirectory staged(final_dir.string(), "metrics.json");
+  StagedDirectory staged(final_dir.string(), kOutputs);
   put(staged, "truth.csv", "t_s,speed_mps\n0,0\n");
   put(staged, "metrics.json", "{}");
   CHECK_FALSE(fs::exists(final_dir));
@@ -68,7 +71,7 @@ TEST_CASE("an uncommitted staged directory leaves nothing behind", "[staged_dire
   ScratchDir scratch;
   const fs::path final_dir = scratch.path() / "out";
   {
-    StagedDirectory staged(final_dir.string(), "metrics.json");
+    StagedDirectory staged(final_dir.string(), kOutputs);
     std::ofstream half = staged.open("partial.csv");
     half << "half a file";
     CHECK(list(scratch.path()).size() == 1);  // the hidden staging sibling exists while writing
@@ -83,7 +86,7 @@ TEST_CASE("an uncommitted staged directory leaves an earlier output untouched", 
   fs::create_directories(final_dir);
   write_text(final_dir / "metrics.json", "old");
   {
-    StagedDirectory staged(final_dir.string(), "metrics.json");
+    StagedDirectory staged(final_dir.string(), kOutputs);
     put(staged, "new.csv", "new");
     CHECK(list(final_dir) == std::vector<std::string>{"metrics.json"});
   }
@@ -97,7 +100,7 @@ TEST_CASE("commit replaces an earlier output of the same kind", "[staged_directo
   fs::create_directories(final_dir);
   write_text(final_dir / "metrics.json", "old");
   write_text(final_dir / "shared.csv", "old version");
-  StagedDirectory staged(final_dir.string(), "metrics.json");
+  StagedDirectory staged(final_dir.string(), kOutputs);
   put(staged, "shared.csv", "new version");
   staged.commit();
   CHECK(list(final_dir) == std::vector<std::string>{"shared.csv"});
@@ -110,19 +113,37 @@ TEST_CASE("a directory that is not an earlier output is never replaced", "[stage
   const fs::path precious = scratch.path() / "home";
   fs::create_directories(precious);
   write_text(precious / "thesis.tex", "years of work");
-  CHECK_THROWS_WITH(StagedDirectory(precious.string(), "metrics.json"),
-                    Catch::Contains(precious.string()) && Catch::Contains("not an earlier weighbridge output"));
+  CHECK_THROWS_WITH(StagedDirectory(precious.string(), kOutputs),
+                    Catch::Contains(precious.string()) && Catch::Contains("thesis.tex"));
   CHECK(read_text(precious / "thesis.tex") == "years of work");
   CHECK(list(scratch.path()) == std::vector<std::string>{"home"});
-  CHECK_THROWS_WITH(StagedDirectory(".", "metrics.json"), Catch::Contains("working directory"));
-  CHECK_THROWS_WITH(StagedDirectory("..", "metrics.json"), Catch::Contains("working directory"));
+  CHECK_THROWS_WITH(StagedDirectory(".", kOutputs), Catch::Contains("working directory"));
+  CHECK_THROWS_WITH(StagedDirectory("..", kOutputs), Catch::Contains("working directory"));
+  CHECK_THROWS_WITH(StagedDirectory("", kOutputs), Catch::Contains("empty"));
+}
+
+TEST_CASE("an earlier output with a file added by hand is not replaced", "[staged_directory]") {
+  ScratchDir scratch;
+  const fs::path run = scratch.path() / "run";
+  fs::create_directories(run);
+  write_text(run / "metrics.json", "{}");
+  write_text(run / "my_notes.txt", "keep");
+  CHECK_THROWS_WITH(StagedDirectory(run.string(), kOutputs), Catch::Contains("my_notes.txt"));
+  CHECK(read_text(run / "my_notes.txt") == "keep");
+}
+
+TEST_CASE("a symbolic link as output path is refused", "[staged_directory]") {
+  ScratchDir scratch;
+  fs::create_directories(scratch.path() / "real");
+  fs::create_directory_symlink(scratch.path() / "real", scratch.path() / "link");
+  CHECK_THROWS_WITH(StagedDirectory((scratch.path() / "link").string(), kOutputs), Catch::Contains("symbolic link"));
 }
 
 TEST_CASE("an empty existing directory is filled", "[staged_directory]") {
   ScratchDir scratch;
   const fs::path empty = scratch.path() / "out";
   fs::create_directories(empty);
-  StagedDirectory staged(empty.string(), "metrics.json");
+  StagedDirectory staged(empty.string(), kOutputs);
   put(staged, "a.txt", "a");
   staged.commit();
   CHECK(read_text(empty / "a.txt") == "a");
@@ -130,7 +151,7 @@ TEST_CASE("an empty existing directory is filled", "[staged_directory]") {
 
 TEST_CASE("a trailing slash names the same directory", "[staged_directory]") {
   ScratchDir scratch;
-  StagedDirectory staged((scratch.path() / "out").string() + "/", "metrics.json");
+  StagedDirectory staged((scratch.path() / "out").string() + "/", kOutputs);
   put(staged, "a.txt", "a");
   staged.commit();
   CHECK(read_text(scratch.path() / "out" / "a.txt") == "a");
@@ -140,7 +161,7 @@ TEST_CASE("a trailing slash names the same directory", "[staged_directory]") {
 TEST_CASE("a missing parent directory is created", "[staged_directory]") {
   ScratchDir scratch;
   const fs::path final_dir = scratch.path() / "study" / "runs" / "0001";
-  StagedDirectory staged(final_dir.string(), "metrics.json");
+  StagedDirectory staged(final_dir.string(), kOutputs);
   put(staged, "a.txt", "a");
   staged.commit();
   CHECK(read_text(final_dir / "a.txt") == "a");
@@ -150,8 +171,8 @@ TEST_CASE("a path that is an existing regular file throws InputError", "[staged_
   ScratchDir scratch;
   const fs::path file = scratch.path() / "out";
   write_text(file, "precious");
-  CHECK_THROWS_AS(StagedDirectory(file.string(), "metrics.json"), InputError);
-  CHECK_THROWS_WITH(StagedDirectory(file.string(), "metrics.json"),
+  CHECK_THROWS_AS(StagedDirectory(file.string(), kOutputs), InputError);
+  CHECK_THROWS_WITH(StagedDirectory(file.string(), kOutputs),
                     Catch::Contains(file.string()) && Catch::Contains("not a directory"));
   CHECK(read_text(file) == "precious");
   CHECK(list(scratch.path()) == std::vector<std::string>{"out"});
