@@ -2,9 +2,11 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "core/units.hpp"
+#include "montecarlo/study.hpp"
 #include "scenarios/scenario_writer.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -116,6 +118,29 @@ TEST_CASE("the resolved scenario reads back to the same scenario", "[scenarios]"
   CHECK(b.vehicle.driveline.engine.speed_radps == a.vehicle.driveline.engine.speed_radps);
   CHECK(b.estimators.front().options == a.estimators.front().options);
   CHECK(b.truth.payload_kg == a.truth.payload_kg);
+}
+
+}  // namespace wb
+
+namespace wb {
+
+TEST_CASE("every shipped scenario and study loads", "[scenarios]") {
+  int scenarios = 0, studies = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(test::library_dir())) {
+    if (entry.path().extension() != ".toml") continue;
+    const std::string path = entry.path().string();
+    CAPTURE(path);
+    const toml::table doc = parse_toml_file(path);
+    if (doc.contains("study")) {
+      CHECK_NOTHROW(load_study(path));
+      ++studies;
+    } else {
+      CHECK_NOTHROW(load_scenario(path));
+      ++scenarios;
+    }
+  }
+  CHECK(scenarios >= 3);
+  CHECK(studies >= 1);
 }
 
 }  // namespace wb
