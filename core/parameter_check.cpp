@@ -1,21 +1,22 @@
 #include "core/parameter_check.hpp"
 
+#include <charconv>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "core/error.hpp"
 
 namespace wb {
 
 std::string format_number(double value) {
-  // The fewest significant digits (15 to 17) that read back to the same double, in %g style.
-  char buffer[32];
-  for (int digits = 15; digits <= 17; ++digits) {
-    std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
-    if (std::strtod(buffer, nullptr) == value) break;
-  }
-  return buffer;
+  // std::to_chars without a precision writes the shortest decimal that reads back to the same
+  // double (0.1, not 0.10000000000000001), the same text on every standard library. Like Python's
+  // repr, plain notation from 1e-4 to 1e16 (200000, not 2e+05), an exponent outside.
+  const double magnitude = std::abs(value);
+  const bool plain = magnitude == 0.0 || (magnitude >= 1e-4 && magnitude < 1e16) || !std::isfinite(value);
+  char buffer[400];  // a fixed-notation double has at most ~330 characters; plain ones here far fewer
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value,
+                                    plain ? std::chars_format::fixed : std::chars_format::scientific);
+  return std::string(buffer, result.ptr);
 }
 
 bool Interval::contains(double x) const {

@@ -39,7 +39,7 @@ void check_values(const std::string& name, const std::vector<double>& values, do
 void check_size(const std::string& name, std::size_t size, std::size_t expected);
 /// Breakpoints: as many as `expected` (≥ 1), finite, ≥ min and strictly increasing.
 void check_table(const std::string& name, const std::vector<double>& x, std::size_t expected, double min);
-/// Formats a double for messages: %g style with the fewest of 15-17 digits that read back exactly.
+/// Formats a double for messages and files: the shortest decimal that reads back to the same double.
 std::string format_number(double value);
 
 }  // namespace wb

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/error.hpp"
+
 namespace wb {
 
 std::uint64_t mix64(std::uint64_t x) {
@@ -34,6 +36,13 @@ RandomStream::RandomStream(std::uint64_t seed) {
 
 RandomStream::RandomStream(std::uint64_t run_seed, std::string_view name)
     : RandomStream(derive_stream_seed(run_seed, name)) {}
+
+RandomStream RandomStream::from_state(const std::array<std::uint64_t, 4>& state) {
+  WB_CHECK(state != (std::array<std::uint64_t, 4>{}), "the all-zero state is xoshiro256**'s fixed point");
+  RandomStream stream;
+  stream.s_ = state;
+  return stream;
+}
 
 std::uint64_t RandomStream::next_u64() {
   const auto rotl = [](std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); };

@@ -6,6 +6,7 @@
 /// normal transform are written out here (not std::normal_distribution) so the numbers are the same
 /// with every standard library.
 
+#include <array>
 #include <cstdint>
 #include <string_view>
 
@@ -27,6 +28,9 @@ class RandomStream {
   explicit RandomStream(std::uint64_t seed);
   /// The stream `name` of the run seeded `run_seed`.
   RandomStream(std::uint64_t run_seed, std::string_view name);
+  /// A stream whose xoshiro256** state is `state` as it is (not all zero): for the published
+  /// reference vectors.
+  static RandomStream from_state(const std::array<std::uint64_t, 4>& state);
 
   /// Next raw 64-bit value.
   std::uint64_t next_u64();
@@ -38,7 +42,8 @@ class RandomStream {
   double normal(double sigma);
 
  private:
-  std::uint64_t s_[4];
+  RandomStream() = default;
+  std::array<std::uint64_t, 4> s_{};
   double spare_normal_ = 0.0;
   bool has_spare_ = false;
 };

@@ -1,8 +1,12 @@
 #include "core/staged_directory.hpp"
 
+#include <signal.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
-#include <chrono>
+#include <cerrno>
+#include <charconv>
 #include <filesystem>
 #include <system_error>
 
@@ -13,10 +17,38 @@ namespace fs = std::filesystem;
 namespace wb {
 namespace {
 
+// Staging siblings are named ".NAME.partial-PID-N": the process that owns one can be told from its
+// name, so one left by a process that died (SIGKILL, power loss) can be removed by the next writer.
+std::string staging_prefix(const fs::path& target) { return "." + target.filename().string() + ".partial-"; }
+
 std::string unique_suffix() {
   static std::atomic<unsigned> counter{0};
-  const auto now = std::chrono::steady_clock::now().time_since_epoch().count();
-  return std::to_string(now) + "-" + std::to_string(counter++);
+  return std::to_string(::getpid()) + "-" + std::to_string(counter++);
+}
+
+// The process id a staging name carries, or 0 when the name is not one of ours.
+pid_t owner_of(const std::string& name, const std::string& prefix) {
+  if (name.rfind(prefix, 0) != 0) return 0;
+  const char* first = name.data() + prefix.size();
+  const char* last = name.data() + name.size();
+  long pid = 0;
+  const auto [end, ec] = std::from_chars(first, last, pid);
+  if (ec != std::errc() || end == last || *end != '-' || pid <= 0) return 0;
+  return static_cast<pid_t>(pid);
+}
+
+bool process_alive(pid_t pid) { return ::kill(pid, 0) == 0 || errno != ESRCH; }
+
+// Removes the staging siblings of `target` whose process no longer runs.
+void remove_stale_staging(const fs::path& parent, const fs::path& target) {
+  const std::string prefix = staging_prefix(target);
+  std::error_code ec;
+  std::vector<fs::path> stale;
+  for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
+    const pid_t pid = owner_of(it->path().filename().string(), prefix);
+    if (pid != 0 && !process_alive(pid)) stale.push_back(it->path());
+  }
+  for (const fs::path& path : stale) fs::remove_all(path, ec);
 }
 
 // True for the working directory and every folder above it: replacing one would pull the floor away.
@@ -42,13 +74,16 @@ void check_replaceable(const fs::path& target, const std::vector<std::string>& o
   if (holds_working_directory(target)) {
     throw InputError("output directory '" + name + "' is the working directory or above it; give a new directory");
   }
-  for (const auto& entry : fs::directory_iterator(target, ec)) {
-    const std::string file = entry.path().filename().string();
+  // A folder that cannot be listed is not known to be empty: refuse it rather than replace it.
+  fs::directory_iterator it(target, ec);
+  for (const fs::directory_iterator end; !ec && it != end; it.increment(ec)) {
+    const std::string file = it->path().filename().string();
     if (std::find(outputs.begin(), outputs.end(), file) == outputs.end()) {
       throw InputError("output directory '" + name + "' holds '" + file +
                        "', which is not a file this command writes; give a new or empty directory");
     }
   }
+  if (ec) throw InputError("cannot list the output directory '" + name + "': " + ec.message());
 }
 
 }  // namespace
@@ -62,7 +97,8 @@ StagedDirectory::StagedDirectory(std::string final_path, const std::vector<std::
   const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::error_code ec;
   fs::create_directories(parent, ec);
-  staging_path_ = (parent / ("." + target.filename().string() + ".partial-" + unique_suffix())).string();
+  remove_stale_staging(parent, target);
+  staging_path_ = (parent / (staging_prefix(target) + unique_suffix())).string();
   if (!fs::create_directory(staging_path_, ec)) {
     throw InputError("cannot create the output directory beside '" + final_path_ + "': " + ec.message());
   }

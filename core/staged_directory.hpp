@@ -3,7 +3,9 @@
 /// An output directory that appears whole or not at all (DESIGN.md decision 7): files are written
 /// into a hidden sibling, and commit() swaps it into place. Destroyed uncommitted, it leaves no trace.
 /// It never deletes what it did not write: an existing directory is replaced only when it is empty
-/// or holds nothing but files an output of the same kind writes.
+/// or holds nothing but files an output of the same kind writes. The staging sibling is named
+/// `.NAME.partial-PID-N`; one whose process has died (killed before it could clean up) is removed
+/// by the next StagedDirectory for the same NAME.
 
 #include <fstream>
 #include <functional>
@@ -15,9 +17,10 @@ namespace wb {
 /// A directory being written; `final_path` is untouched until commit().
 class StagedDirectory {
  public:
-  /// Creates the staging sibling of `final_path`, whose output consists of the files `outputs`.
-  /// Throws InputError if `final_path` is empty, a file, a symbolic link, the working directory or
-  /// one of its parents, or a directory holding anything but `outputs`.
+  /// Creates the staging sibling of `final_path`, whose output consists of the files `outputs`, after
+  /// removing stale siblings of dead processes. Throws InputError if `final_path` is empty, a file, a
+  /// symbolic link, the working directory or one of its parents, a directory that cannot be listed,
+  /// or a directory holding anything but `outputs`.
   StagedDirectory(std::string final_path, const std::vector<std::string>& outputs);
   ~StagedDirectory();
   StagedDirectory(const StagedDirectory&) = delete;

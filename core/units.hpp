@@ -4,6 +4,8 @@
 /// Everything inside weighbridge is SI: m, s, kg, N, N·m, rad, rad/s.
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 namespace wb {
 
@@ -20,16 +22,26 @@ inline constexpr double kDegToRad = kPi / 180.0;
 /// percent → fraction.
 inline constexpr double kPercent = 0.01;
 
-/// The value in file units that converts back into exactly `si` through `to_si` (the loader's
-/// conversion). The plain inverse can miss by an ulp, and a file read back would then give a run
-/// that differs in its last digits; the doubles next to it are tried in turn.
+/// The shortest decimal in file units that converts back into exactly `si` through `to_si` (the
+/// loader's conversion), so a file written from SI values reads back to the same run and still reads
+/// as a person would write it (1.8 km/h, not 1.7999999999999998). The plain inverse can miss by an
+/// ulp; then the doubles next to it are tried in turn.
 template <typename ToFile, typename ToSi>
 double exact_file_value(double si, ToFile to_file, ToSi to_si) {
+  const auto shortest = [&](double x) {  // x rounded to the fewest significant digits that still convert back
+    char text[32];
+    for (int digits = 1; digits <= 17; ++digits) {
+      std::snprintf(text, sizeof text, "%.*g", digits, x);
+      const double candidate = std::strtod(text, nullptr);
+      if (to_si(candidate) == si) return candidate;
+    }
+    return x;
+  };
   const double first = to_file(si);
   double up = first, down = first;
   for (int i = 0; i < 64; ++i) {
-    if (to_si(up) == si) return up;
-    if (to_si(down) == si) return down;
+    if (to_si(up) == si) return shortest(up);
+    if (to_si(down) == si) return shortest(down);
     up = std::nextafter(up, HUGE_VAL);
     down = std::nextafter(down, -HUGE_VAL);
   }

@@ -108,9 +108,13 @@ TEST_CASE("format_number prints short forms", "[parameter_check]") {
   CHECK(format_number(1.35) == "1.35");
 }
 
-// The header promises the "shortest round-trip form"; "%.10g" keeps 10 significant digits only,
-// so a value just outside a range prints as the bound itself: "x = 1 is outside [0, 1]".
-TEST_CASE("format_number round-trips every double", "[parameter_check]") {
+// A value just outside a range must not print as the bound itself ("x = 1 is outside [0, 1]"),
+// and a value that is exactly a short decimal must print as that decimal, not in 17 digits.
+TEST_CASE("format_number writes the shortest decimal that round-trips", "[parameter_check]") {
+  CHECK(format_number(0.1) == "0.1");
+  CHECK(format_number(14.8382) == "14.8382");
+  CHECK(format_number(0.1 + 0.2) == "0.30000000000000004");
+  CHECK(format_number(1e-7) == "1e-07");
   for (const double value : {0.1 + 0.2, 1.0 + 1e-11, 2.0 / 3.0, 9.80665e-7}) {
     CAPTURE(value);
     CHECK(std::stod(format_number(value)) == value);

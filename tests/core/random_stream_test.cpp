@@ -60,8 +60,45 @@ TEST_CASE("different run indices give different run seeds and sequences", "[rand
   CHECK(count_equal(draw_u64(run0, 1000), draw_u64(run1, 1000)) == 0);
   // Different master seeds with the same run index differ too.
   CHECK(derive_run_seed(1, 5) != derive_run_seed(2, 5));
-  // Deterministic.
-  CHECK(derive_run_seed(2024, 17) == derive_run_seed(2024, 17));
+}
+
+// Published test vectors pin the generators themselves: the same numbers with every compiler and
+// standard library, and a study's seeds keep their meaning from one release to the next.
+TEST_CASE("SplitMix64 and xoshiro256** give their published reference outputs", "[random_stream]") {
+  // SplitMix64 (Steele, Lea & Flood 2014; Vigna's splitmix64.c) from the state 1234567: mix64 is
+  // its output function of state + k·0x9E3779B97F4A7C15.
+  const std::uint64_t splitmix[] = {6457827717110365317ull, 3203168211198807973ull, 9817491932198370423ull,
+                                    4593380528125082431ull, 16408922859458223821ull};
+  std::uint64_t state = 1234567;
+  for (const std::uint64_t expected : splitmix) {
+    CHECK(mix64(state) == expected);
+    state += 0x9E3779B97F4A7C15ull;
+  }
+  // xoshiro256** (Blackman & Vigna 2018, xoshiro256starstar.c) from the state {1, 2, 3, 4}.
+  const std::vector<std::uint64_t> xoshiro = {11520ull, 0ull, 1509978240ull, 1215971899390074240ull,
+                                              1216172134540287360ull, 607988272756665600ull,
+                                              16172922978634559625ull, 8476171486693032832ull,
+                                              10595114339597558777ull, 2904607092377533576ull};
+  RandomStream stream = RandomStream::from_state({1, 2, 3, 4});
+  CHECK(draw_u64(stream, 10) == xoshiro);
+}
+
+// The derivations on top, against an independent transcription of the algorithms in Python
+// (FNV-1a 64 for names, the 53-bit uniform, the polar method): fixed values, not self-comparisons.
+TEST_CASE("run seeds, stream seeds and draws have pinned values", "[random_stream]") {
+  CHECK(derive_run_seed(2024, 17) == 3045344183574085608ull);
+  CHECK(derive_stream_seed(3045344183574085608ull, "sensor.wheel_speed") == 7484173165158883996ull);
+  RandomStream raw(/* seed = */ 12345);
+  CHECK(draw_u64(raw, 3) == std::vector<std::uint64_t>{3238892367291484634ull, 15446493550521010335ull,
+                                                       10010523685694019110ull});
+  RandomStream uniform(/* seed = */ 12345);
+  CHECK(uniform.uniform() == 0.17558070705320727);
+  CHECK(uniform.uniform() == 0.8373560932379106);
+  // sqrt is exact by IEEE 754, log is not: a standard library may differ in the last bit or two.
+  RandomStream normal(/* seed = */ 12345);
+  CHECK(normal.normal() == Approx(-0.3563214738864511).epsilon(1e-14));
+  CHECK(normal.normal() == Approx(0.37053043077441833).epsilon(1e-14));
+  CHECK(normal.normal() == Approx(0.8173167881463644).epsilon(1e-14));
 }
 
 TEST_CASE("derive_run_seed fits in 63 bits", "[random_stream]") {

@@ -1,6 +1,10 @@
 #include "core/staged_directory.hpp"
 
 
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
@@ -47,7 +51,85 @@ void put(const StagedDirectory& staged, const std::string& name, const std::stri
   staged.write(name, [&](std::ostream& out) { out << text; });
 }
 
+/// The id of a process that has ended (a child that exited at once and was reaped).
+pid_t dead_pid() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return child;
+}
+
 }  // namespace
+
+TEST_CASE("a staging folder left by a dead process is removed by the next writer", "[staged_directory]") {
+  // A run killed before it could clean up (SIGKILL, power loss) leaves ".out.partial-PID-N" behind.
+  ScratchDir scratch;
+  const fs::path final_dir = scratch.path() / "out";
+  const std::string dead = ".out.partial-" + std::to_string(dead_pid()) + "-0";
+  fs::create_directories(scratch.path() / dead / "deep");
+  write_text(scratch.path() / dead / "deep" / "truth.csv", "half a run");
+  fs::create_directories(scratch.path() / (dead + ".old"));  // the kept copy of an interrupted commit
+  // Not ours to remove: a live process's staging (this one's), another output's, and other hidden folders.
+  const std::string live = ".out.partial-" + std::to_string(::getpid()) + "-999999";
+  const std::string other = ".other.partial-" + std::to_string(dead_pid()) + "-0";
+  for (const std::string& keep : {live, other, std::string(".out.partial-notapid-0"), std::string(".git")}) {
+    fs::create_directories(scratch.path() / keep);
+  }
+  StagedDirectory staged(final_dir.string(), kOutputs);
+  put(staged, "a.txt", "a");
+  staged.commit();
+  const auto names = list(scratch.path());
+  CHECK(std::find(names.begin(), names.end(), dead) == names.end());
+  CHECK(std::find(names.begin(), names.end(), dead + ".old") == names.end());
+  std::vector<std::string> kept = {".git", live, other, ".out.partial-notapid-0", "out"};
+  std::sort(kept.begin(), kept.end());
+  CHECK(names == kept);
+}
+
+TEST_CASE("an output directory that cannot be listed is refused, not replaced", "[staged_directory]") {
+  // Before: a failed listing counted as an empty folder, and the folder was replaced.
+  ScratchDir scratch;
+  const fs::path locked = scratch.path() / "locked";
+  fs::create_directories(locked);
+  write_text(locked / "thesis.tex", "years of work");
+  fs::permissions(locked, fs::perms::owner_all);  // 0700: nobody but its owner may list it
+  const auto try_replace = [&] {
+    try {
+      StagedDirectory staged(locked.string(), kOutputs);
+      staged.commit();
+      return std::string("replaced");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+  };
+  std::string outcome;
+  if (::geteuid() == 0) {  // root lists anything: ask as the unprivileged user "nobody", in a child
+    int pipe_fd[2];
+    REQUIRE(::pipe(pipe_fd) == 0);
+    const pid_t child = ::fork();
+    if (child == 0) {
+      ::close(pipe_fd[0]);
+      const bool dropped = ::setgid(65534) == 0 && ::setuid(65534) == 0;
+      const std::string text = dropped ? try_replace() : "could not drop privileges";
+      (void)!::write(pipe_fd[1], text.data(), text.size());
+      ::_exit(0);
+    }
+    ::close(pipe_fd[1]);
+    char buffer[512];
+    ssize_t n = 0;
+    while ((n = ::read(pipe_fd[0], buffer, sizeof buffer)) > 0) outcome.append(buffer, static_cast<std::size_t>(n));
+    ::close(pipe_fd[0]);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+  } else {
+    fs::permissions(locked, fs::perms::none);
+    outcome = try_replace();
+  }
+  fs::permissions(locked, fs::perms::owner_all);
+  CHECK_THAT(outcome, Catch::Contains("cannot list the output directory") && Catch::Contains(locked.string()));
+  CHECK(read_text(locked / "thesis.tex") == "years of work");
+}
 
 TEST_CASE("staged files appear in the final directory only after commit", "[staged_directory]") {
   ScratchDir scratch;
