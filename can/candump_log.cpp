@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "core/error.hpp"
+#include "core/text_excerpt.hpp"
 
 namespace wb {
 
@@ -148,7 +149,7 @@ std::vector<CanFrame> read_candump(std::istream& in, const std::string& path_for
     CanFrame frame;
     if (!parse_line(text, frame)) {
       throw InputError(SourceLocation{path_for_messages, line_number, 0, ""},
-                       std::string(kExpected) + ", found '" + std::string(text) + "'");
+                       std::string(kExpected) + ", found " + quoted_excerpt(text));
     }
     frames.push_back(frame);
   }

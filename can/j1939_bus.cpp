@@ -18,7 +18,10 @@ constexpr std::uint8_t kClassicDlc = 8;
 }  // namespace
 
 MessageTiming default_message_timing(MessageIndex index) {
-  const double period_s = j1939_message(index).period_s;
+  return default_message_timing(index, j1939_message(index).period_s);
+}
+
+MessageTiming default_message_timing(MessageIndex index, double period_s) {
   const double phase_fraction =
       static_cast<double>(static_cast<std::size_t>(index) + 1) / static_cast<double>(kMessageCount + 1);
   return {period_s, phase_fraction * period_s, /* jitter_s = */ 0.0, /* drop_probability = */ 0.0};

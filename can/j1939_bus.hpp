@@ -31,8 +31,10 @@ struct MessageTiming {
   double drop_probability = 0.0;  ///< probability a frame is lost, in [0, 1]
 };
 
-/// The default timing of catalog message i: its catalog period, phase (i + 1)/(kMessageCount + 1)
-/// of its period (so the messages do not all start together), no jitter, no drops.
+/// The default timing of catalog message i sent every `period_s`: phase (i + 1)/(kMessageCount + 1)
+/// of the period (so the messages do not all start together), no jitter, no drops.
+MessageTiming default_message_timing(MessageIndex index, double period_s);
+/// default_message_timing() at the message's catalog period.
 MessageTiming default_message_timing(MessageIndex index);
 
 /// The timing of every catalog message.

@@ -15,14 +15,26 @@ std::string stream_name(SignalId id) { return "sensor." + std::string(signal_nam
 
 }  // namespace
 
+const std::array<SensorOptionField, 6>& sensor_option_fields() {
+  static const std::array<SensorOptionField, 6> fields = {{
+      {"wheel_speed_sigma_kmh", &SensorOptions::wheel_speed_sigma_mps, kKmhToMps, 0.0, 36.0, "km/h"},
+      {"wheel_speed_bias_kmh", &SensorOptions::wheel_speed_bias_mps, kKmhToMps, -36.0, 36.0, "km/h"},
+      {"engine_speed_sigma_rpm", &SensorOptions::engine_speed_sigma_radps, kRpmToRadPerS, 0.0, 1000.0, "rpm"},
+      {"actual_torque_sigma_pct", &SensorOptions::actual_torque_sigma, kPercent, 0.0, 50.0, "%"},
+      {"actual_torque_bias_pct", &SensorOptions::actual_torque_bias, kPercent, -50.0, 50.0, "%"},
+      {"accelerator_pedal_sigma_pct", &SensorOptions::accelerator_pedal_sigma, kPercent, 0.0, 50.0, "%"},
+  }};
+  return fields;
+}
+
+double sensor_option_file_value(const SensorOptions& options, const SensorOptionField& field) {
+  return exact_in_units(options.*field.member, field.si_per_unit);
+}
+
 void SensorOptions::validate() const {
-  require_in("sensors.wheel_speed_sigma_mps", wheel_speed_sigma_mps, Interval::closed(0.0, 10.0));
-  require_in("sensors.wheel_speed_bias_mps", wheel_speed_bias_mps, Interval::closed(-10.0, 10.0));
-  require_in("sensors.engine_speed_sigma_radps", engine_speed_sigma_radps,
-             Interval::closed(0.0, 100.0));
-  require_in("sensors.actual_torque_sigma", actual_torque_sigma, Interval::closed(0.0, 1.0));
-  require_in("sensors.actual_torque_bias", actual_torque_bias, Interval::closed(-1.0, 1.0));
-  require_in("sensors.accelerator_pedal_sigma", accelerator_pedal_sigma, Interval::closed(0.0, 1.0));
+  for (const SensorOptionField& f : sensor_option_fields()) {
+    require_in(std::string("sensors.") + f.key, sensor_option_file_value(*this, f), Interval::closed(f.lo, f.hi));
+  }
 }
 
 Sensors::Sensors(const SensorOptions& options, double reference_torque_nm, std::uint64_t run_seed)

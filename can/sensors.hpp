@@ -16,6 +16,7 @@
 /// - pedal = accelerator_pedal + N(0, σ²); switches 0/1; gear as an integer.
 /// Each noisy signal has its own random stream "sensor.<signal_name>", one draw per measurement.
 
+#include <array>
 #include <cstdint>
 
 #include "core/random_stream.hpp"
@@ -25,19 +26,35 @@
 
 namespace wb {
 
-/// Noise and bias of the analog sensors, SI.
+/// Noise and bias of the analog sensors, SI. Ranges: sensor_option_fields().
 struct SensorOptions {
-  double wheel_speed_sigma_mps = 0.02;  ///< wheel speed noise std [m/s], in [0, 10]
-  double wheel_speed_bias_mps = 0.0;    ///< wheel speed constant bias [m/s], in [-10, 10]
-  /// engine speed noise std [rad/s] (default 1 rpm), in [0, 100]
-  double engine_speed_sigma_radps = 1.0 * kRpmToRadPerS;
-  double actual_torque_sigma = 0.01;    ///< actual torque noise std [fraction of reference], in [0, 1]
-  double actual_torque_bias = 0.0;      ///< actual torque bias [fraction of reference], in [-1, 1]
-  double accelerator_pedal_sigma = 0.0; ///< pedal noise std [fraction], in [0, 1]
+  double wheel_speed_sigma_mps = 0.02;  ///< wheel speed noise std [m/s]
+  double wheel_speed_bias_mps = 0.0;    ///< wheel speed constant bias [m/s]
+  double engine_speed_sigma_radps = 1.0 * kRpmToRadPerS;  ///< engine speed noise std [rad/s] (1 rpm)
+  double actual_torque_sigma = 0.01;    ///< actual torque noise std [fraction of reference]
+  double actual_torque_bias = 0.0;      ///< actual torque bias [fraction of reference]
+  double accelerator_pedal_sigma = 0.0; ///< pedal noise std [fraction]
 
-  /// Throws InputError naming the first option outside its range ("sensors.<field> = ...").
+  /// Throws InputError naming the first option outside its range, in the file's key and unit
+  /// ("sensors.wheel_speed_sigma_kmh = 40 is outside [0, 36]").
   void validate() const;
 };
+
+/// One SensorOptions member as a scenario file names it: the one place its key, unit and range are
+/// written, read by the loader, the writer of resolved scenarios and validate() alike.
+struct SensorOptionField {
+  const char* key;                 ///< key in [sensors], with its unit suffix
+  double SensorOptions::*member;   ///< the SI member
+  double si_per_unit;              ///< SI value = file value × si_per_unit
+  double lo;                       ///< smallest accepted file value (inclusive)
+  double hi;                       ///< largest accepted file value (inclusive)
+  const char* unit;                ///< unit of the file value, for messages
+};
+
+/// Every SensorOptions member, in file order.
+const std::array<SensorOptionField, 6>& sensor_option_fields();
+/// The file value of a field: the shortest decimal that converts back exactly (core/units.hpp).
+double sensor_option_file_value(const SensorOptions& options, const SensorOptionField& field);
 
 /// Samples the truth into measured signal values.
 class Sensors {

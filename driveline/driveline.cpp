@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/error.hpp"
 #include "core/parameter_check.hpp"
 
 namespace wb {
@@ -12,6 +13,11 @@ void DrivelineParams::validate() const {
   check_range("final_drive.ratio", final_drive_ratio, 0.1, 50.0);
   check_range("final_drive.efficiency", final_drive_efficiency, 0.5, 1.0);
   check_range("accessory_torque_nm", accessory_torque_nm, 0.0, 1e4);
+  const double idle_torque_nm = Engine(engine).full_load_torque(engine.idle_speed_radps);
+  if (accessory_torque_nm >= idle_torque_nm) {
+    throw InputError("accessory_torque_nm = " + format_number(accessory_torque_nm) + " N·m is not below the full-load " +
+                     "torque at idle (" + format_number(idle_torque_nm) + " N·m): the engine could not idle with its accessories");
+  }
 }
 
 Driveline::Driveline(DrivelineParams params)

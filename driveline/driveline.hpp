@@ -27,7 +27,8 @@ struct DrivelineParams {
   double final_drive_efficiency = 1.0;  ///< η_0 [-]
   double accessory_torque_nm = 0.0;     ///< torque the accessories take at the crank [N·m], ≥ 0
 
-  /// Throws InputError naming the first parameter that is NaN or outside its domain.
+  /// Throws InputError naming the first parameter that is NaN or outside its domain, or an
+  /// accessory torque the engine could not carry at idle.
   void validate() const;
 };
 

@@ -15,6 +15,9 @@
 
 namespace wb {
 
+/// Largest engine torque J1939 reports, as a share of the reference torque (SPN 513/514: 125 %).
+inline constexpr double kMaxReportedTorqueShare = 1.25;
+
 /// Parameters of an engine map. SI units; tables are linear in speed between breakpoints.
 struct EngineParams {
   std::vector<double> speed_radps;         ///< breakpoints of the maps [rad/s], increasing
@@ -25,7 +28,9 @@ struct EngineParams {
   double inertia_kgm2 = 0.0;               ///< crank, flywheel and clutch [kg·m²]
   double reference_torque_nm = 0.0;        ///< J1939 engine reference torque, SPN 544 [N·m]
 
-  /// Throws InputError naming the first parameter that is NaN or outside its domain.
+  /// Throws InputError naming the first parameter that is NaN or outside its domain, or that the
+  /// engine cannot mean: no full-load torque at idle or launch speed, or an indicated torque above
+  /// 125 % of the reference torque (J1939 could not report it).
   void validate() const;
 };
 

@@ -10,6 +10,13 @@ namespace wb {
 void GearboxParams::validate() const {
   if (ratios.empty()) throw InputError("gearbox.ratios is empty; expected one ratio per forward gear");
   check_values("gearbox.ratios", ratios, 0.05, 50.0);
+  for (std::size_t i = 1; i < ratios.size(); ++i) {
+    if (!(ratios[i] < ratios[i - 1])) {
+      throw InputError("gearbox.ratios[" + std::to_string(i) + "] = " + format_number(ratios[i]) + " is not below gearbox.ratios[" +
+                       std::to_string(i - 1) + "] = " + format_number(ratios[i - 1]) +
+                       "; list the ratios from first gear (the largest) to top gear");
+    }
+  }
   check_size("gearbox.efficiencies", efficiencies.size(), ratios.size());
   check_values("gearbox.efficiencies", efficiencies, 0.5, 1.0);
   check_range("gearbox.inertia_kgm2", inertia_kgm2, 0.0, 100.0);

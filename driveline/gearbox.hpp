@@ -15,7 +15,7 @@ namespace wb {
 
 /// Parameters of a stepped gearbox.
 struct GearboxParams {
-  std::vector<double> ratios;        ///< i_g per forward gear, first gear first [-], > 0
+  std::vector<double> ratios;        ///< i_g per forward gear, first gear first [-], > 0, decreasing
   std::vector<double> efficiencies;  ///< η_g per forward gear [-], (0, 1]
   double inertia_kgm2 = 0.0;         ///< rotating parts referred to the input shaft [kg·m²]
   double shift_time_s = 0.0;         ///< torque interruption of one shift [s]

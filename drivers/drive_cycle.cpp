@@ -1,23 +1,27 @@
 #include "drivers/drive_cycle.hpp"
 
 #include <charconv>
-#include <cstdio>
 #include <cmath>
 #include <fstream>
+#include <sstream>
 #include <vector>
 
 #include "core/error.hpp"
 #include "core/parameter_check.hpp"
+#include "core/text_excerpt.hpp"
 #include "core/units.hpp"
 
 namespace wb {
 namespace {
 
-bool parse_double(const std::string& text, double& out) {
+constexpr std::string_view kHeader = "t_s,speed_kmh";
+constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";  // what a spreadsheet puts before the header
+
+bool parse_double(std::string_view text, double& out) {
   const char* first = text.data();
   const char* last = text.data() + text.size();
   while (first < last && *first == ' ') ++first;
-  while (last > first && (last[-1] == ' ' || last[-1] == '\r')) --last;
+  while (last > first && last[-1] == ' ') --last;
   const auto result = std::from_chars(first, last, out);
   return result.ec == std::errc() && result.ptr == last;
 }
@@ -31,53 +35,76 @@ std::string stem(const std::string& path) {
 
 }  // namespace
 
-DriveCycle::DriveCycle(std::string name, LinearTable speed_mps) : name_(std::move(name)), speed_(std::move(speed_mps)) {}
+DriveCycle::DriveCycle(std::string name, LinearTable speed_mps, std::string source_text)
+    : name_(std::move(name)), speed_(std::move(speed_mps)), source_text_(std::move(source_text)) {}
 
 DriveCycle DriveCycle::load_csv(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(SourceLocation{path, 0, 0, ""}, "cannot open the drive cycle file");
-  std::string line;
-  int line_number = 0;
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_csv(text.str(), path);
+}
+
+DriveCycle DriveCycle::parse_csv(std::string text, const std::string& path) {
+  std::string_view rest(text);
+  if (rest.substr(0, kUtf8Bom.size()) == kUtf8Bom) rest.remove_prefix(kUtf8Bom.size());
   std::vector<double> t, v;
-  while (std::getline(in, line)) {
+  int line_number = 0;
+  const auto fail = [&](int column, const std::string& what) {
+    throw InputError(SourceLocation{path, line_number, column, ""}, what);
+  };
+  while (!rest.empty()) {
+    const std::size_t end = rest.find('\n');
+    std::string_view line = rest.substr(0, end);
+    rest.remove_prefix(end == std::string_view::npos ? rest.size() : end + 1);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     ++line_number;
     if (line_number == 1) {
-      if (line.rfind("t_s,speed_kmh", 0) != 0) {
-        throw InputError(SourceLocation{path, 1, 1, ""}, "expected the header 't_s,speed_kmh', found '" + line + "'");
+      if (line.substr(0, kHeader.size()) != kHeader) {
+        fail(1, "expected the header '" + std::string(kHeader) + "', found " + quoted_excerpt(line));
       }
       continue;
     }
-    if (line.empty() || line == "\r") continue;
+    if (line.empty()) continue;
     const auto comma = line.find(',');
     double time_s = 0.0, speed_kmh = 0.0;
-    if (comma == std::string::npos || !parse_double(line.substr(0, comma), time_s) ||
+    if (comma == std::string_view::npos || !parse_double(line.substr(0, comma), time_s) ||
         !parse_double(line.substr(comma + 1), speed_kmh)) {
-      throw InputError(SourceLocation{path, line_number, 1, ""},
-                       "expected 't_s,speed_kmh' as two numbers, found '" + line + "'");
+      fail(1, "expected 't_s,speed_kmh' as two numbers, found " + quoted_excerpt(line));
     }
-    if (!(speed_kmh >= 0.0 && speed_kmh < 400.0)) {
-      throw InputError(SourceLocation{path, line_number, static_cast<int>(comma) + 2, ""},
-                       "speed_kmh = " + line.substr(comma + 1) + " is outside [0, 400)");
+    const int speed_column = static_cast<int>(comma) + 2;
+    if (!(speed_kmh >= 0.0 && speed_kmh < kMaxSpeedKmh)) {
+      fail(speed_column, "speed_kmh = " + format_number(speed_kmh) + " is outside [0, " + format_number(kMaxSpeedKmh) + ")");
     }
-    if (!std::isfinite(time_s)) {
-      throw InputError(SourceLocation{path, line_number, 1, ""}, "t_s = " + line.substr(0, comma) + " is not a finite number");
+    if (t.empty() && time_s != 0.0) {
+      fail(1, "t_s = " + format_number(time_s) + " in the first row; a drive cycle starts at t_s = 0");
+    }
+    if (!std::isfinite(time_s) || time_s > kMaxDurationS) {
+      fail(1, "t_s = " + format_number(time_s) + " is outside [0, " + format_number(kMaxDurationS) + "]");
     }
     if (!t.empty() && !(time_s > t.back())) {
-      throw InputError(SourceLocation{path, line_number, 1, ""}, "t_s does not increase");
+      fail(1, "t_s = " + format_number(time_s) + " does not increase (the row before has " + format_number(t.back()) + ")");
     }
     t.push_back(time_s);
     v.push_back(speed_kmh * kKmhToMps);
   }
-  if (t.size() < 2) throw InputError(SourceLocation{path, line_number, 0, ""}, "a drive cycle needs at least two rows");
-  return DriveCycle(stem(path), LinearTable(std::move(t), std::move(v)));
+  if (line_number == 0) throw InputError(SourceLocation{path, 0, 0, ""}, "the drive cycle file is empty");
+  if (t.size() < 2) fail(0, "a drive cycle needs at least two rows");
+  return DriveCycle(stem(path), LinearTable(std::move(t), std::move(v)), std::move(text));
 }
 
-void write_cycle_csv(std::ostream& out, const DriveCycle& cycle) {
-  const LinearTable& table = cycle.table();
-  out << "t_s,speed_kmh\n";
-  for (std::size_t i = 0; i < table.x().size(); ++i) {
-    out << format_number(table.x()[i]) << ',' << format_number(exact_in_units(table.y()[i], kKmhToMps)) << '\n';
+double DriveCycle::distance_m(double t_end_s) const {
+  const std::vector<double>& t = speed_.x();
+  const std::vector<double>& v = speed_.y();
+  double distance = 0.0;
+  for (std::size_t i = 1; i < t.size() && t[i - 1] < t_end_s; ++i) {
+    const double t1 = std::min(t[i], t_end_s);
+    const double v1 = speed_(t1);
+    distance += 0.5 * (v[i - 1] + v1) * (t1 - t[i - 1]);  // exact: speed is linear between breakpoints
   }
+  if (t_end_s > t.back()) distance += v.back() * (t_end_s - t.back());  // held past the end
+  return distance;
 }
 
 double DriveCycle::accel_mps2(double t_s, double half_window_s) const {

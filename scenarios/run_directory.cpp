@@ -48,7 +48,7 @@ RunResult run_to_directory(const ScenarioSpec& scenario, const std::string& dire
   // The cycle travels with the run, so the directory re-runs anywhere: weighbridge run DIR/scenario.resolved.toml.
   ScenarioSpec resolved = scenario;
   resolved.cycle_path = "cycle.csv";
-  dir.write("cycle.csv", [&](std::ostream& out) { write_cycle_csv(out, *scenario.cycle); });
+  dir.write("cycle.csv", [&](std::ostream& out) { out << scenario.cycle->source_text(); });  // as the user wrote it
   dir.write("scenario.resolved.toml", [&](std::ostream& out) { write_resolved_scenario(out, resolved); });
   dir.write("bus.dbc", [&](std::ostream& out) { write_dbc(out); });
   std::ofstream truth = dir.open("truth.csv");

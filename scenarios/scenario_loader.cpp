@@ -12,6 +12,8 @@
 namespace wb {
 namespace {
 
+constexpr double kDefaultTracePeriodS = 0.1;  // the trace period a scenario gets unless it says otherwise
+
 // x is a whole multiple of step, up to rounding.
 bool is_multiple(double x, double step) {
   const double n = x / step;
@@ -108,11 +110,32 @@ void read_truth(TomlTable& t, ScenarioSpec& s) {
   const double max_scale = 1.0 / s.vehicle.driveline.final_drive_efficiency;
   d.driveline_efficiency_scale = t.number_or("driveline_efficiency_scale", d.driveline_efficiency_scale, 0.5, max_scale, "");
   d.accessory_torque_nm = t.number_or("accessory_torque_nm", d.accessory_torque_nm, 0.0, 1000.0, "N·m");
+  revalidate(t.where("accessory_torque_nm"), [&] { true_vehicle(s).validate(); });
+}
+
+// The driver's shift speeds must lie where the engine runs and pulls: down at idle or above, up
+// where the full-load torque is still positive (past it the engine never gets there under load).
+void check_shift_speeds(TomlTable& t, const std::string& down_key, double down_rpm, const std::string& up_key,
+                        double up_rpm, const EngineParams& engine) {
+  const double idle_rpm = exact_in_units(engine.idle_speed_radps, kRpmToRadPerS);
+  if (down_rpm < idle_rpm) {
+    throw InputError(t.where(down_key), format_number(down_rpm) + " rpm is below the engine's idle speed (" +
+                                            format_number(idle_rpm) + " rpm)");
+  }
+  const Engine map(engine);
+  if (!(map.full_load_torque(up_rpm * kRpmToRadPerS) > 0.0)) {
+    throw InputError(t.where(up_key), format_number(up_rpm) + " rpm is where the engine gives no full-load torque (its map " +
+                                          "ends at " + format_number(exact_in_units(engine.speed_radps.back(), kRpmToRadPerS)) +
+                                          " rpm); the driver would never reach it under load");
+  }
 }
 
 void read_driver(TomlTable& t, ScenarioSpec& s) {
   SpeedProfileDriverParams& d = s.driver;
   s.cycle_path = resolve_path(t.file(), t.string("cycle"));
+  if (std::filesystem::is_directory(s.cycle_path)) {
+    throw InputError(t.where("cycle"), "'" + s.cycle_path + "' is a directory; expected a drive cycle file (t_s,speed_kmh)");
+  }
   if (!std::filesystem::is_regular_file(s.cycle_path)) {
     throw InputError(t.where("cycle"), "cannot open the drive cycle '" + s.cycle_path +
                                            "' (paths are relative to the file that names them)");
@@ -121,25 +144,23 @@ void read_driver(TomlTable& t, ScenarioSpec& s) {
   d.speed_gain_per_s = t.number_or("speed_gain_per_s", d.speed_gain_per_s, 0.0, 100.0, "1/s");
   d.integral_gain_per_s2 = t.number_or("integral_gain_per_s2", d.integral_gain_per_s2, 0.0, 100.0, "1/s²");
   d.accel_window_s = t.number_or("accel_window_s", d.accel_window_s, 0.01, 10.0, "s");
-  d.downshift_speed_radps =
-      t.number_or("downshift_rpm", s.vehicle.downshift_speed_radps / kRpmToRadPerS, 100.0, 20000.0, "rpm") * kRpmToRadPerS;
-  d.upshift_speed_radps = t.number_or("upshift_rpm", s.vehicle.upshift_speed_radps / kRpmToRadPerS,
-                                      d.downshift_speed_radps / kRpmToRadPerS, 20000.0, "rpm") *
-                          kRpmToRadPerS;
+  // Ranges in rpm from the rpm values themselves: converting back from rad/s would print 1500.0000000000002.
+  const double down_rpm = t.number_or("downshift_rpm", exact_in_units(s.vehicle.downshift_speed_radps, kRpmToRadPerS),
+                                      100.0, 20000.0, "rpm");
+  const double up_rpm = t.number_or("upshift_rpm", exact_in_units(s.vehicle.upshift_speed_radps, kRpmToRadPerS),
+                                    down_rpm, 20000.0, "rpm");
+  check_shift_speeds(t, "downshift_rpm", down_rpm, "upshift_rpm", up_rpm, s.vehicle.driveline.engine);
+  d.downshift_speed_radps = down_rpm * kRpmToRadPerS;
+  d.upshift_speed_radps = up_rpm * kRpmToRadPerS;
   d.min_shift_interval_s = t.number_or("min_shift_interval_s", d.min_shift_interval_s, 0.0, 60.0, "s");
-  d.stop_speed_mps = t.number_or("stop_speed_kmh", d.stop_speed_mps / kKmhToMps, 0.0, 36.0, "km/h") * kKmhToMps;
+  d.stop_speed_mps = t.number_or("stop_speed_kmh", exact_in_units(d.stop_speed_mps, kKmhToMps), 0.0, 36.0, "km/h") * kKmhToMps;
   d.hold_brake_demand = t.number_or("hold_brake_demand", d.hold_brake_demand, 0.0, 1.0, "");
 }
 
 void read_sensors(TomlTable& t, SensorOptions& o) {
-  o.wheel_speed_sigma_mps = t.number_or("wheel_speed_sigma_kmh", o.wheel_speed_sigma_mps / kKmhToMps, 0.0, 50.0, "km/h") * kKmhToMps;
-  o.wheel_speed_bias_mps = t.number_or("wheel_speed_bias_kmh", o.wheel_speed_bias_mps / kKmhToMps, -50.0, 50.0, "km/h") * kKmhToMps;
-  o.engine_speed_sigma_radps =
-      t.number_or("engine_speed_sigma_rpm", o.engine_speed_sigma_radps / kRpmToRadPerS, 0.0, 1000.0, "rpm") * kRpmToRadPerS;
-  o.actual_torque_sigma = t.number_or("actual_torque_sigma_pct", o.actual_torque_sigma / kPercent, 0.0, 50.0, "%") * kPercent;
-  o.actual_torque_bias = t.number_or("actual_torque_bias_pct", o.actual_torque_bias / kPercent, -50.0, 50.0, "%") * kPercent;
-  o.accelerator_pedal_sigma =
-      t.number_or("accelerator_pedal_sigma_pct", o.accelerator_pedal_sigma / kPercent, 0.0, 50.0, "%") * kPercent;
+  for (const SensorOptionField& f : sensor_option_fields()) {
+    if (t.has(f.key)) o.*f.member = t.number(f.key, f.lo, f.hi, f.unit) * f.si_per_unit;
+  }
 }
 
 void read_bus(TomlTable& t, BusOptions& bus) {
@@ -148,7 +169,9 @@ void read_bus(TomlTable& t, BusOptions& bus) {
     read_optional_table(t, std::string(spec.key), [&](TomlTable& mt) {
       MessageTiming& timing = bus.messages[i];
       timing.period_s = mt.number_or("period_s", timing.period_s, 0.001, 10.0, "s");
-      timing.phase_s = mt.number_or("phase_s", timing.phase_s, 0.0, timing.period_s, "s");
+      // Unless given, the phase keeps its share of the period, whatever period the file chose.
+      const double phase_s = default_message_timing(static_cast<MessageIndex>(i), timing.period_s).phase_s;
+      timing.phase_s = mt.number_or("phase_s", phase_s, 0.0, timing.period_s, "s");
       if (timing.phase_s >= timing.period_s) throw InputError(mt.where("phase_s"), "must be below period_s");
       timing.jitter_s = mt.number_or("jitter_s", timing.jitter_s, 0.0, 0.5 * timing.period_s, "s");
       if (timing.jitter_s >= 0.5 * timing.period_s) throw InputError(mt.where("jitter_s"), "must be below period_s / 2");
@@ -209,22 +232,34 @@ VehicleModel read_vehicle(TomlTable& v) {
     b.wheel_radius_m = t.number("wheel_radius_m", 0.1, 2.0, "m");
     b.wheel_inertia_kgm2 = t.number("wheel_inertia_kgm2", 0.0, 1000.0, "kg·m²");
     b.max_brake_force_n = t.number("max_brake_force_n", 1.0, 2e6, "N");
+    revalidate(t.where(""), [&] { b.validate(); });
   });
-  read_table(v, "engine", [&](TomlTable& t) { read_engine(t, m.driveline.engine); });
-  read_table(v, "gearbox", [&](TomlTable& t) { read_gearbox(t, m.driveline.gearbox); });
+  // The loaders' ranges are the first line; each part's validate() then sees what a part cannot
+  // mean as a whole (no torque at idle, ratios out of order), reported at the part's table.
+  read_table(v, "engine", [&](TomlTable& t) {
+    read_engine(t, m.driveline.engine);
+    revalidate(t.where(""), [&] { m.driveline.engine.validate(); });
+  });
+  read_table(v, "gearbox", [&](TomlTable& t) {
+    read_gearbox(t, m.driveline.gearbox);
+    revalidate(t.where(""), [&] { m.driveline.gearbox.validate(); });
+  });
   read_table(v, "final_drive", [&](TomlTable& t) {
     m.driveline.final_drive_ratio = t.number("ratio", 0.1, 50.0, "");
     m.driveline.final_drive_efficiency = t.number("efficiency", 0.5, 1.0, "");
   });
   read_optional_table(v, "accessories", [&](TomlTable& t) {
     m.driveline.accessory_torque_nm = t.number_or("torque_nm", 0.0, 0.0, 1e4, "N·m");
+    revalidate(t.where("torque_nm"), [&] { m.driveline.validate(); });
   });
   read_table(v, "shift", [&](TomlTable& t) {
-    m.downshift_speed_radps = t.number("downshift_rpm", 100.0, 20000.0, "rpm") * kRpmToRadPerS;
-    m.upshift_speed_radps = t.number("upshift_rpm", m.downshift_speed_radps / kRpmToRadPerS, 20000.0, "rpm") * kRpmToRadPerS;
+    const double down_rpm = t.number("downshift_rpm", 100.0, 20000.0, "rpm");
+    const double up_rpm = t.number("upshift_rpm", down_rpm, 20000.0, "rpm");
+    check_shift_speeds(t, "downshift_rpm", down_rpm, "upshift_rpm", up_rpm, m.driveline.engine);
+    m.downshift_speed_radps = down_rpm * kRpmToRadPerS;
+    m.upshift_speed_radps = up_rpm * kRpmToRadPerS;
   });
   v.finish();
-  // The loaders' ranges are the user-facing checks; validate() catches combinations they cannot see.
   revalidate(v.where(""), [&] { VehicleParams{m.body, m.driveline}.validate(); });
   return m;
 }
@@ -237,8 +272,8 @@ ScenarioSpec read_scenario(TomlTable& root) {
   read_table(root, "scenario", [&](TomlTable& t) {
     s.name = t.string("name");
     s.tick_s = t.number_or("tick_s", s.tick_s, 1e-4, 0.01, "s");  // 10 ms or less (DESIGN.md decision 5)
-    duration_s = t.number_or("duration_s", 0.0, 0.0, 1e6, "s");
-    duration_key = t.where(t.has("duration_s") ? "duration_s" : "");
+    duration_s = t.number_or("duration_s", 0.0, 0.0, DriveCycle::kMaxDurationS, "s");
+    duration_key = t.where("duration_s");
     s.seed = static_cast<std::uint64_t>(t.integer_or("seed", 1, 0, std::numeric_limits<long long>::max()));
     if (t.has("vehicle") == root.has("vehicle")) {
       throw InputError(t.where(""), "give the vehicle either as 'scenario.vehicle = \"file.toml\"' or as an inline [vehicle] table, once");
@@ -260,10 +295,14 @@ ScenarioSpec read_scenario(TomlTable& root) {
     s.road_grade_rad = {0.0};
   }
   read_table(root, "driver", [&](TomlTable& t) { read_driver(t, s); });
-  s.duration_s = duration_s > 0.0 ? duration_s : s.cycle->duration_s();
-  if (!is_multiple(s.duration_s, s.tick_s)) {
-    throw InputError(duration_key, "duration_s = " + format_number(s.duration_s) + " is not a whole number of ticks of " +
-                                       format_number(s.tick_s) + " s");
+  if (duration_s > 0.0) {
+    if (!is_multiple(duration_s, s.tick_s)) {
+      throw InputError(duration_key, "duration_s = " + format_number(duration_s) + " is not a whole number of ticks of " +
+                                         format_number(s.tick_s) + " s");
+    }
+    s.duration_s = duration_s;
+  } else {  // the cycle's length (bounded like the key by the cycle reader), in the whole ticks that cover it
+    s.duration_s = std::ceil(s.cycle->duration_s() / s.tick_s - 1e-9) * s.tick_s;
   }
   read_optional_table(root, "sensors", [&](TomlTable& t) {
     read_sensors(t, s.sensors);
@@ -283,14 +322,15 @@ ScenarioSpec read_scenario(TomlTable& root) {
   read_optional_table(root, "metrics", [&](TomlTable& t) {
     s.metrics.score_after_s = t.number_or("score_after_s", s.metrics.score_after_s, 0.0, s.duration_s - s.tick_s, "s");
   });
+  // Unless given, traces are written every whole number of ticks nearest 0.1 s (every 33 ticks of 3 ms).
+  s.trace_period_s = std::max(1.0, std::round(kDefaultTracePeriodS / s.tick_s)) * s.tick_s;
   read_optional_table(root, "output", [&](TomlTable& t) {
     s.trace_period_s = t.number_or("trace_period_s", s.trace_period_s, s.tick_s, 100.0, "s");
+    if (!is_multiple(s.trace_period_s, s.tick_s)) {
+      throw InputError(t.where("trace_period_s"), format_number(s.trace_period_s) + " s is not a whole number of ticks of " +
+                                                      format_number(s.tick_s) + " s (scenario.tick_s)");
+    }
   });
-  if (!is_multiple(s.trace_period_s, s.tick_s)) {  // the default too: it must fit the tick the file chose
-    throw InputError(root.where(root.has("output") ? "output" : "scenario"),
-                     "output.trace_period_s = " + format_number(s.trace_period_s) + " s is not a whole number of ticks (tick_s = " +
-                         format_number(s.tick_s) + " s)");
-  }
   root.finish();
 
   s.driver.mass_kg = s.vehicle.unladen_mass_kg + s.truth.payload_kg;  // the driver knows what was loaded

@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "core/parameter_check.hpp"
+#include "core/text_excerpt.hpp"
 
 namespace wb {
 namespace {
@@ -32,17 +36,27 @@ std::string range_text(double lo, double hi, const std::string& unit) {
 }  // namespace
 
 toml::table parse_toml_file(const std::string& path, const SourceLocation& referenced_from) {
+  const auto fail = [&](const std::string& what, const std::string& hint) -> toml::table {
+    if (referenced_from.file.empty()) throw InputError(what);
+    throw InputError(referenced_from, what + hint);
+  };
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return fail("'" + path + "' is a directory; expected a TOML file", "");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fail("cannot open '" + path + "'", " (paths are relative to the file that names them)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_toml_text(text.str(), path);
+}
+
+toml::table parse_toml_text(std::string_view text, const std::string& path) {
   try {
-    return toml::parse_file(path);
+    return toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     const auto& begin = e.source().begin;
-    if (begin.line == 0) {  // toml++ could not open the file
-      const std::string what = "cannot open '" + path + "'";
-      if (referenced_from.file.empty()) throw InputError(what);
-      throw InputError(referenced_from, what + " (paths are relative to the file that names them)");
-    }
+    // toml++ quotes the offending text: escape it, a binary file must not reach the terminal raw.
     throw InputError(SourceLocation{path, static_cast<int>(begin.line), static_cast<int>(begin.column), ""},
-                     "TOML syntax error: " + std::string(e.description()));
+                     "TOML syntax error: " + printable_text(e.description()));
   }
 }
 

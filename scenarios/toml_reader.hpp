@@ -16,7 +16,10 @@ namespace wb {
 
 /// Parses a TOML file; a syntax error or a missing file throws InputError with its location.
 /// `referenced_from` names where the path came from (empty for a command-line argument).
+/// A directory is refused as such, at `referenced_from`.
 toml::table parse_toml_file(const std::string& path, const SourceLocation& referenced_from = {});
+/// Parses TOML text as if read from `path` (for messages and for paths relative to it).
+toml::table parse_toml_text(std::string_view text, const std::string& path);
 
 /// One table of a TOML document being read.
 class TomlTable {

@@ -115,14 +115,33 @@ TEST_CASE("sensor noise is deterministic per seed and stream", "[can][sensors]")
 
 TEST_CASE("invalid sensor options throw naming the option, value and range", "[can][sensors]") {
   SensorOptions options;
-  options.wheel_speed_sigma_mps = -1.0;
+  options.wheel_speed_sigma_mps = -1.0 * kKmhToMps;  // messages speak the file's key and unit
   CHECK_THROWS_WITH(options.validate(),
-                    "sensors.wheel_speed_sigma_mps = -1 is outside [0, 10]");
+                    "sensors.wheel_speed_sigma_kmh = -1 is outside [0, 36]");
+  options.wheel_speed_sigma_mps = 40.0 * kKmhToMps;
+  CHECK_THROWS_WITH(options.validate(),
+                    "sensors.wheel_speed_sigma_kmh = 40 is outside [0, 36]");
   options = SensorOptions{};
   options.actual_torque_bias = std::nan("");
   CHECK_THROWS_AS(options.validate(), InputError);
   CHECK_THROWS_WITH(Sensors(SensorOptions{}, /* reference_torque_nm = */ 0.0, kSeed),
                     "reference_torque_nm = 0 is outside (0, 100000]");
+}
+
+TEST_CASE("every sensor option's file range holds its default and its ends pass validate()", "[can][sensors]") {
+  // One table serves the loader and validate(): a value the loader accepts cannot fail later.
+  for (const SensorOptionField& f : sensor_option_fields()) {
+    CAPTURE(f.key);
+    const SensorOptions defaults;
+    const double value = sensor_option_file_value(defaults, f);
+    CHECK(value >= f.lo);
+    CHECK(value <= f.hi);
+    for (const double end : {f.lo, f.hi}) {
+      SensorOptions o;
+      o.*f.member = end * f.si_per_unit;
+      CHECK_NOTHROW(o.validate());
+    }
+  }
 }
 
 }  // namespace

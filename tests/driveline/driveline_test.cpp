@@ -151,6 +151,12 @@ TEST_CASE("invalid driveline parameters throw InputError naming the parameter", 
     p.accessory_torque_nm = -5.0;
     CHECK_THROWS_WITH(Driveline(p), Contains("accessory_torque_nm = -5"));
   }
+  SECTION("an accessory torque the engine cannot carry at idle") {
+    p.accessory_torque_nm = 350.0;  // the full-load torque at 600 rpm
+    CHECK_THROWS_WITH(Driveline(p), Contains("accessory_torque_nm = 350 N·m is not below the full-load torque at idle (350 N·m)"));
+    p.accessory_torque_nm = 349.0;
+    CHECK_NOTHROW(Driveline(p));
+  }
   SECTION("an invalid engine") {
     p.engine.inertia_kgm2 = -1.0;
     CHECK_THROWS_WITH(Driveline(p), Contains("engine.inertia_kgm2"));

@@ -112,6 +112,21 @@ TEST_CASE("invalid engine parameters throw InputError naming the parameter", "[e
     p.reference_torque_nm = 0.0;
     CHECK_THROWS_WITH(Engine(p), Contains("engine.reference_torque_nm = 0"));
   }
+  SECTION("a reference torque so low that SPN 513 would saturate") {
+    // Peak indicated torque of the map: 700 + 67 = 767 N·m at 2000 rpm; 125 % of 600 N·m is 750.
+    p.reference_torque_nm = 600.0;
+    CHECK_THROWS_WITH(Engine(p), Contains("engine.reference_torque_nm = 600 N·m") && Contains("767 N·m") &&
+                                     Contains("give at least 613.6 N·m"));
+    p.reference_torque_nm = 613.6;
+    CHECK_NOTHROW(Engine(p));
+  }
+  SECTION("no full-load torque at idle or at launch speed") {
+    p.full_load_torque_nm.assign(p.full_load_torque_nm.size(), 0.0);
+    CHECK_THROWS_WITH(Engine(p), Contains("engine.full_load_torque_nm is 0 at the idle speed (600 rpm)"));
+    p = truck_engine();
+    p.full_load_torque_nm[1] = p.full_load_torque_nm[2] = 0.0;  // 800 and 1000 rpm: launch is at 1000
+    CHECK_THROWS_WITH(Engine(p), Contains("at the launch speed (1000 rpm)"));
+  }
 }
 
 // A full-load table shorter than the speed table is blamed on itself, not on the speeds.

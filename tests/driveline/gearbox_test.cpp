@@ -164,6 +164,13 @@ TEST_CASE("invalid gearbox parameters throw InputError naming the parameter", "[
     p.inertia_kgm2 = -0.1;
     CHECK_THROWS_WITH(Gearbox(p), Contains("gearbox.inertia_kgm2 = -0.1"));
   }
+  SECTION("ratios that do not decrease from first gear up") {
+    p.ratios = {1.0, 1.39, 2.13, 3.6, 6.75, 0.78};
+    CHECK_THROWS_WITH(Gearbox(p), Contains("gearbox.ratios[1] = 1.39 is not below gearbox.ratios[0] = 1") &&
+                                      Contains("from first gear (the largest) to top gear"));
+    p.ratios = {6.75, 3.6, 3.6, 1.39, 1.0, 0.78};
+    CHECK_THROWS_WITH(Gearbox(p), Contains("gearbox.ratios[2] = 3.6 is not below"));
+  }
 }
 
 }  // namespace wb

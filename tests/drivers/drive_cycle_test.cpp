@@ -23,15 +23,6 @@ const std::string kUdds = std::string(WB_CYCLES_DIR) + "/udds_hdv_heavy_duty.csv
 
 using ScratchDir = test::TempDir;
 
-/// ∫v dt of a cycle sampled on whole seconds: the table is linear between breakpoints, so the
-/// trapezoid rule over 1 s steps is exact for 1 Hz data.
-double distance_m(const DriveCycle& cycle) {
-  double sum = 0.0;
-  const int n = static_cast<int>(cycle.duration_s());
-  for (int t = 0; t < n; ++t) sum += 0.5 * (cycle.speed_mps(t) + cycle.speed_mps(t + 1.0));
-  return sum;
-}
-
 }  // namespace
 
 TEST_CASE("the shipped UDDS-HDV cycle loads with its published duration and distance", "[drive_cycle]") {
@@ -39,7 +30,7 @@ TEST_CASE("the shipped UDDS-HDV cycle loads with its published duration and dist
   CHECK(cycle.name() == "udds_hdv_heavy_duty");
   CHECK(cycle.duration_s() == 1060.0);
   // PROVENANCE.md: 8.935 km (5.55 mi); 0.5 % covers the rounding of the published figures.
-  CHECK(distance_m(cycle) == Approx(8935.0).epsilon(0.005));
+  CHECK(cycle.distance_m(cycle.duration_s()) == Approx(8935.0).epsilon(0.005));
   // and vmax 93.3 km/h.
   double vmax = 0.0;
   for (int t = 0; t <= 1060; ++t) vmax = std::max(vmax, cycle.speed_mps(t));
@@ -114,7 +105,7 @@ TEST_CASE("malformed cycle files give InputError with file and line", "[drive_cy
   SECTION("a time that does not increase") {
     const std::string path = dir.write("time.csv", "t_s,speed_kmh\n0,0\n1,5\n1,6\n");
     CHECK_THROWS_AS(DriveCycle::load_csv(path), InputError);
-    CHECK_THROWS_WITH(DriveCycle::load_csv(path), Contains(path + ":4:") && Contains("t_s does not increase"));
+    CHECK_THROWS_WITH(DriveCycle::load_csv(path), Contains(path + ":4:") && Contains("t_s = 1 does not increase"));
   }
   SECTION("a time that goes back") {
     const std::string path = dir.write("back.csv", "t_s,speed_kmh\n0,0\n2,5\n1,6\n");
@@ -126,13 +117,69 @@ TEST_CASE("malformed cycle files give InputError with file and line", "[drive_cy
   }
   SECTION("an empty file") {
     const std::string path = dir.write("empty.csv", "");
-    CHECK_THROWS_AS(DriveCycle::load_csv(path), InputError);
+    CHECK_THROWS_WITH(DriveCycle::load_csv(path), Contains(path) && Contains("empty"));
+  }
+  SECTION("a first time other than 0") {
+    for (const std::string first : {"100", "-100", "0.5"}) {
+      const std::string path = dir.write("late.csv", "t_s,speed_kmh\n" + first + ",0\n200,5\n");
+      CHECK_THROWS_WITH(DriveCycle::load_csv(path), Contains(path + ":2:1:") && Contains("t_s = " + first) &&
+                                                        Contains("starts at t_s = 0"));
+    }
+  }
+  SECTION("a time beyond the longest duration a scenario accepts") {
+    for (const std::string last : {"2000000", "1e12"}) {
+      const std::string path = dir.write("long.csv", "t_s,speed_kmh\n0,0\n" + last + ",5\n");
+      CHECK_THROWS_WITH(DriveCycle::load_csv(path), Contains(path + ":3:1:") && Contains("is outside [0, 1000000]"));
+    }
+  }
+  SECTION("binary garbage is quoted escaped and cut, never raw") {
+    std::string garbage = "t_s,speed_kmh\n0,0\n";
+    for (int i = 0; i < 400; ++i) garbage += static_cast<char>((i * 37) % 256);
+    const std::string path = dir.write("garbage.bin", garbage);
+    try {
+      DriveCycle::load_csv(path);
+      FAIL("garbage was accepted");
+    } catch (const InputError& e) {
+      const std::string message = e.what();
+      CHECK(message.size() < 400);
+      for (const char ch : message) REQUIRE((static_cast<unsigned char>(ch) >= 0x20 && static_cast<unsigned char>(ch) < 0x7F));
+      CHECK_THAT(message, Contains("\\x00") && Contains("'..."));
+    }
   }
 }
 
-// A time of "inf" parses (std::from_chars accepts it), passes "t_s increases" and reaches
-// LinearTable, whose finiteness WB_CHECK throws InternalError ("a bug in weighbridge", exit 3)
-// instead of an InputError naming the file and line.
+TEST_CASE("a byte-order mark before the header is accepted", "[drive_cycle]") {
+  // What a spreadsheet writes when it saves "CSV UTF-8".
+  ScratchDir dir;
+  const DriveCycle cycle = DriveCycle::load_csv(dir.write("bom.csv", "\xEF\xBB\xBFt_s,speed_kmh\r\n0,0\r\n10,36\r\n"));
+  CHECK(cycle.duration_s() == 10.0);
+  CHECK(cycle.speed_mps(10.0) == Approx(10.0));
+  // A BOM anywhere else is still an error, shown escaped.
+  const std::string path = dir.write("bom2.csv", "t_s,speed_kmh\n\xEF\xBB\xBF" "0,0\n");
+  CHECK_THROWS_WITH(DriveCycle::load_csv(path), Contains("'\\xEF\\xBB\\xBF0,0'"));
+}
+
+TEST_CASE("a cycle keeps its text as it was read", "[drive_cycle]") {
+  ScratchDir dir;
+  const std::string text = "t_s,speed_kmh\r\n0,0\r\n\r\n10, 53.4175 \r\n20,0";
+  const DriveCycle cycle = DriveCycle::load_csv(dir.write("keep.csv", text));
+  CHECK(cycle.source_text() == text);
+  CHECK(cycle.table().x().size() == 3);
+}
+
+TEST_CASE("the distance a cycle covers is the integral of its speed", "[drive_cycle]") {
+  // Trapezoids: 0 → 36 km/h (10 m/s) in 10 s is 50 m, 10 s at 10 m/s is 100 m, 10 → 0 in 10 s 50 m.
+  const DriveCycle cycle("trap", LinearTable({0.0, 10.0, 20.0, 30.0}, {0.0, 10.0, 10.0, 0.0}));
+  CHECK(cycle.distance_m(30.0) == Approx(200.0));
+  CHECK(cycle.distance_m(5.0) == Approx(12.5));   // ½·5 m/s·5 s
+  CHECK(cycle.distance_m(15.0) == Approx(100.0));
+  CHECK(cycle.distance_m(40.0) == Approx(200.0));  // standing still past the end
+  const DriveCycle cruise("cruise", LinearTable({0.0, 10.0}, {5.0, 5.0}));
+  CHECK(cruise.distance_m(20.0) == Approx(100.0));  // the last speed held past the end
+}
+
+// std::from_chars accepts "inf": the reader must refuse it itself, as bad input at its line, before
+// LinearTable's internal check would call it a bug.
 TEST_CASE("a non-finite time gives InputError with file and line", "[drive_cycle]") {
   ScratchDir dir;
   const std::string path = dir.write("inf.csv", "t_s,speed_kmh\n0,0\ninf,5\n");
@@ -140,8 +187,8 @@ TEST_CASE("a non-finite time gives InputError with file and line", "[drive_cycle
   CHECK_THROWS_WITH(DriveCycle::load_csv(path), Contains(path + ":3:"));
 }
 
-// "nan" as the first time is accepted (there is nothing to compare it with); the next row is then
-// blamed: "line 3: t_s does not increase", although line 2 is the bad one.
+// The first row has nothing to compare with: a NaN there must be blamed on its own line, not on the
+// next row's "does not increase".
 TEST_CASE("a NaN first time is blamed on its own line", "[drive_cycle]") {
   ScratchDir dir;
   const std::string path = dir.write("nan_time.csv", "t_s,speed_kmh\nnan,0\n1,5\n");

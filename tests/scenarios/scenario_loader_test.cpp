@@ -120,6 +120,47 @@ TEST_CASE("the resolved scenario reads back to the same scenario", "[scenarios]"
   CHECK(b.truth.payload_kg == a.truth.payload_kg);
 }
 
+TEST_CASE("the resolved scenario writes numbers as a person would", "[scenarios]") {
+  // Shortest decimals that read back exactly: 1.8 km/h, not 1.7999999999999998.
+  const ScenarioSpec a = load_scenario(test::library_dir() + "/truck_udds_hdv.toml");
+  std::ostringstream text;
+  write_resolved_scenario(text, a);
+  CHECK_THAT(text.str(), Catch::Contains("stop_speed_kmh = 1.8\n") && Catch::Contains("wheel_speed_sigma_kmh = 0.072\n") &&
+                             !Catch::Contains("99999") && !Catch::Contains("00000000"));
+}
+
+TEST_CASE("a tick of 3 ms derives a trace period and a duration that fit it", "[scenarios]") {
+  // 0.1 s and the cycle's 1060 s are no whole numbers of 3 ms ticks: derived values must be.
+  test::TempDir dir;
+  std::string text = scenario_text("grade_pct = 1");
+  text.insert(text.find("[road]"), "tick_s = 0.003\n");
+  const ScenarioSpec s = load_scenario(dir.write("tick.toml", text));
+  CHECK(s.trace_period_s == Approx(0.099));   // 33 ticks, the nearest to 0.1 s
+  CHECK(s.duration_s == Approx(1060.002));    // 353 334 ticks, the first to cover the cycle
+  const std::string given = dir.write("given.toml", text + "[output]\ntrace_period_s = 0.1\n");
+  CHECK_THAT(error_of(given), Catch::Contains(given + ":12:") && Catch::Contains("output.trace_period_s") &&
+                                  Catch::Contains("0.1 s is not a whole number of ticks of 0.003 s"));
+}
+
+TEST_CASE("a message's default phase follows the period the file gives", "[scenarios]") {
+  // CCVS1 is catalog message 3 of 5: its phase is 4/6 of its period, also below the catalog's 0.1 s.
+  test::TempDir dir;
+  const ScenarioSpec s = load_scenario(dir.write("bus.toml", scenario_text("grade_pct = 1", "[bus.ccvs1]\nperiod_s = 0.05\n")));
+  CHECK(s.bus.timing(MessageIndex::kCcvs1).period_s == 0.05);
+  CHECK(s.bus.timing(MessageIndex::kCcvs1).phase_s == Approx(0.05 * 4.0 / 6.0));
+}
+
+TEST_CASE("a directory where a file belongs is named as such", "[scenarios]") {
+  test::TempDir dir;
+  CHECK_THAT(error_of(dir.path().string()), Catch::Contains("is a directory; expected a TOML file"));
+  std::string text = scenario_text("grade_pct = 1");
+  const std::string vehicle_line = text.substr(text.find("vehicle = "), text.find('\n', text.find("vehicle = ")) - text.find("vehicle = "));
+  text.replace(text.find(vehicle_line), vehicle_line.size(), "vehicle = \".\"");
+  const std::string path = dir.write("dir.toml", text);
+  CHECK_THAT(error_of(path), Catch::Contains(path + ":3:") && Catch::Contains("scenario.vehicle") &&
+                                 Catch::Contains("is a directory; expected a TOML file") && !Catch::Contains("missing key"));
+}
+
 }  // namespace wb
 
 namespace wb {
