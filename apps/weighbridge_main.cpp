@@ -1,6 +1,7 @@
 /// @file
 /// The `weighbridge` command line: parses arguments and calls the library. Exit codes
-/// (DESIGN.md decision 7): 0 ok; 1 a study had failed runs; 2 usage or input error; 3 runtime failure.
+/// (docs/conventions.md): 0 ok; 1 a study had failed runs; 2 usage or input error; 3 runtime
+/// failure; 128 + the signal's number when SIGINT or SIGTERM stopped it (nothing is left behind).
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -10,9 +11,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <thread>
 
+#include "apps/progress_printer.hpp"
 #include "core/error.hpp"
+#include "core/interrupt.hpp"
 #include "estimators/estimator_registry.hpp"
 #include "montecarlo/study_directory.hpp"
 #include "scenarios/run_directory.hpp"
@@ -24,6 +28,9 @@ constexpr int kExitOk = 0;
 constexpr int kExitStudyFailed = 1;
 constexpr int kExitInput = 2;
 constexpr int kExitRuntime = 3;
+constexpr int kExitSignalBase = 128;  // the shell's convention: 130 for SIGINT, 143 for SIGTERM
+
+const std::vector<std::string> kCommands = {"run", "sweep", "list", "bench"};
 
 // The shipped library: WEIGHBRIDGE_LIBRARY if set, else the source tree's scenarios/library.
 std::string library_dir() {
@@ -31,16 +38,37 @@ std::string library_dir() {
   return WB_SOURCE_LIBRARY_DIR;
 }
 
+// A metric for the terminal: the number, or "-" when it is NaN (its reason follows on its own line).
+std::string metric_text(double value, const char* spec) {
+  return std::isfinite(value) ? fmt::format(fmt::runtime(spec), value) : "-";
+}
+
+// Each distinct reason once, with the metrics it explains: "- final_mass_error_pct, ...: never valid".
+void print_nan_reasons(const wb::EstimatorMetrics& m) {
+  std::map<std::string, std::vector<std::string>> metrics_by_reason;
+  for (const auto& [metric, reason] : m.nan_reasons) metrics_by_reason[reason].push_back(metric);
+  for (const auto& [reason, metrics] : metrics_by_reason) fmt::print("    - {}: {}\n", fmt::join(metrics, ", "), reason);
+}
+
 int run_command(const std::string& scenario_path, const std::string& out_dir) {
   const wb::ScenarioSpec scenario = wb::load_scenario(scenario_path);
-  const wb::RunResult r = wb::run_to_directory(scenario, out_dir);
+  wb::ProgressPrinter progress("run " + scenario.name);
+  const wb::RunResult r = wb::run_to_directory(scenario, out_dir, [&](double t_s, double duration_s) {
+    progress.update(t_s, duration_s, "s simulated");
+  });
+  progress.finish();
+  const wb::DrivingSummary& d = r.driving;
   fmt::print("{}: {:.0f} s simulated, true mass {:.0f} kg, {} CAN frames -> {}\n", scenario.name, r.simulated_s,
              r.true_mass_kg, r.frames, out_dir);
+  fmt::print("  drove {:.2f} of the cycle's {:.2f} km ({:.0f} %), speed error RMS {:.2f} km/h, lagged up to {:.1f} km/h\n",
+             d.distance_m / 1e3, d.cycle_distance_m / 1e3, d.cycle_distance_m > 0.0 ? 100.0 * d.distance_m / d.cycle_distance_m : 100.0,
+             r.speed_rms_error_mps / wb::kKmhToMps, r.max_speed_lag_mps / wb::kKmhToMps);
   for (std::size_t i = 0; i < r.metrics.size(); ++i) {
     const wb::EstimatorMetrics& m = r.metrics[i];
-    fmt::print("  {:<12} final error {:+.2f} %, RMS {:.2f} %, within ±10 % {:.1f} % of the time, grade RMS {:.3f} deg\n",
-               r.estimator_names[i], m.final_mass_error_pct, m.rms_mass_error_pct, 100.0 * m.share_within_10pct,
-               m.grade_rms_error_deg);
+    fmt::print("  {:<12} final error {} %, RMS {} %, within ±10 % {:.1f} % of the time, grade RMS {} deg\n",
+               r.estimator_names[i], metric_text(m.final_mass_error_pct, "{:+.2f}"), metric_text(m.rms_mass_error_pct, "{:.2f}"),
+               100.0 * m.share_within_10pct, metric_text(m.grade_rms_error_deg, "{:.3f}"));
+    print_nan_reasons(m);
   }
   if (!r.ok) {
     fmt::print(stderr, "weighbridge: the run failed: {}\n", r.failure);
@@ -49,14 +77,28 @@ int run_command(const std::string& scenario_path, const std::string& out_dir) {
   return kExitOk;
 }
 
-int sweep_command(const std::string& study_path, const std::string& out_dir, int threads) {
+// The threads a sweep gets: what was asked, but not more than the machine has cores (more would
+// only share them, and oneTBB warns); says so when it cuts.
+int usable_threads(int requested) {
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (requested <= cores) return requested;
+  fmt::print(stderr, "weighbridge: --threads {}: this machine has {} cores; running on {}\n", requested, cores, cores);
+  return cores;
+}
+
+int sweep_command(const std::string& study_path, const std::string& out_dir, int requested_threads) {
   const wb::StudySpec study = wb::load_study(study_path);
+  const int threads = usable_threads(requested_threads);
+  const std::size_t runs = wb::plan_runs(study).size();
   const auto start = std::chrono::steady_clock::now();
-  const wb::SweepOutcome outcome = wb::sweep_to_directory(study, threads, out_dir);
+  wb::ProgressPrinter progress("sweep " + study.name);
+  const wb::SweepOutcome outcome = wb::sweep_to_directory(study, threads, out_dir, [&](std::size_t done, std::size_t failed) {
+    progress.update(static_cast<double>(done), static_cast<double>(runs), "runs", failed);
+  });
+  progress.finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   fmt::print("{}", wb::format_summary_table(study.name, outcome.cells));
-  fmt::print("{} runs on {} threads in {:.1f} s -> {}/runs.csv, {}/summary.csv\n", wb::plan_runs(study).size(), threads,
-             wall, out_dir, out_dir);
+  fmt::print("{} runs on {} threads in {:.1f} s -> {}/runs.csv, {}/summary.csv\n", runs, threads, wall, out_dir, out_dir);
   if (outcome.failed_runs > 0) {
     fmt::print(stderr, "weighbridge: {} runs failed (see {}/study.json)\n", outcome.failed_runs, out_dir);
     return kExitStudyFailed;
@@ -110,10 +152,17 @@ int bench_command(const std::string& scenario_path, int repeats) {
   return kExitOk;
 }
 
+// CLI11 answers an unknown word with "A subcommand is required": name the word and the commands.
+bool is_unknown_command(int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return false;
+  return std::find(kCommands.begin(), kCommands.end(), argv[1]) == kCommands.end();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"weighbridge: scores on-board mass, grade and rolling-resistance estimators against a simulated truth"};
+  app.set_version_flag("--version", std::string("weighbridge ") + WB_VERSION);
   app.require_subcommand(1);
 
   std::string scenario_path, out_dir, study_path, what;
@@ -128,7 +177,8 @@ int main(int argc, char** argv) {
   CLI::App* sweep = app.add_subcommand("sweep", "a grid study over payload and grade, runs in parallel");
   sweep->add_option("study", study_path, "study file (TOML)")->required();
   sweep->add_option("-o,--output", out_dir, "output directory (replaced when the study completes)")->required();
-  sweep->add_option("--threads", threads, "worker threads (default: the cores of this machine)")->check(CLI::Range(1, 1024));
+  sweep->add_option("--threads", threads, "worker threads (default and at most: the cores of this machine)")
+      ->check(CLI::Range(1, 1024));
 
   CLI::App* list = app.add_subcommand("list", "list the shipped vehicles or the estimators");
   list->add_option("what", what, "vehicles or estimators")->required()->check(CLI::IsMember({"vehicles", "estimators"}));
@@ -137,16 +187,25 @@ int main(int argc, char** argv) {
   bench->add_option("scenario", bench_scenario, "scenario to time (default: the 30-minute loaded highway drive)");
   bench->add_option("--repeat", repeats, "timed runs")->check(CLI::Range(1, 1000));
 
+  if (is_unknown_command(argc, argv)) {
+    fmt::print(stderr, "weighbridge: unknown command '{}'; the commands are {} (weighbridge --help)\n", argv[1],
+               fmt::join(kCommands, ", "));
+    return kExitInput;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kExitOk : kExitInput;
   }
+  wb::install_interrupt_handlers();
   try {
     if (*run) return run_command(scenario_path, out_dir);
     if (*sweep) return sweep_command(study_path, out_dir, threads);
     if (*list) return list_command(what);
     return bench_command(bench_scenario, repeats);
+  } catch (const wb::Interrupted& e) {
+    fmt::print(stderr, "weighbridge: {}; nothing was written\n", e.what());
+    return kExitSignalBase + e.signal();
   } catch (const wb::InputError& e) {
     fmt::print(stderr, "weighbridge: {}\n", e.what());
     return kExitInput;

@@ -1,8 +1,11 @@
 #include "montecarlo/study.hpp"
 
 #include <algorithm>
+#include <atomic>
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 
 #include "core/parameter_check.hpp"
@@ -32,8 +35,7 @@ StudySpec load_study(const std::string& path) {
   TomlTable factors = root.table("factors");
   s.payload_kg = factors.has("payload_kg") ? factors.numbers("payload_kg", 0.0, max_payload_kg(s.base.vehicle), "kg")
                                            : std::vector<double>{s.base.truth.payload_kg};
-  s.grade_pct = factors.has("grade_pct") ? factors.numbers("grade_pct", -40.0, 40.0, "%")
-                                         : std::vector<double>{grade_rad_to_pct(s.base.road_grade_rad.front())};
+  if (factors.has("grade_pct")) s.grade_pct = factors.numbers("grade_pct", -40.0, 40.0, "%");
   // A repeated level would merge two cells into one in the summary.
   const auto reject_repeats = [&](const std::string& key, const std::vector<double>& levels) {
     for (std::size_t i = 1; i < levels.size(); ++i) {
@@ -51,8 +53,10 @@ StudySpec load_study(const std::string& path) {
 
 std::vector<RunPlan> plan_runs(const StudySpec& study) {
   std::vector<RunPlan> plans;
+  std::vector<std::optional<double>> grades(study.grade_pct.begin(), study.grade_pct.end());
+  if (grades.empty()) grades.emplace_back();  // no grade factor: one "level", the base road
   for (const double payload : study.payload_kg) {
-    for (const double grade : study.grade_pct) {
+    for (const std::optional<double>& grade : grades) {
       for (int r = 0; r < study.seeds_per_cell; ++r) {
         RunPlan p;
         p.index = plans.size();
@@ -72,20 +76,29 @@ ScenarioSpec scenario_for(const StudySpec& study, const RunPlan& plan) {
   s.seed = plan.seed;
   s.truth.payload_kg = plan.payload_kg;
   s.driver.mass_kg = s.vehicle.unladen_mass_kg + plan.payload_kg;
-  s.road_distance_m = {0.0};
-  s.road_grade_rad = {grade_pct_to_rad(plan.grade_pct)};
+  if (plan.grade_pct) {
+    s.road_distance_m = {0.0};
+    s.road_grade_rad = {grade_pct_to_rad(*plan.grade_pct)};
+  }
   return s;
 }
 
-StudyResult run_study(const StudySpec& study, int threads) {
+StudyResult run_study(const StudySpec& study, int threads, const StudyProgress& progress) {
   StudyResult out;
   out.plans = plan_runs(study);
   out.results.resize(out.plans.size());
+  std::atomic<std::size_t> done{0}, failed{0};
   tbb::task_arena arena(threads);
   arena.execute([&] {
-    tbb::parallel_for(std::size_t{0}, out.plans.size(), [&](std::size_t i) {
-      out.results[i] = run_closed_loop(scenario_for(study, out.plans[i]));
-    });
+    // One run per task (grain 1): runs are long and uneven, and each finishes its own result slot.
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.plans.size(), 1), [&](const tbb::blocked_range<std::size_t>& range) {
+      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+        out.results[i] = run_closed_loop(scenario_for(study, out.plans[i]));
+        if (!out.results[i].ok) ++failed;
+        const std::size_t n = ++done;
+        if (progress) progress(n, failed.load());
+      }
+    }, tbb::simple_partitioner());
   });
   return out;
 }

@@ -5,6 +5,8 @@
 /// depend on the number of threads or the order runs finish in.
 
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,14 +23,15 @@ struct StudySpec {
   std::uint64_t master_seed = 1;   ///< seed of the whole study
   int seeds_per_cell = 1;          ///< runs per (payload, grade) cell
   std::vector<double> payload_kg;  ///< payload factor levels [kg]
-  std::vector<double> grade_pct;   ///< constant-grade factor levels [%]
+  /// constant-grade factor levels [%]; empty when grade is no factor: every run keeps the base road
+  std::vector<double> grade_pct;
 };
 
 /// One run of a study: its cell, its replicate and its seed.
 struct RunPlan {
   std::size_t index = 0;        ///< run index in the study
   double payload_kg = 0.0;      ///< payload of this run [kg]
-  double grade_pct = 0.0;       ///< constant grade of this run [%]
+  std::optional<double> grade_pct;  ///< constant grade of this run [%]; none: the base scenario's road
   int replicate = 0;            ///< 0 .. seeds_per_cell-1
   std::uint64_t seed = 0;       ///< run seed
 };
@@ -43,9 +46,13 @@ struct StudyResult {
 StudySpec load_study(const std::string& path);
 /// The runs of a study, cell by cell (payload outer, grade inner), replicates innermost.
 std::vector<RunPlan> plan_runs(const StudySpec& study);
-/// The scenario of one run.
+/// The scenario of one run: the base with the run's seed and factor levels (the road only where
+/// grade is a factor).
 ScenarioSpec scenario_for(const StudySpec& study, const RunPlan& plan);
-/// Runs every run of the study on `threads` threads (oneTBB).
-StudyResult run_study(const StudySpec& study, int threads);
+/// Called after each finished run with the runs done and failed so far (from any worker thread).
+using StudyProgress = std::function<void(std::size_t done, std::size_t failed)>;
+/// Runs every run of the study on `threads` threads (oneTBB). A stop request (core/interrupt.hpp)
+/// throws Interrupted once the runs under way have seen it.
+StudyResult run_study(const StudySpec& study, int threads, const StudyProgress& progress = {});
 
 }  // namespace wb

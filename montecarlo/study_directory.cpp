@@ -5,9 +5,10 @@
 #include "core/staged_directory.hpp"
 
 namespace wb {
-SweepOutcome sweep_to_directory(const StudySpec& study, int threads, const std::string& directory) {
+SweepOutcome sweep_to_directory(const StudySpec& study, int threads, const std::string& directory,
+                                const StudyProgress& progress) {
   StagedDirectory dir(directory, {"runs.csv", "summary.csv", "study.json"});
-  const StudyResult result = run_study(study, threads);
+  const StudyResult result = run_study(study, threads, progress);
   SweepOutcome outcome{summarise(result), 0};
   nlohmann::json failures = nlohmann::json::array();
   for (std::size_t i = 0; i < result.results.size(); ++i) {
@@ -23,7 +24,7 @@ SweepOutcome sweep_to_directory(const StudySpec& study, int threads, const std::
                               {"master_seed", study.master_seed},
                               {"seeds_per_cell", study.seeds_per_cell},
                               {"payload_kg", study.payload_kg},
-                              {"grade_pct", study.grade_pct},
+                              {"grade_pct", study.grade_pct.empty() ? nlohmann::json(nullptr) : nlohmann::json(study.grade_pct)},
                               {"runs", result.plans.size()},
                               {"failed_runs", failures}};
     out << j.dump(2) << '\n';

@@ -15,7 +15,8 @@ struct SweepOutcome {
 };
 
 /// Runs `study` on `threads` threads and writes its tables into `directory`, which appears only
-/// when they are all written.
-SweepOutcome sweep_to_directory(const StudySpec& study, int threads, const std::string& directory);
+/// when they are all written (an interrupted sweep leaves nothing).
+SweepOutcome sweep_to_directory(const StudySpec& study, int threads, const std::string& directory,
+                                const StudyProgress& progress = {});
 
 }  // namespace wb

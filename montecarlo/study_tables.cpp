@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <map>
 
 #include "core/parameter_check.hpp"
 
@@ -34,21 +35,36 @@ MetricSummary summarise_values(const std::vector<double>& values) {
   return s;
 }
 
+// "metric: reason; metric: reason", quoted as RFC 4180 says when a reason holds a comma or quote.
+std::string reasons_field(const std::map<std::string, std::string>& reasons) {
+  std::string text;
+  for (const auto& [metric, reason] : reasons) text += (text.empty() ? "" : "; ") + metric + ": " + reason;
+  if (text.find_first_of(",\"") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (const char ch : text) quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return quoted + "\"";
+}
+
+bool grade_is_factor(const StudyResult& study) { return !study.plans.empty() && study.plans.front().grade_pct.has_value(); }
+
 }  // namespace
 
 void write_runs_csv(std::ostream& out, const StudyResult& study) {
-  out << "run,payload_kg,grade_pct,replicate,seed,true_mass_kg,estimator,status";
+  const bool grade = grade_is_factor(study);
+  out << "run,payload_kg," << (grade ? "grade_pct," : "") << "replicate,seed,true_mass_kg,estimator,status,"
+      << "distance_m,cycle_distance_m,speed_rms_error_mps";
   for (const MetricField& f : metric_fields()) out << ',' << f.name;
-  out << '\n';
+  out << ",nan_reasons\n";
   for (std::size_t i = 0; i < study.plans.size(); ++i) {
     const RunPlan& p = study.plans[i];
     const RunResult& r = study.results[i];
     for (std::size_t e = 0; e < r.metrics.size(); ++e) {
-      out << fmt::format("{},{},{},{},{},{},{},{}", p.index, format_number(p.payload_kg), format_number(p.grade_pct),
-                         p.replicate, p.seed, csv_number(r.true_mass_kg), r.estimator_names[e],
-                         r.ok ? "ok" : "failed");
+      out << fmt::format("{},{},{}{},{},{},{},{},{},{},{}", p.index, format_number(p.payload_kg),
+                         grade ? format_number(*p.grade_pct) + "," : "", p.replicate, p.seed, csv_number(r.true_mass_kg),
+                         r.estimator_names[e], r.ok ? "ok" : "failed", csv_number(r.driving.distance_m),
+                         csv_number(r.driving.cycle_distance_m), csv_number(r.speed_rms_error_mps));
       for (const MetricField& f : metric_fields()) out << ',' << csv_number(r.metrics[e].*f.member);
-      out << '\n';
+      out << ',' << reasons_field(r.metrics[e].nan_reasons) << '\n';
     }
   }
 }
@@ -88,12 +104,13 @@ std::vector<CellSummary> summarise(const StudyResult& study) {
 }
 
 void write_summary_csv(std::ostream& out, const std::vector<CellSummary>& cells) {
-  out << "payload_kg,grade_pct,true_mass_kg,estimator,runs,failed";
+  const bool grade = !cells.empty() && cells.front().grade_pct.has_value();
+  out << "payload_kg," << (grade ? "grade_pct," : "") << "true_mass_kg,estimator,runs,failed";
   for (const MetricField& f : metric_fields()) out << ",mean_" << f.name << ",std_" << f.name << ",finite_" << f.name;
   out << '\n';
   for (const CellSummary& c : cells) {
-    out << fmt::format("{},{},{},{},{},{}", format_number(c.payload_kg), format_number(c.grade_pct), csv_number(c.true_mass_kg),
-                       c.estimator, c.runs, c.failed);
+    out << fmt::format("{},{}{},{},{},{}", format_number(c.payload_kg), grade ? format_number(*c.grade_pct) + "," : "",
+                       csv_number(c.true_mass_kg), c.estimator, c.runs, c.failed);
     for (const MetricSummary& m : c.metrics) out << ',' << csv_number(m.mean) << ',' << csv_number(m.std) << ',' << m.finite;
     out << '\n';
   }
@@ -122,8 +139,8 @@ std::string format_summary_table(const std::string& study_name, const std::vecto
     const std::string final_text = std::isfinite(f.mean)
                                        ? fmt::format("{:+.2f}±{}", f.mean, std::isfinite(f.std) ? fmt::format("{:.2f}", f.std) : "-")
                                        : "-";
-    out += fmt::format("{:>10.0f} {:>7.1f} {:>9.0f} {:<10} {:>5} {:>17} {:>12} {:>11} {:>7} {:>10} {:>9}\n", c.payload_kg,
-                       c.grade_pct, c.true_mass_kg, c.estimator, c.failed ? fmt::format("{}!{}", c.runs, c.failed) : fmt::format("{}", c.runs),
+    out += fmt::format("{:>10.0f} {:>7} {:>9.0f} {:<10} {:>5} {:>17} {:>12} {:>11} {:>7} {:>10} {:>9}\n", c.payload_kg,
+                       c.grade_pct ? fmt::format("{:.1f}", *c.grade_pct) : std::string("base"), c.true_mass_kg, c.estimator, c.failed ? fmt::format("{}!{}", c.runs, c.failed) : fmt::format("{}", c.runs),
                        final_text, cell(c.metrics[rms].mean, "{:.2f}"), cell(c.metrics[t5].mean, "{:.0f}"),
                        fmt::format("{}/{}", c.metrics[t5].finite, c.runs - c.failed),
                        cell(100.0 * c.metrics[within].mean, "{:.1f}"), cell(c.metrics[grade].mean, "{:.3f}"));

@@ -4,6 +4,7 @@
 /// and estimator) and the accuracy table printed on the terminal. Number formats are fixed, so the
 /// same study gives byte-identical files on any number of threads.
 
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -22,7 +23,7 @@ struct MetricSummary {
 /// One (payload, grade, estimator) cell of a study.
 struct CellSummary {
   double payload_kg = 0.0;             ///< payload [kg]
-  double grade_pct = 0.0;              ///< grade [%]
+  std::optional<double> grade_pct;     ///< grade [%]; none when grade is no factor (the base road)
   double true_mass_kg = 0.0;           ///< true mass [kg]
   std::string estimator;               ///< estimator name
   int runs = 0;                        ///< runs in the cell
@@ -30,7 +31,8 @@ struct CellSummary {
   std::vector<MetricSummary> metrics;  ///< one per metric_fields() entry
 };
 
-/// Writes runs.csv.
+/// Writes runs.csv: the factor columns (grade_pct only when grade is a factor), how the vehicle
+/// drove, every metric and the reasons of the NaN ones.
 void write_runs_csv(std::ostream& out, const StudyResult& study);
 /// Groups the runs by cell and estimator, in plan order.
 std::vector<CellSummary> summarise(const StudyResult& study);

@@ -7,6 +7,7 @@
 /// jumps (gear, clutch, standstill), since a re-init costs about 2 µs here (DESIGN.md pitfalls).
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -38,11 +39,14 @@ class CvodeIntegrator {
  public:
   /// `directions` gives each root's crossing direction (+1 rising, −1 falling, 0 both); its size is
   /// the number of roots. `user` is passed to rhs and roots.
+  /// Throws RunFailure if SUNDIALS cannot create it (nothing leaks: every part owns itself).
   CvodeIntegrator(std::size_t state_count, RhsFunction rhs, RootFunction roots, std::vector<int> directions,
                   const CvodeTolerances& tolerances, void* user);
-  ~CvodeIntegrator();
+  // CVODE holds the address of callbacks_: the object must stay where it was built.
   CvodeIntegrator(const CvodeIntegrator&) = delete;
   CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
+  CvodeIntegrator(CvodeIntegrator&&) = delete;
+  CvodeIntegrator& operator=(CvodeIntegrator&&) = delete;
 
   /// Restarts at (t, y): forgets the step history. Call after any jump of the right-hand side.
   void reinit(double t_s, const double* y);
@@ -62,12 +66,21 @@ class CvodeIntegrator {
 
  private:
   void check(int flag, const char* call) const;
+  template <typename T>
+  T* check_created(T* object, const char* call) const;
 
-  void* context_ = nullptr;  // SUNContext
-  void* y_ = nullptr;        // N_Vector
-  void* abstol_ = nullptr;   // N_Vector
-  void* solver_ = nullptr;   // SUNNonlinearSolver
-  void* mem_ = nullptr;      // CVODE memory
+  // SUNDIALS objects as opaque owners (their C types stay in the .cpp). Members are destroyed in
+  // reverse order of declaration: CVODE's memory first, the context the others were made in last.
+  struct Deleter {
+    void (*free)(void*);
+    void operator()(void* p) const { free(p); }
+  };
+  using Owned = std::unique_ptr<void, Deleter>;
+  Owned context_;  // SUNContext
+  Owned y_;        // N_Vector
+  Owned abstol_;   // N_Vector
+  Owned solver_;   // SUNNonlinearSolver
+  Owned mem_;      // CVODE memory
   CvodeCallbacks callbacks_;
   std::vector<int> roots_found_;
   double t_ = 0.0;

@@ -42,6 +42,11 @@ class LongitudinalPlant {
  public:
   /// Builds the plant at rest at distance 0, in neutral with the clutch open. `road` must outlive it.
   LongitudinalPlant(const VehicleParams& params, const Road& road, const PlantOptions& options = {});
+  // CVODE holds `this` as its user data: the plant must stay where it was built.
+  LongitudinalPlant(const LongitudinalPlant&) = delete;
+  LongitudinalPlant& operator=(const LongitudinalPlant&) = delete;
+  LongitudinalPlant(LongitudinalPlant&&) = delete;
+  LongitudinalPlant& operator=(LongitudinalPlant&&) = delete;
 
   /// Restarts at time t, distance s and speed v (no history kept).
   void reset(double t_s, double distance_m, double speed_mps);

@@ -1,6 +1,10 @@
 #include "plant/vehicle_params.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/parameter_check.hpp"
+#include "core/units.hpp"
 
 namespace wb {
 
@@ -17,6 +21,22 @@ void BodyParams::validate() const {
 void VehicleParams::validate() const {
   body.validate();
   driveline.validate();
+}
+
+}  // namespace wb
+
+namespace wb {
+
+double calc_startable_grade_rad(const VehicleParams& params) {
+  const Driveline driveline(params.driveline);
+  const double launch_speed = params.driveline.engine.launch_speed_radps;
+  const double wheel_speed = launch_speed / driveline.overall_ratio(1);  // where the clutch would lock
+  const double force_n =
+      driveline.evaluate(ClutchState::kSlipping, 1, wheel_speed, 1.0).wheel_torque_nm / params.body.wheel_radius_m;
+  // sin θ + C_r·cos θ = √(1 + C_r²)·sin(θ + atan C_r)
+  const double c_r = params.body.rolling_resistance_coeff;
+  const double share = force_n / (params.body.mass_kg * kGravity * std::sqrt(1.0 + c_r * c_r));
+  return std::asin(std::min(share, 1.0)) - std::atan(c_r);
 }
 
 }  // namespace wb

@@ -29,4 +29,9 @@ struct VehicleParams {
   void validate() const;
 };
 
+/// Steepest grade the vehicle can start on [rad]: the launch in first gear at full pedal, clutch
+/// slipping at launch speed, balances weight and rolling resistance,
+///   F_1 = (T_net(ω_launch, 1) − T_acc)·i_1·i_0·η_1·η_0 / r = m·g·(sin θ + C_r·cos θ).
+double calc_startable_grade_rad(const VehicleParams& params);
+
 }  // namespace wb

@@ -8,6 +8,7 @@
 #include "can/j1939_bus.hpp"
 #include "can/j1939_decoder.hpp"
 #include "core/error.hpp"
+#include "core/interrupt.hpp"
 #include "core/units.hpp"
 #include "drivers/speed_profile_driver.hpp"
 #include "plant/longitudinal_plant.hpp"
@@ -38,6 +39,14 @@ void write_estimate_row(std::ostream& out, double t_s, const std::string& name, 
   out.write(b.data(), static_cast<std::streamsize>(b.size()));
 }
 
+// The header lines of truth.csv and estimates.csv (docs/outputs.md lists the columns).
+std::string truth_csv_header() {
+  return "t_s,distance_m,speed_mps,accel_mps2,mass_kg,grade_rad,engine_speed_rpm,engine_torque_nm,gear,"
+         "accelerator_pedal,brake_demand,clutch_depressed,brake_applied,target_speed_mps\n";
+}
+
+std::string estimates_csv_header() { return "t_s,estimator,mass_kg,grade_rad,valid\n"; }
+
 }  // namespace
 
 DriverView make_driver_view(const LongitudinalPlant& plant, const TruthSample& now) {
@@ -54,12 +63,7 @@ DriverView make_driver_view(const LongitudinalPlant& plant, const TruthSample& n
   return view;
 }
 
-std::string truth_csv_header() {
-  return "t_s,distance_m,speed_mps,accel_mps2,mass_kg,grade_rad,engine_speed_rpm,engine_torque_nm,gear,"
-         "accelerator_pedal,brake_demand,clutch_depressed,brake_applied,target_speed_mps\n";
-}
 
-std::string estimates_csv_header() { return "t_s,estimator,mass_kg,grade_rad,valid\n"; }
 
 RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
   WB_CHECK(scenario.cycle != nullptr, "a scenario reaches the runner with its cycle read");
@@ -86,10 +90,13 @@ RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
   const double dt = scenario.tick_s;
   const auto ticks = static_cast<long>(std::llround(scenario.duration_s / dt));
   const long trace_every = std::max(1L, std::lround(scenario.trace_period_s / dt));
+  const long progress_every = std::max(1L, std::lround(sinks.progress_period_s / dt));
   std::vector<CanFrame> frames;
   TruthSample before = plant.truth();
+  double sum_sq_speed_error = 0.0;
   try {
     for (long k = 0; k < ticks; ++k) {
+      check_interrupt();
       const double t_end = static_cast<double>(k + 1) * dt;
       const Controls controls = driver.calc_controls(make_driver_view(plant, before), dt);
       plant.advance(controls, t_end);
@@ -106,8 +113,11 @@ RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
         }
       }
       result.frames += frames.size();
+      const double target_mps = driver.target_speed_mps(t_end);
+      sum_sq_speed_error += (after.speed_mps - target_mps) * (after.speed_mps - target_mps);
+      result.max_speed_lag_mps = std::max(result.max_speed_lag_mps, target_mps - after.speed_mps);
       const bool trace = (k + 1) % trace_every == 0;
-      if (trace && sinks.truth_csv) write_truth_row(*sinks.truth_csv, after, driver.target_speed_mps(t_end));
+      if (trace && sinks.truth_csv) write_truth_row(*sinks.truth_csv, after, target_mps);
       for (std::size_t i = 0; i < estimators.size(); ++i) {
         const Estimate e = estimators[i]->estimate();
         accumulators[i].add(after, e);
@@ -115,6 +125,7 @@ RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
       }
       before = after;
       result.simulated_s = t_end;
+      if (sinks.progress && ((k + 1) % progress_every == 0 || k + 1 == ticks)) sinks.progress(t_end, scenario.duration_s);
     }
   } catch (const RunFailure& failure) {
     result.ok = false;
@@ -122,7 +133,16 @@ RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
   }
   result.integrator_steps = plant.integrator_steps();
   result.integrator_reinits = plant.integrator_reinits();
-  for (const MetricsAccumulator& a : accumulators) result.metrics.push_back(a.result());
+  const long ticks_run = std::lround(result.simulated_s / dt);
+  if (ticks_run > 0) result.speed_rms_error_mps = std::sqrt(sum_sq_speed_error / static_cast<double>(ticks_run));
+  result.driving.distance_m = before.distance_m;
+  result.driving.cycle_distance_m = scenario.cycle->distance_m(result.simulated_s);
+  result.driving.startable_grade_pct = grade_rad_to_pct(calc_startable_grade_rad(truth_params));
+  result.driving.start_grade_pct = grade_rad_to_pct(road.grade_rad(0.0));
+  for (const MetricsAccumulator& a : accumulators) {
+    result.metrics.push_back(a.result());
+    add_driving_context(result.metrics.back(), result.driving);
+  }
   return result;
 }
 

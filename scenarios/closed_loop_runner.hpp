@@ -30,12 +30,17 @@ namespace wb {
 /// Called after each update of estimator `index` (scenario order), with the snapshot it read.
 using EstimatorObserver = std::function<void(std::size_t index, const Estimator& estimator, const SignalSnapshot& signals)>;
 
+/// Told the simulated time every progress_period_s of simulated time (and at the end).
+using RunProgress = std::function<void(double simulated_s, double duration_s)>;
+
 /// Where a run writes its traces; any may be null (a sweep writes none).
 struct RunSinks {
   std::ostream* truth_csv = nullptr;      ///< truth.csv
   std::ostream* estimates_csv = nullptr;  ///< estimates.csv
   CandumpWriter* bus_log = nullptr;       ///< bus.log
   EstimatorObserver after_update;         ///< sees estimator internals, e.g. for tests (may be empty)
+  RunProgress progress;                   ///< for a progress display (may be empty)
+  double progress_period_s = 10.0;        ///< simulated time between progress calls [s]
 };
 
 /// The outcome of one run.
@@ -49,18 +54,17 @@ struct RunResult {
   std::uint64_t frames = 0;                ///< CAN frames sent
   long integrator_steps = 0;               ///< CVODE internal steps
   long integrator_reinits = 0;             ///< CVODE re-initialisations (gear, clutch, standstill)
+  DrivingSummary driving;                  ///< distance driven against the cycle's, and the start
+  double speed_rms_error_mps = 0.0;        ///< RMS of (speed − cycle target) over every tick [m/s]
+  double max_speed_lag_mps = 0.0;          ///< largest (target − speed) of the run [m/s]
 };
 
 /// What the driver sees of the plant as it stands (step 1 of the tick).
 DriverView make_driver_view(const LongitudinalPlant& plant, const TruthSample& now);
 
 /// Runs `scenario` to its end. A run that diverges is returned with ok = false and its reason; it
-/// does not throw. Input errors have been caught by the loader before.
+/// does not throw. Input errors have been caught by the loader before. A stop request (SIGINT,
+/// SIGTERM; core/interrupt.hpp) is checked every tick and throws Interrupted.
 RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks = {});
-
-/// The header line of truth.csv.
-std::string truth_csv_header();
-/// The header line of estimates.csv.
-std::string estimates_csv_header();
 
 }  // namespace wb

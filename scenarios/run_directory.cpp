@@ -25,10 +25,15 @@ nlohmann::json metrics_json(const ScenarioSpec& scenario, const RunResult& r) {
   j["frames"] = r.frames;
   j["integrator_steps"] = r.integrator_steps;
   j["integrator_reinits"] = r.integrator_reinits;
+  j["distance_m"] = r.driving.distance_m;
+  j["cycle_distance_m"] = r.driving.cycle_distance_m;
+  j["speed_rms_error_mps"] = r.speed_rms_error_mps;
+  j["max_speed_lag_mps"] = r.max_speed_lag_mps;
   nlohmann::json estimators = nlohmann::json::object();
   for (std::size_t i = 0; i < r.metrics.size(); ++i) {
     nlohmann::json m;
     for (const MetricField& f : metric_fields()) m[f.name] = number_or_null(r.metrics[i].*f.member);
+    m["nan_reasons"] = r.metrics[i].nan_reasons;
     estimators[r.estimator_names[i]] = m;
   }
   j["estimators"] = estimators;
@@ -43,7 +48,7 @@ const std::vector<std::string>& run_output_files() {
   return files;
 }
 
-RunResult run_to_directory(const ScenarioSpec& scenario, const std::string& directory) {
+RunResult run_to_directory(const ScenarioSpec& scenario, const std::string& directory, const RunProgress& progress) {
   StagedDirectory dir(directory, run_output_files());
   // The cycle travels with the run, so the directory re-runs anywhere: weighbridge run DIR/scenario.resolved.toml.
   ScenarioSpec resolved = scenario;
@@ -55,7 +60,8 @@ RunResult run_to_directory(const ScenarioSpec& scenario, const std::string& dire
   std::ofstream estimates = dir.open("estimates.csv");
   std::ofstream log = dir.open("bus.log");
   CandumpWriter bus_log(log);
-  const RunResult result = run_closed_loop(scenario, RunSinks{&truth, &estimates, &bus_log, {}});
+  RunSinks sinks{&truth, &estimates, &bus_log, {}, progress};
+  const RunResult result = run_closed_loop(scenario, sinks);
   dir.close(truth, "truth.csv");
   dir.close(estimates, "estimates.csv");
   dir.close(log, "bus.log");

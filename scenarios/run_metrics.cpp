@@ -1,5 +1,7 @@
 #include "scenarios/run_metrics.hpp"
 
+#include <fmt/format.h>
+
 #include "core/units.hpp"
 
 namespace wb {
@@ -19,6 +21,7 @@ const std::vector<MetricField>& metric_fields() {
 
 void MetricsAccumulator::add(const TruthSample& truth, const Estimate& estimate) {
   const bool valid = estimate.valid && std::isfinite(estimate.mass_kg);
+  ever_valid_ = ever_valid_ || valid;
   const double error_pct = valid ? (estimate.mass_kg - truth.mass_kg) / truth.mass_kg * 100.0 : std::nan("");
   last_error_pct_ = error_pct;
   const bool inside_5 = valid && std::abs(error_pct) <= 5.0;
@@ -47,7 +50,33 @@ EstimatorMetrics MetricsAccumulator::result() const {
     m.valid_share = static_cast<double>(valid_) / static_cast<double>(scored_);
   }
   if (grade_count_ > 0) m.grade_rms_error_deg = std::sqrt(sum_sq_grade_ / static_cast<double>(grade_count_));
+  const bool valid_at_end = std::isfinite(last_error_pct_);
+  const std::string never = "never valid";
+  const std::string not_scored = ever_valid_ ? "never valid in the scored window (metrics.score_after_s on)" : never;
+  if (std::isnan(m.final_mass_error_pct)) m.nan_reasons["final_mass_error_pct"] = ever_valid_ ? "not valid at the end of the run" : never;
+  if (std::isnan(m.rms_mass_error_pct)) m.nan_reasons["rms_mass_error_pct"] = not_scored;
+  if (std::isnan(m.time_to_5pct_s)) {
+    m.nan_reasons["time_to_5pct_s"] =
+        !ever_valid_ ? never : !valid_at_end ? "not valid at the end of the run" : "outside ±5 % at the end of the run";
+  }
+  if (std::isnan(m.grade_rms_error_deg)) m.nan_reasons["grade_rms_error_deg"] = valid_ == 0 ? not_scored : "the estimator gives no grade";
   return m;
+}
+
+void add_driving_context(EstimatorMetrics& metrics, const DrivingSummary& d) {
+  if (metrics.nan_reasons.empty()) return;
+  std::string context;
+  if (d.distance_m < 1.0) {
+    context = fmt::format("did not move ({:.1f} m driven)", d.distance_m);
+    if (d.start_grade_pct > d.startable_grade_pct) {
+      context += fmt::format(": the {:.1f} % grade at the start is steeper than the {:.1f} % it can start on in first gear",
+                             d.start_grade_pct, d.startable_grade_pct);
+    }
+  } else if (d.distance_m < kFollowedCycleShare * d.cycle_distance_m) {
+    context = fmt::format("; the vehicle did not follow its cycle ({:.2f} of {:.2f} km driven)", d.distance_m / 1e3,
+                          d.cycle_distance_m / 1e3);
+  }
+  for (auto& [metric, reason] : metrics.nan_reasons) reason = d.distance_m < 1.0 ? context : reason + context;
 }
 
 }  // namespace wb

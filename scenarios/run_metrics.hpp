@@ -4,8 +4,11 @@
 ///
 /// Scored window: t ≥ metrics.score_after_s to the end of the run. Errors are relative to the true
 /// mass: e = (m̂ − m)/m·100 %. A tick whose estimate is not valid counts as outside every band.
+/// time_to_5pct_s counts from the start of the run, whatever the scored window: it says how long an
+/// estimator takes, not how it does once scored. Every metric that is NaN comes with its reason.
 
 #include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -23,6 +26,8 @@ struct EstimatorMetrics {
   double share_within_10pct = 0.0;             ///< share of scored ticks valid with |e| ≤ 10 % [0, 1]
   double grade_rms_error_deg = std::nan("");   ///< RMS grade error over valid scored ticks [deg]
   double valid_share = 0.0;                    ///< share of scored ticks with a valid estimate [0, 1]
+  /// For each metric that is NaN, why ("never valid", "not valid at the end", ...), by metric name.
+  std::map<std::string, std::string> nan_reasons;
 };
 
 /// One metric's name, unit and meaning, for writing tables and docs from one list.
@@ -56,6 +61,22 @@ class MetricsAccumulator {
   double last_error_pct_ = std::nan("");
   double entered_5_s_ = 0.0;  // first tick of the current stretch valid and within ±5 %
   bool inside_5_now_ = false;
+  bool ever_valid_ = false;
 };
+
+/// How the vehicle drove its cycle: what a NaN metric may owe to the plant rather than the estimator.
+struct DrivingSummary {
+  double distance_m = 0.0;        ///< distance the vehicle drove [m]
+  double cycle_distance_m = 0.0;  ///< distance the cycle's target speed covers over the run [m]
+  double startable_grade_pct = std::nan("");  ///< steepest grade the vehicle can start on in first gear [%]
+  double start_grade_pct = 0.0;   ///< the road's grade where the vehicle stood at the start [%]
+};
+
+/// Share of its cycle's distance below which a run "did not follow the cycle" [-].
+inline constexpr double kFollowedCycleShare = 0.9;
+
+/// Gives each NaN reason of `metrics` the run's context: "did not move" (with the grade it could not
+/// start on) replaces the estimator's reason; a vehicle that fell behind its cycle is said so.
+void add_driving_context(EstimatorMetrics& metrics, const DrivingSummary& driving);
 
 }  // namespace wb
