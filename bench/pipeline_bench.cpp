@@ -4,6 +4,11 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <memory>
+#include <utility>
+#include <vector>
+
 #include "can/j1939_bus.hpp"
 #include "can/j1939_decoder.hpp"
 #include "estimators/estimator_registry.hpp"
@@ -74,6 +79,39 @@ void BM_DecodeFrame(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_DecodeFrame);
+
+// One rls_mff update per decoded frame, on the frame stream of the benchmark drive (recorded once:
+// the snapshot each update saw), so the figure is the estimator's alone. Reported per frame; the
+// counter says how many of them carried a new wheel speed (the updates that run the RLS).
+void BM_RlsMffUpdate(benchmark::State& state) {
+  const wb::ScenarioSpec& s = highway();
+  std::vector<std::pair<double, wb::SignalSnapshot>> stream;
+  wb::RunSinks sinks;
+  sinks.after_update = [&](std::size_t, const wb::Estimator&, const wb::SignalSnapshot& snapshot) {
+    if (stream.size() < 200000) stream.emplace_back(0.0, snapshot);
+  };
+  wb::run_closed_loop(s, sinks);
+  for (auto& [t, snapshot] : stream) {  // the frame time: the newest receive time in the snapshot
+    for (std::size_t i = 0; i < wb::kSignalCount; ++i) t = std::max(t, snapshot.get(static_cast<wb::SignalId>(i)).t_s);
+  }
+  const wb::EstimatorSpec& e = s.estimators.front();
+  const wb::NominalVehicle nominal = wb::nominal_vehicle(s.vehicle);
+  std::unique_ptr<wb::Estimator> estimator = wb::make_estimator(e.type, e.name, e.options, nominal);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto& [t, snapshot] = stream[i];
+    estimator->update(t, snapshot);
+    benchmark::DoNotOptimize(estimator->estimate());
+    if (++i == stream.size()) {  // start the drive again with a fresh estimator
+      state.PauseTiming();
+      estimator = wb::make_estimator(e.type, e.name, e.options, nominal);
+      i = 0;
+      state.ResumeTiming();
+    }
+  }
+  state.counters["frames_recorded"] = static_cast<double>(stream.size());
+}
+BENCHMARK(BM_RlsMffUpdate);
 
 // The whole benchmark drive (30 min simulated, no trace files); the counter is the real-time factor.
 void BM_HighwayRun30min(benchmark::State& state) {

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// candump text logs (linux-can can-utils), the primary log format (anchors_systems.md §6.5).
+/// candump text logs (linux-can can-utils), the primary log format ([candump], docs/references.md).
 /// Written: the `candump -L` format, one frame a line,
 ///   `(0000000001.020000) can0 0CF00400#FF7D7DE02FFFFFFF`
 /// (seconds with 6 decimals, 8 hex digits for an extended id, 3 for a standard one, data in

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Writes the J1939 catalog as a Vector DBC (anchors_systems.md §6.4), so that CANalyzer,
+/// Writes the J1939 catalog as a Vector DBC ([DBC], docs/references.md), so that CANalyzer,
 /// SavvyCAN, cantools and canmatrix decode our logs: extended ids carry bit 31 (id | 0x80000000),
 /// signals are Intel unsigned fields, each message has GenMsgCycleTime and VFrameFormat = J1939PG,
 /// each signal its SPN as a comment and an attribute, and 2-bit states a VAL_ table.

@@ -3,8 +3,7 @@
 /// The J1939 messages and signals the simulated truck bus carries: one data table that the encoder
 /// (J1939Bus), the decoder (J1939Decoder) and the DBC writer all read, so they cannot disagree.
 ///
-/// Sources: SAE J1939-71 as extracted in ../shared/research/anchors_systems.md §6.2; bytes there are
-/// 1-based, start bits here are 0-based Intel (LSB first), as in a DBC `SG_` line. A signal's raw
+/// Source: SAE J1939-71 ([J1939-71], docs/references.md); bytes there are 1-based, start bits here are 0-based Intel (LSB first), as in a DBC `SG_` line. A signal's raw
 /// field holds (physical − offset) / factor; physical × to_si is the SI value a SignalSnapshot holds.
 
 #include <array>

@@ -11,7 +11,7 @@
 /// - engine speed = engine_speed_radps + N(0, σ²)
 /// - actual torque = (engine_torque_nm + engine_friction_torque_nm) / T_ref + bias + N(0, σ²):
 ///   J1939 "actual engine % torque" (SPN 513) is indicated torque, friction included
-///   (anchors_systems.md §6.3)
+///   ([J1939-71])
 /// - nominal friction = engine_friction_torque_nm / T_ref (SPN 514)
 /// - pedal = accelerator_pedal + N(0, σ²); switches 0/1; gear as an integer.
 /// Each noisy signal has its own random stream "sensor.<signal_name>", one draw per measurement.

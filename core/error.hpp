@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The two kinds of error (STYLE.md §6).
+/// The two kinds of error.
 /// - InputError: the user's file or argument is wrong. It says where (file, line, column, key),
 ///   what was found and what is accepted. Exit code 2.
 /// - WB_CHECK: a broken internal invariant, a programmer error. Stays on in release builds and
@@ -64,7 +64,7 @@ inline void require_input(bool condition, const std::string& what) {
 
 }  // namespace wb
 
-/// An invariant that stays checked in release builds (STYLE.md §6).
+/// An invariant that stays checked in release builds .
 #define WB_CHECK(condition, what)                                   \
   do {                                                              \
     if (!(condition)) ::wb::fail_check(#condition, __FILE__, __LINE__, (what)); \

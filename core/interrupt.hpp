@@ -2,7 +2,7 @@
 /// @file
 /// Ctrl-C and SIGTERM as a request to stop, not a kill: the handler only records the signal, and the
 /// long loops (a run's ticks, a study's runs) poll it and throw Interrupted, so the stack unwinds and
-/// every staged output directory removes itself (DESIGN.md decision 7: nothing partial is left).
+/// every staged output directory removes itself (docs/conventions.md: nothing partial is left).
 
 #include <stdexcept>
 

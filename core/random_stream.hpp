@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Seeded random streams (DESIGN.md decision 3). A study has one master seed; run i draws its seed
+/// Seeded random streams (docs/conventions.md, Randomness). A study has one master seed; run i draws its seed
 /// from (master, i); each component draws from its own stream named after it, so adding a component
 /// or reordering draws in one component never changes another's numbers. The generator and the
 /// normal transform are written out here (not std::normal_distribution) so the numbers are the same

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// An output directory that appears whole or not at all (DESIGN.md decision 7): files are written
+/// An output directory that appears whole or not at all (docs/conventions.md, Errors): files are written
 /// into a hidden sibling, and commit() swaps it into place. Destroyed uncommitted, it leaves no trace.
 /// It never deletes what it did not write: an existing directory is replaced only when it is empty
 /// or holds nothing but files an output of the same kind writes. The staging sibling is named

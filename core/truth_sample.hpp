@@ -1,7 +1,12 @@
 #pragma once
 /// @file
 /// What the plant really did at one instant: the ground truth that sensors sample and metrics score
-/// against. Estimators never see this type (DESIGN.md decision 1).
+/// against. Estimators never see this type (the information boundary, docs/conventions.md): the
+/// estimators' sources are compiled with WB_ESTIMATOR_SIDE, and this header refuses them.
+
+#ifdef WB_ESTIMATOR_SIDE
+#error "an estimator sees the decoded bus and the nominal vehicle only, never the truth (core/truth_sample.hpp)"
+#endif
 
 namespace wb {
 

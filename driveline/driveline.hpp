@@ -9,7 +9,7 @@
 ///          T_net [N·m], driveline inertia reflected to the wheel axis J_d [kg·m²]
 /// params:  DrivelineParams
 /// Locked:   ω_e = R·ω_w,  T_w = (T_net(ω_e, p) − T_acc)·R·η^s,  s = +1 driving, −1 motoring
-///           J_d = (J_e + J_gb)·R²                       (R = i_g·i_0, η = η_g·η_0; seed 000 eq. 3-7)
+///           J_d = (J_e + J_gb)·R²                       (R = i_g·i_0, η = η_g·η_0; [RTME 2023] eq. 3-7)
 /// Slipping: ω_e = ω_launch (the driver holds launch speed), T_w = max(0, T_net − T_acc)·R·η,
 ///           J_d = J_gb·R²
 /// Open:     T_w = 0, J_d = 0; the idle governor covers the accessories (T_net = T_acc)

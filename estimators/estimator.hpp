@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The one shape every estimator has. An estimator reads only the decoded bus (SignalSnapshot) and
-/// the nominal vehicle it was built with; no estimator header knows a plant type (DESIGN.md decision 1).
+/// the nominal vehicle it was built with; no estimator header knows a plant type (docs/conventions.md, Information boundary).
 
 #include <cmath>
 #include <string>

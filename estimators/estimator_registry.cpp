@@ -16,11 +16,11 @@ std::vector<EstimatorInfo> build_catalog() {
   rls_mff.type = "rls_mff";
   rls_mff.summary =
       "mass and grade by RLS with one forgetting factor per parameter, joint form with full covariance "
-      "(multiple forgetting after Vahidi, Stefanopoulou & Peng 2005; seed 001 §3.5)";
+      "(multiple forgetting after Vahidi, Stefanopoulou & Peng 2005; [Shuttle 2024] §3.5)";
   rls_mff.options = {
-      {"lambda_mass", d.lambda_mass, 0.9, 1.0, "forgetting factor of 1/m per 10 Hz update [-] (seed 001 §3.7)"},
+      {"lambda_mass", d.lambda_mass, 0.9, 1.0, "forgetting factor of 1/m per 10 Hz update [-] ([Shuttle 2024] §3.7)"},
       {"lambda_grade", d.lambda_grade, 0.5, 1.0,
-       "forgetting factor of C_r·cos θ + sin θ per 10 Hz update [-] (seed 001 §3.7)"},
+       "forgetting factor of C_r·cos θ + sin θ per 10 Hz update [-] ([Shuttle 2024] §3.7)"},
       {"initial_mass_kg", d.initial_mass_kg, 0.0, 1.0e6,
        "start mass [kg]; 0 = midway between nominal unladen and max mass (not the truth); projected onto "
        "[0.5·unladen, 2·max]"},

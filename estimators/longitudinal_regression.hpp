@@ -11,7 +11,7 @@
 ///   state   the two pre-filters, the force integral over the current speed interval, the gate
 ///   parameters  Options below; NominalVehicle (r_w, i_g, i_0, η_g, η_0, J_e, J_gb, J_w, C_dA, ρ, T_ref)
 ///
-/// Model (locked driveline, no brake; seed 001 §3.5, Vahidi 2005):
+/// Model (locked driveline, no brake; [Shuttle 2024] §3.5, [Vahidi 2005]):
 ///   (m + m_rot(g))·v̇ = F_t − F_aero − m·g·(C_r·cos θ + sin θ)
 ///   F_t    = T_net·i_g·i_0·η/r_w,  η → 1/η when T_net < 0,  T_net = (actual − friction)·T_ref
 ///   F_aero = ½·ρ·C_dA·v²,  m_rot(g) = NominalVehicle::reflected_mass_kg(g)

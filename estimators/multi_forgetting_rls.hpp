@@ -2,7 +2,7 @@
 /// @file
 /// Recursive least squares with one forgetting factor per parameter and a full covariance
 /// (joint form; the multiple-forgetting idea of Vahidi, Stefanopoulou & Peng 2005, Veh. Syst. Dyn.
-/// 43(1):31–55, seed 001 §3.5, without their decoupling of the covariance).
+/// 43(1):31–55, [Shuttle 2024] §3.5, without their decoupling of the covariance).
 ///
 /// Model   y_k = φ_kᵀ·θ + e_k, θ ∈ ℝᴺ, P ∈ ℝᴺˣᴺ symmetric positive definite. Per update:
 ///   forgetting   P_ii ← P_ii/λ_i   (diagonal only: P ← P + diag((1/λ_i − 1)·P_ii))
@@ -28,11 +28,11 @@
 ///
 /// Why the P clamp: with forgetting, P_ii grows as λ_i^−n whenever parameter i is not excited
 /// (φ_i ≈ 0, or φ_i in a fixed ratio to a faster parameter's regressor). The first sample after such
-/// a stretch then gets a huge gain and any model error is amplified ("covariance wind-up", seed 001
+/// a stretch then gets a huge gain and any model error is amplified ("covariance wind-up", [Shuttle 2024]
 /// §3.4 H2). p_max bounds that gain; p_min keeps the estimator alert (a lower bound on the gain)
 /// after long strongly-excited stretches. A clamp scales row and column i by √(bound/P_ii), which
 /// keeps P positive definite and the correlations unchanged. Every clamp is counted and reported,
-/// not hidden (STYLE.md §8). A P that is not finite or not positive definite (impossible in exact
+/// not hidden. A P that is not finite or not positive definite (impossible in exact
 /// arithmetic; the update above keeps P symmetric positive definite) is counted as a loss and
 /// replaced by its diagonal (non-positive or non-finite entries by p0), then clamped; when the gain
 /// itself is not finite (overflow) θ̂ is not updated either.
@@ -41,7 +41,7 @@
 /// σ_e². Its unit is [θ_i]·[θ_j]/[y]².
 ///
 /// The class knows nothing about vehicles: the regressor and the meaning of the parameters belong
-/// to a measurement model (STYLE.md §8). Instantiated for N = 1, 2, 3.
+/// to a measurement model. Instantiated for N = 1, 2, 3.
 
 #include <array>
 #include <cstdint>

@@ -33,7 +33,7 @@ struct NominalVehicle {
   /// η_g·η_0 of a forward gear (1-based).
   double driveline_efficiency(int gear) const;
   /// Rotating inertia of a locked driveline in `gear` reflected to the wheel as a mass [kg]:
-  /// ((J_e + J_gb)·(i_g·i_0)² + J_w) / r²  (seed 000 eq. 3, with the gearbox added).
+  /// ((J_e + J_gb)·(i_g·i_0)² + J_w) / r²  ([RTME 2023] eq. 3, with the gearbox added).
   double reflected_mass_kg(int gear) const;
 };
 

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// rls_mff: mass and road grade by recursive least squares with one forgetting factor per
-/// parameter (the multiple forgetting of Vahidi, Stefanopoulou & Peng 2005, seed 001 §3.5, tuning
+/// parameter (the multiple forgetting of [Vahidi 2005], [Shuttle 2024] §3.5, tuning
 /// §3.7), in the joint form with a full 2×2 covariance (see multi_forgetting_rls.hpp).
 ///
 /// @system RlsMff
@@ -28,7 +28,7 @@
 /// Algorithm: MultiForgettingRls<2> with λ = [lambda_mass, lambda_grade] per update, the diagonal
 /// of P clamped to [p_min, p_max] (anti wind-up, see multi_forgetting_rls.hpp), θ1 projected onto
 /// [1/(2·max_mass), 1/(0.5·unladen_mass)] so the mass stays in the plausible band
-/// [0.5·unladen, 2·max] (seed 001 reports unprojected RLS diverging to negative masses), θ2 onto
+/// [0.5·unladen, 2·max] ([Shuttle 2024] reports unprojected RLS diverging to negative masses), θ2 onto
 /// [−0.5, 0.5] (±29°).
 /// Why joint: most of φ1 is its slowly varying part (m·g·θ2 plus the driver's mean acceleration
 /// demand), which the fast grade term explains as well as the mass does. With the full P the mass
@@ -65,8 +65,8 @@ struct MassGradeState {
 
 /// Options of rls_mff, SI (the registry converts km/h and degrees).
 struct RlsMffOptions {
-  double lambda_mass = 0.999;        ///< forgetting factor of θ1 per update, (0, 1] (seed 001 §3.7)
-  double lambda_grade = 0.95;        ///< forgetting factor of θ2 per update, (0, 1] (seed 001 §3.7)
+  double lambda_mass = 0.999;        ///< forgetting factor of θ1 per update, (0, 1] ([Shuttle 2024] §3.7)
+  double lambda_grade = 0.95;        ///< forgetting factor of θ2 per update, (0, 1] ([Shuttle 2024] §3.7)
   /// start mass [kg]; 0: midway between the nominal unladen and max mass (never the truth). For
   /// truck_4x2_19t that is 77 % (empty) / 30 % (laden) off; with p0_inv_mass below the start hardly
   /// matters (demo study: starting at unladen or max mass instead changes the time to ±5 % by < 30 s).

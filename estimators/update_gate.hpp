@@ -3,7 +3,7 @@
 /// When a regression sample may update an estimator: the conditions of the moment (no brake, clutch
 /// engaged, a gear, speed above a threshold, clean data) must hold, no driveline event (gear change,
 /// clutch release) may lie within `hold_s`, and the conditions must have held for `settle_s`
-/// (so the pre-filters have forgotten whatever they saw while the gate was shut; seed 001 §3.6).
+/// (so the pre-filters have forgotten whatever they saw while the gate was shut; [Shuttle 2024] §3.6).
 ///
 /// @system UpdateGate
 ///   inputs   t_s [s], conditions_hold (bool) per sample; driveline events at t_s [s]

@@ -18,6 +18,11 @@ namespace wb {
 StudySpec load_study(const std::string& path) {
   const toml::table doc = parse_toml_file(path);
   TomlTable root(doc, path, "");
+  return read_study(root);
+}
+
+StudySpec read_study(TomlTable& root) {
+  const std::string& path = root.file();
   StudySpec s;
   s.source_file = path;
   TomlTable study = root.table("study");

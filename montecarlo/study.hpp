@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// A grid study: a base scenario swept over payload mass and road grade, several seeds per cell.
-/// Run i of the study takes its seed from (master_seed, i) (DESIGN.md decision 3), so results do not
+/// Run i of the study takes its seed from (master_seed, i) (docs/conventions.md, Randomness), so results do not
 /// depend on the number of threads or the order runs finish in.
 
 #include <cstdint>
@@ -12,6 +12,7 @@
 
 #include "scenarios/closed_loop_runner.hpp"
 #include "scenarios/scenario.hpp"
+#include "scenarios/toml_reader.hpp"
 
 namespace wb {
 
@@ -44,6 +45,8 @@ struct StudyResult {
 
 /// Reads a study file; throws InputError with file, line and key.
 StudySpec load_study(const std::string& path);
+/// Reads a study from its parsed root table (paths relative to root.file()'s folder).
+StudySpec read_study(TomlTable& root);
 /// The runs of a study, cell by cell (payload outer, grade inner), replicates innermost.
 std::vector<RunPlan> plan_runs(const StudySpec& study);
 /// The scenario of one run: the base with the run's seed and factor levels (the road only where

@@ -4,7 +4,7 @@
 /// the longitudinal plant is not stiff) with root finding. It keeps CVODE's C API out of the plant.
 ///
 /// CVODE keeps its step history across calls; re-initialise only where the right-hand side really
-/// jumps (gear, clutch, standstill), since a re-init costs about 2 µs here (DESIGN.md pitfalls).
+/// jumps (gear, clutch, standstill), since a re-init costs about 2 µs on the project machine.
 
 #include <cstddef>
 #include <memory>

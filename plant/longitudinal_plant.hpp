@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The fast longitudinal plant: a point-mass vehicle on a graded road driven through the driveline,
-/// integrated by CVODE. The Monte-Carlo workhorse (DESIGN.md decision 6).
+/// integrated by CVODE. The Monte-Carlo workhorse.
 ///
 /// @system LongitudinalPlant
 /// inputs:  Controls (pedal, brake demand, clutch, gear request), held over a tick
@@ -9,7 +9,7 @@
 /// states:  distance s [m], speed v [m/s]; discrete: gearbox gear and shift, clutch state, standstill
 /// params:  VehicleParams, Road
 /// (m + (J_w + J_d)/r²)·v̇ = T_w/r − C_r·m·g·cos θ(s) − ½ρ·C_dA·v² − m·g·sin θ(s) − b·F_brake,max
-///                                                            (seed 000 eq. 2-11; J_d, T_w from Driveline)
+///                                                            ([RTME 2023] eq. 2-11; J_d, T_w from Driveline)
 /// The vehicle does not roll backwards: at standstill, rolling resistance and brake hold it until
 /// the driving force beats them.
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// One closed-loop run of a scenario. The step order of every tick [t, t + Δt] (STYLE.md §7):
+/// One closed-loop run of a scenario. The step order of every tick [t, t + Δt]:
 ///   1. synchronise: the driver reads the plant as it stands at t (DriverView) and sets Controls;
 ///   2. the plant advances to t + Δt with the controls held (CVODE inside, events at shifts,
 ///      clutch lock and standstill);

@@ -29,7 +29,7 @@ struct VehicleModel {
   double downshift_speed_radps = 0.0;  ///< the driver's default downshift engine speed [rad/s]
 };
 
-/// How the true vehicle of a run departs from the nominal one (DESIGN.md decision 2).
+/// How the true vehicle of a run departs from the nominal one (docs/models.md, Truth and nominal).
 struct TruthDeviation {
   double payload_kg = 0.0;                  ///< load on top of the unladen mass [kg]
   double rolling_resistance_scale = 1.0;    ///< true C_r / nominal C_r

@@ -271,7 +271,7 @@ ScenarioSpec read_scenario(TomlTable& root) {
   SourceLocation duration_key;
   read_table(root, "scenario", [&](TomlTable& t) {
     s.name = t.string("name");
-    s.tick_s = t.number_or("tick_s", s.tick_s, 1e-4, 0.01, "s");  // 10 ms or less (DESIGN.md decision 5)
+    s.tick_s = t.number_or("tick_s", s.tick_s, 1e-4, 0.01, "s");  // 10 ms or less (docs/conventions.md, Time)
     duration_s = t.number_or("duration_s", 0.0, 0.0, DriveCycle::kMaxDurationS, "s");
     duration_key = t.where("duration_s");
     s.seed = static_cast<std::uint64_t>(t.integer_or("seed", 1, 0, std::numeric_limits<long long>::max()));

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Strict reading of TOML tables (STYLE.md §5): every value is read through a TomlTable that checks
+/// Strict reading of TOML tables: every value is read through a TomlTable that checks
 /// its type and range and remembers the key, so that finish() can reject keys nobody asked for.
 /// Every error names the file, line, column and dotted key, what was found and what is accepted.
 

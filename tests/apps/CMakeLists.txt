@@ -1,4 +1,4 @@
-# The command line as a smoke test (STYLE.md §11), and independent readers of its outputs.
+# The command line as a smoke test, and independent readers of its outputs.
 add_test(NAME cli_verbs_and_exit_codes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:weighbridge> ${PROJECT_SOURCE_DIR}/scenarios/library
                  ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
@@ -6,3 +6,7 @@ add_test(NAME run_outputs_read_by_python_can_and_canmatrix
          COMMAND sh -c "\"$1\" run \"$2\" -o \"$3\" && /usr/bin/python3 \"$4\" \"$3\"" check
                  $<TARGET_FILE:weighbridge> ${PROJECT_SOURCE_DIR}/scenarios/library/truck_udds_hdv.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/python_check_run ${CMAKE_CURRENT_SOURCE_DIR}/check_run_outputs.py)
+# The catalogue of bad inputs: each kind of file and the command line, exit 2, its message, nothing left.
+add_test(NAME bad_inputs_catalogue
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.py $<TARGET_FILE:weighbridge>
+                 ${PROJECT_SOURCE_DIR}/scenarios/library ${CMAKE_CURRENT_BINARY_DIR}/bad_inputs_work)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Smoke test of every weighbridge verb on the shipped library (STYLE.md §11), the exit codes of bad
-# input (2, no output left behind), and thread-count independence of a sweep's runs.csv.
+# Smoke test of every weighbridge verb on the shipped library, thread-count independence of a sweep's
+# runs.csv, and how the command line behaves around the runs: version, thread count, reasons for NaN,
+# progress, interrupts and what a killed run leaves behind.
 # Usage: cli_test.sh WEIGHBRIDGE_BINARY LIBRARY_DIR WORK_DIR
 set -uo pipefail
 wb="$1"; lib="$2"; work="$3"
@@ -46,37 +47,67 @@ cmp -s "$work/sweep1/runs.csv" "$work/sweep2/runs.csv" || fail "runs.csv differs
 cmp -s "$work/sweep1/summary.csv" "$work/sweep2/summary.csv" || fail "summary.csv differs between 1 and 2 threads"
 [ "$(wc -l < "$work/sweep1/runs.csv")" -eq 28 ] || fail "runs.csv should have 27 rows and a header"
 
-# Bad input: one message with file, line and key; exit 2; no output directory.
-sed 's/^grade_pct = 2.0/grade_pct = "steep"/' "$lib/truck_udds_hdv.toml" > "$work/bad.toml"
-sed -i "s#\"vehicles/#\"$lib/vehicles/#; s#\"cycles/#\"$lib/cycles/#" "$work/bad.toml"
-expect_exit 2 "run of a malformed scenario" "$wb" run "$work/bad.toml" -o "$work/bad_out"
-grep -q "bad.toml:[0-9]*:[0-9]*: key 'road.grade_pct': expected a number" "$work/err.txt" || { fail "message lacks file:line:column and key"; cat "$work/err.txt"; }
-[ "$(wc -l < "$work/err.txt")" -eq 1 ] || fail "expected one line of error"
-[ ! -e "$work/bad_out" ] || fail "a failed run left an output directory"
-ls -a "$work" | grep -q partial && fail "a failed run left a partial directory"
-# Each kind of malformation: one line naming file:line:column and the key, exit 2, nothing written.
-check_bad() {  # description sed-expression expected-message-part
-  sed "s#\"vehicles/#\"$lib/vehicles/#; s#\"cycles/#\"$lib/cycles/#" "$lib/truck_udds_hdv.toml" | sed "$2" > "$work/bad2.toml"
-  expect_exit 2 "$1" "$wb" run "$work/bad2.toml" -o "$work/bad_out"
-  grep -q "bad2.toml:[0-9]*:[0-9]*: key '.*': .*$3" "$work/err.txt" || { fail "$1: message lacks location, key or '$3'"; cat "$work/err.txt"; }
-  [ "$(wc -l < "$work/err.txt")" -eq 1 ] || fail "$1: expected one line of error"
-  [ ! -e "$work/bad_out" ] || fail "$1 left an output directory"
-}
-check_bad "unknown key" 's/^grade_pct = 2.0/grade_pcent = 2.0/' "unknown key"
-check_bad "out-of-range value" 's/^payload_kg = 11000/payload_kg = -5/' "is outside"
-check_bad "missing vehicle file" 's#truck_4x2_19t.toml#no_such_truck.toml#' "cannot open"
-check_bad "missing cycle file" 's#udds_hdv_heavy_duty.csv#no_such_cycle.csv#' "cannot open"
-expect_exit 2 "run of a missing file" "$wb" run "$work/none.toml" -o "$work/bad_out"
-[ ! -e "$work/bad_out" ] || fail "a missing scenario left an output directory"
-# An output path that is not an earlier weighbridge output is never replaced.
-mkdir -p "$work/precious" && echo "keep me" > "$work/precious/notes.txt"
-expect_exit 2 "run into a foreign directory" "$wb" run "$lib/truck_udds_hdv.toml" -o "$work/precious"
-grep -q "notes.txt.*not a file this command writes" "$work/err.txt" || fail "no clear message for a foreign output directory"
-[ "$(cat "$work/precious/notes.txt")" = "keep me" ] || fail "a foreign directory was touched"
+# (Bad input of every kind is the catalogue's job: tests/apps/bad_inputs.py.)
 expect_exit 0 "run into an earlier run" "$wb" run "$lib/truck_udds_hdv.toml" -o "$work/run"
-expect_exit 2 "unknown verb" "$wb" fly
-expect_exit 2 "missing -o" "$wb" run "$lib/truck_udds_hdv.toml"
-expect_exit 2 "bad thread count" "$wb" sweep "$lib/truck_mass_grade_demo.toml" -o "$work/x" --threads 0
+
+expect_exit 0 "version" "$wb" --version
+grep -Eq "^weighbridge [0-9]+\.[0-9]+\.[0-9]+$" "$work/out.txt" || fail "--version prints no version"
+
+# More threads than cores: said once, and the summary names the threads really used.
+cores=$(nproc)
+expect_exit 0 "sweep on 64 threads" "$wb" sweep "$lib/truck_mass_grade_demo.toml" -o "$work/sweep64" --threads 64
+if [ "$cores" -lt 64 ]; then
+  grep -q "^weighbridge: --threads 64: this machine has $cores cores; running on $cores$" "$work/err.txt" || fail "no note on the thread count"
+  grep -q "27 runs on $cores threads" "$work/out.txt" || fail "the summary claims threads it did not use"
+  grep -qi "tbb" "$work/err.txt" && fail "a raw TBB warning reached the terminal"
+fi
+
+# A run that cannot move says why instead of printing NaN.
+sed "s#\"vehicles/#\"$lib/vehicles/#; s#\"cycles/#\"$lib/cycles/#; s/^grade_pct = 2.0/grade_pct = 40/" "$lib/truck_udds_hdv.toml" > "$work/steep.toml"
+expect_exit 0 "run on a 40 % grade" "$wb" run "$work/steep.toml" -o "$work/steep"
+grep -q "did not move (0.0 m driven): the 40.0 % grade at the start is steeper than the" "$work/out.txt" || fail "no reason on the terminal"
+grep -q '"final_mass_error_pct": "did not move' "$work/steep/metrics.json" || fail "no reason in metrics.json"
+grep -qi "nan" "$work/out.txt" && fail "NaN printed on the terminal"
+
+# A study without a grade factor keeps its base road (2 % in truck_udds_hdv): no grade column.
+printf '[study]\nname = "base_road"\nscenario = "%s/truck_udds_hdv.toml"\n[factors]\npayload_kg = [0]\n' "$lib" > "$work/base_road.toml"
+expect_exit 0 "study without a grade factor" "$wb" sweep "$work/base_road.toml" -o "$work/base_road"
+head -1 "$work/base_road/runs.csv" | grep -q "grade_pct" && fail "runs.csv has a grade column though grade is no factor"
+grep -q " base " "$work/out.txt" || fail "the table does not say the base road was kept"
+
+# Progress: plain lines on a pipe (every update with WEIGHBRIDGE_PROGRESS_PERIOD_S=0), a redrawn line
+# on a terminal, nothing of it in the files.
+WEIGHBRIDGE_PROGRESS_PERIOD_S=0 "$wb" sweep "$lib/truck_mass_grade_demo.toml" -o "$work/sweep_progress" --threads 2 \
+  >"$work/out.txt" 2>"$work/err.txt" || fail "sweep with progress failed"
+grep -Eq "^sweep truck_mass_grade_demo: [0-9]+/27 runs, .* elapsed, about .* left$" "$work/err.txt" || fail "no plain progress lines"
+cmp -s "$work/sweep1/runs.csv" "$work/sweep_progress/runs.csv" || fail "progress changed runs.csv"
+if command -v script >/dev/null; then
+  script -qec "'$wb' sweep '$lib/truck_mass_grade_demo.toml' -o '$work/sweep_tty' --threads 2" /dev/null > "$work/tty.txt" 2>&1
+  grep -q $'\r\033\[K' "$work/tty.txt" || fail "no redrawn progress line on a terminal"
+fi
+
+# SIGINT and SIGTERM stop cleanly: exit 128 + the signal, no output, no staging folder.
+interrupt_check() {  # signal expected-exit description command...
+  local signal="$1" expected="$2" what="$3"; shift 3
+  mkdir -p "$work/signals" && rm -rf "$work/signals"/* "$work/signals"/.[!.]*
+  (cd "$work/signals" && WEIGHBRIDGE_PROGRESS_PERIOD_S=0 exec "$@" 2>"$work/signals.err" >/dev/null) &
+  local pid=$!
+  for _ in $(seq 1 600); do grep -q "elapsed" "$work/signals.err" 2>/dev/null && break; sleep 0.05; done
+  kill -"$signal" "$pid"; wait "$pid"; local code=$?
+  [ "$code" -eq "$expected" ] || fail "$what: exit $code after SIG$signal, expected $expected"
+  grep -q "interrupted by SIG$signal; nothing was written" "$work/signals.err" || fail "$what: no message after SIG$signal"
+  [ -z "$(ls -A "$work/signals")" ] || fail "$what: SIG$signal left $(ls -A "$work/signals")"
+}
+printf '[study]\nname = "long"\nscenario = "%s/truck_udds_hdv.toml"\nseeds_per_cell = 500\n[factors]\n' "$lib" > "$work/long_study.toml"
+interrupt_check INT 130 "sweep" "$wb" sweep "$work/long_study.toml" -o out --threads 2
+sed "s#\"vehicles/#\"$lib/vehicles/#; s#\"cycles/#\"$lib/cycles/#; s/^seed = 1/seed = 1\nduration_s = 900000/" "$lib/truck_udds_hdv.toml" > "$work/long_run.toml"
+interrupt_check TERM 143 "run" "$wb" run "$work/long_run.toml" -o out
+
+# A staging folder left by a killed process is removed by the next run to the same output.
+sh -c 'exit 0' & dead=$!; wait "$dead"
+mkdir -p "$work/.again.partial-$dead-0/deep" && echo half > "$work/.again.partial-$dead-0/deep/truth.csv"
+expect_exit 0 "run after a killed run" "$wb" run "$lib/truck_udds_hdv.toml" -o "$work/again"
+[ -e "$work/.again.partial-$dead-0" ] && fail "the dead process's staging folder is still there"
 
 echo "cli_test: $((failures == 0 ? 1 : 0)) passed, $failures failed checks" | sed 's/^cli_test: 1 passed, 0 failed checks/cli_test: all checks passed/'
 [ "$failures" -eq 0 ]

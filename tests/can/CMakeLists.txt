@@ -10,7 +10,7 @@ target_link_libraries(wb_can_tests PRIVATE wb_can Catch2::Catch2WithMain)
 catch_discover_tests(wb_can_tests)
 
 # Independent readers: python-can reads our candump log, canmatrix our DBC (Debian's python3-can
-# and python3-canmatrix, hence /usr/bin/python3, DESIGN.md "Pitfalls").
+# and python3-canmatrix, hence /usr/bin/python3: a python3 found first on PATH may lack them).
 add_executable(wb_can_log_fixture can_log_fixture.cpp)
 target_link_libraries(wb_can_log_fixture PRIVATE wb_can)
 add_test(NAME can_log_read_by_python_can

@@ -70,7 +70,7 @@ TEST_CASE("golden frame: EEC1 engine speed 2.5 rpm is bytes 4-5 = 14 00", "[can]
   REQUIRE(speed.name == "EngineSpeed");
   std::array<std::uint8_t, 8> data{};
   pack_bits(data, speed.start_bit, speed.bit_length, encode_raw(speed, 2.5));
-  // 0000001400000000, the cantools/dbc-codegen golden frame (anchors_systems.md §6.3)
+  // 0000001400000000, the cantools/dbc-codegen golden frame of J1939-71 SPN 190
   CHECK(data == std::array<std::uint8_t, 8>{0x00, 0x00, 0x00, 0x14, 0x00, 0x00, 0x00, 0x00});
 }
 

@@ -31,10 +31,9 @@ TEST_CASE("WB_CHECK throws InternalError with the condition, file and line", "[e
   // WB_CHECK is a statement, so each use is wrapped in a lambda.
   const auto holds = [] { WB_CHECK(1 + 1 == 2, "arithmetic"); };
   CHECK_NOTHROW(holds());
-  const int gear = 9;
-  const auto fails = [gear] { WB_CHECK(gear <= 6, "no such gear"); };
-  CHECK_THROWS_AS(fails(), InternalError);
-  CHECK_THROWS_WITH(fails(), Catch::Contains("gear <= 6") && Catch::Contains("no such gear") &&
+  const auto fails = [](int gear) { WB_CHECK(gear <= 6, "no such gear"); };
+  CHECK_THROWS_AS(fails(9), InternalError);
+  CHECK_THROWS_WITH(fails(9), Catch::Contains("gear <= 6") && Catch::Contains("no such gear") &&
                                  Catch::Contains("error_test.cpp:"));
 }
 

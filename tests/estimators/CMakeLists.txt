@@ -9,3 +9,16 @@ add_executable(wb_estimators_tests
 # wb_scenarios maps the shared test truck to its nominal vehicle, as a scenario does.
 target_link_libraries(wb_estimators_tests PRIVATE wb_estimators wb_scenarios Catch2::Catch2WithMain)
 catch_discover_tests(wb_estimators_tests)
+
+# The information boundary (docs/conventions.md): estimator sources include nothing of the truth
+# side, and a source compiled as an estimator's that reaches for the truth does not compile.
+add_test(NAME information_boundary_includes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_information_boundary.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME information_boundary_is_a_wall
+         COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -fsyntax-only -DWB_ESTIMATOR_SIDE -I${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/boundary/reads_the_truth.cpp)
+set_tests_properties(information_boundary_is_a_wall PROPERTIES PASS_REGULAR_EXPRESSION "never the truth")
+# The control: outside an estimator the same source compiles, so the wall is what stops it above.
+add_test(NAME information_boundary_control
+         COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -fsyntax-only -I${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/boundary/reads_the_truth.cpp)

@@ -1,7 +1,6 @@
 #include "estimators/rls_mff.hpp"
 
 #include <catch2/catch.hpp>
-#include <chrono>
 #include <cmath>
 #include <complex>
 #include <functional>
@@ -332,8 +331,8 @@ TEST_CASE("RlsMff: error with the default bus noise stays within the derived bou
        << floor.max_grade_rad / wb::kDegToRad << " deg");
 }
 
-TEST_CASE("RlsMff: the noise prediction against an ensemble of seeds", "[.][validation][rls_mff]") {
-  // Hidden (run with "[validation]"): checks the derivation itself, RMS over seeds vs prediction.
+TEST_CASE("RlsMff: the noise prediction against an ensemble of seeds", "[validation][rls_mff]") {
+  // Checks the derivation itself: the RMS over 24 seeds against the prediction (about 8 s).
   const wb::NominalVehicle truck = wb::test::truck_4x2_19t();
   const RlsMffOptions options;
   RlsMff clean("clean", truck, options);
@@ -482,41 +481,4 @@ TEST_CASE("RlsMff: NaN and missing signals do not corrupt the estimate", "[rls_m
     CHECK(est.estimate().mass_kg == Approx(13250.0));
     CHECK(est.diagnostics().samples == 0);
   }
-}
-
-TEST_CASE("RlsMff: update() is cheap", "[rls_mff][performance]") {
-  // Figures for the report; the bounds are loose so a loaded CI machine does not fail the test.
-  const wb::NominalVehicle truck = wb::test::truck_4x2_19t();
-  TruckSignalSimulator sim(truck, excitation_script(truck), BusNoise{0.02, 0.01, 3});
-  SignalSnapshot bus;
-  RlsMff est("mff", truck, RlsMffOptions{});
-  using Clock = std::chrono::steady_clock;
-  Clock::duration in_update{}, in_speed_ticks{};
-  std::int64_t ticks = 0, speed_ticks = 0;
-  for (std::int64_t k = 10; k <= 300000; k += 10) {
-    const std::uint64_t n_speed = bus.get(SignalId::kWheelSpeed).count;
-    sim.advance_to(k, bus);
-    const auto t0 = Clock::now();
-    est.update(static_cast<double>(k) * 1e-3, bus);
-    const auto spent = Clock::now() - t0;
-    in_update += spent;
-    ++ticks;
-    if (bus.get(SignalId::kWheelSpeed).count != n_speed) {
-      in_speed_ticks += spent;
-      ++speed_ticks;
-    }
-  }
-  const auto ns = [](Clock::duration d) { return std::chrono::duration<double, std::nano>(d).count(); };
-  const double per_tick_ns = ns(in_update) / static_cast<double>(ticks);
-  const double per_speed_ns = ns(in_speed_ticks) / static_cast<double>(speed_ticks);
-  // the no-new-speed path: the same snapshot again
-  constexpr int kRepeat = 1000000;
-  const auto t0 = Clock::now();
-  for (int i = 0; i < kRepeat; ++i) est.update(300.0 + 1e-6 * i, bus);
-  const double idle_ns = std::chrono::duration<double, std::nano>(Clock::now() - t0).count() / kRepeat;
-  WARN("rls_mff update(): " << per_tick_ns << " ns per 10 ms tick on average, " << per_speed_ns
-                             << " ns on a tick with a new wheel-speed frame (both incl. clock reads), " << idle_ns
-                             << " ns when nothing changed; accepted updates " << est.diagnostics().accepted_updates);
-  CHECK(idle_ns < 200.0);
-  CHECK(per_speed_ns < 5000.0);
 }

@@ -1,0 +1,222 @@
+#!/usr/bin/env python3
+"""The catalogue of bad inputs: every kind of file weighbridge reads, and its command line.
+
+Each case starts from a valid set of files (a scenario naming a local copy of the shipped truck and
+cycle, and a study of it), breaks one thing, runs one command and requires:
+  - exit code 2,
+  - the expected message (a regular expression), on one line for file errors, naming the file with
+    its line and column and the key where the message is about a key,
+  - only printable ASCII and UTF-8 text on the terminal (binary input is escaped),
+  - nothing left behind: no output directory, no hidden staging folder, no other new file.
+
+Usage: bad_inputs.py WEIGHBRIDGE LIBRARY_DIR WORK_DIR
+"""
+import os
+import re
+import shutil
+import subprocess
+import sys
+
+WB, LIB, WORK = sys.argv[1], sys.argv[2], sys.argv[3]
+
+SCENARIO = open(os.path.join(LIB, "truck_udds_hdv.toml")).read() \
+    .replace('"vehicles/truck_4x2_19t.toml"', '"vehicle.toml"') \
+    .replace('"cycles/udds_hdv_heavy_duty.csv"', '"cycle.csv"')
+VEHICLE = open(os.path.join(LIB, "vehicles", "truck_4x2_19t.toml")).read()
+CYCLE = open(os.path.join(LIB, "cycles", "udds_hdv_heavy_duty.csv")).read()
+STUDY = ('[study]\nname = "bad"\nscenario = "scenario.toml"\nmaster_seed = 3\nseeds_per_cell = 2\n\n'
+         '[factors]\npayload_kg = [0, 11000]\n')
+BASE = {"scenario.toml": SCENARIO, "vehicle.toml": VEHICLE, "cycle.csv": CYCLE, "study.toml": STUDY}
+
+
+def sub(text, pattern, replacement, count=1):
+    """One regex substitution that must match (a case that silently changes nothing proves nothing)."""
+    new, n = re.subn(pattern, replacement, text, count=count, flags=re.M)
+    if n == 0:
+        raise SystemExit(f"bad_inputs.py: pattern {pattern!r} not found")
+    return new
+
+
+def scenario(pattern, replacement):
+    return {"scenario.toml": sub(SCENARIO, pattern, replacement)}
+
+
+def add_to_scenario(text):
+    return {"scenario.toml": SCENARIO + "\n" + text}
+
+
+def vehicle(pattern, replacement):
+    return {"vehicle.toml": sub(VEHICLE, pattern, replacement)}
+
+
+def cycle(text):
+    return {"cycle.csv": text}
+
+
+def study(pattern, replacement):
+    return {"study.toml": sub(STUDY, pattern, replacement)}
+
+
+RUN = ["run", "scenario.toml", "-o", "out"]
+SWEEP = ["sweep", "study.toml", "-o", "out"]
+S, V, C, T = r"scenario\.toml:\d+:\d+: ", r"vehicle\.toml:\d+:\d+: ", r"cycle\.csv:\d+:\d+: ", r"study\.toml:\d+:\d+: "
+
+# (name, files changed from BASE, command, expected message). one_line=False for command-line
+# parse errors, where CLI11 adds a hint line.
+CASES = [
+    # --- scenario files: keys, types, ranges
+    ("unknown key", scenario(r"^grade_pct = 2.0", "grade_pcent = 2.0"), RUN, S + r"key 'road\.grade_pcent': unknown key; accepted keys: .*grade_pct"),
+    ("wrong type", scenario(r"^grade_pct = 2.0", 'grade_pct = "steep"'), RUN, S + r"key 'road\.grade_pct': expected a number in \[-40, 40\] %, found a string"),
+    ("grade beyond 40 %", scenario(r"^grade_pct = 2.0", "grade_pct = 45"), RUN, S + r"key 'road\.grade_pct': 45 is outside \[-40, 40\] %"),
+    ("negative payload", scenario(r"^payload_kg = 11000", "payload_kg = -5"), RUN, S + r"key 'truth\.payload_kg': -5 is outside \[0, 23000\] kg"),
+    ("missing vehicle file", scenario(r'"vehicle\.toml"', '"no_such.toml"'), RUN, S + r"key 'scenario\.vehicle': cannot open '.*no_such\.toml'"),
+    ("vehicle is a directory", scenario(r'"vehicle\.toml"', '"."'), RUN, S + r"key 'scenario\.vehicle': '.*' is a directory; expected a TOML file"),
+    ("missing cycle file", scenario(r'"cycle\.csv"', '"no_such.csv"'), RUN, S + r"key 'driver\.cycle': cannot open the drive cycle"),
+    ("cycle is a directory", scenario(r'"cycle\.csv"', '"."'), RUN, S + r"key 'driver\.cycle': '.*' is a directory; expected a drive cycle file"),
+    ("TOML syntax error", scenario(r"^grade_pct = 2.0", "grade_pct = = 2"), RUN, S + r"TOML syntax error"),
+    ("no [scenario] table", scenario(r"^\[scenario\]", "[scenari]"), RUN, r"scenario\.toml:1:1: key 'scenari': unknown key|missing key 'scenario'"),
+    ("no scenario name", scenario(r'^name = "truck_udds_hdv"\n', ""), RUN, S + r"key 'scenario': missing key 'scenario\.name'"),
+    ("tick above 10 ms", scenario(r"^tick_s = 0.01", "tick_s = 0.02"), RUN, S + r"key 'scenario\.tick_s': 0\.02 is outside \[0\.0001, 0\.01\] s"),
+    ("duration not whole ticks", scenario(r"^seed = 1", "seed = 1\nduration_s = 100.005"), RUN, S + r"key 'scenario\.duration_s': duration_s = 100\.005 is not a whole number of ticks of 0\.01 s"),
+    ("duration too long", scenario(r"^seed = 1", "seed = 1\nduration_s = 2e6"), RUN, S + r"key 'scenario\.duration_s': 2000000 is outside \[0, 1000000\] s"),
+    ("negative seed", scenario(r"^seed = 1", "seed = -1"), RUN, S + r"key 'scenario\.seed': -1 is outside \[0, 9223372036854775807\]"),
+    ("fractional seed", scenario(r"^seed = 1", "seed = 1.5"), RUN, S + r"key 'scenario\.seed': expected an integer"),
+    ("vehicle twice", add_to_scenario('[vehicle]\nname = "x"\n'), RUN, S + r"key 'scenario': give the vehicle either as"),
+    ("no estimator", scenario(r'^\[\[estimator\]\]\ntype = "rls_mff"\n', ""), RUN, S + r"no \[\[estimator\]\] given"),
+    ("unknown estimator", scenario(r'^type = "rls_mff"', 'type = "magic"'), RUN, S + r"key 'estimator\[0\]\.type': unknown estimator type 'magic'; known types: rls_mff"),
+    ("estimator option out of range", scenario(r'^type = "rls_mff"', 'type = "rls_mff"\nlambda_mass = 1.5'), RUN, S + r"key 'estimator\[0\]\.lambda_mass': 1\.5 is outside \[0\.9, 1\]"),
+    ("unknown estimator option", scenario(r'^type = "rls_mff"', 'type = "rls_mff"\nlambda = 0.99'), RUN, S + r"key 'estimator\[0\]\.lambda': unknown key"),
+    ("estimator name twice", add_to_scenario('[[estimator]]\ntype = "rls_mff"\n'), RUN, S + r"key 'estimator\[1\]\.name': estimator name 'rls_mff' is used twice"),
+    ("estimator name with a comma", scenario(r'^type = "rls_mff"', 'type = "rls_mff"\nname = "a,b"'), RUN, S + r"key 'estimator\[0\]\.name': 'a,b' may hold only letters"),
+    ("fractional update count", scenario(r'^type = "rls_mff"', 'type = "rls_mff"\nmin_excited_updates = 10.5'), RUN, S + r"key 'estimator\[0\]': rls_mff: min_excited_updates = 10\.5.* must be an integer"),
+    ("initial P above its clamp", scenario(r'^type = "rls_mff"', 'type = "rls_mff"\np0_inv_mass_per_n2 = 1e-6'), RUN, S + r"key 'estimator\[0\]': .*p0"),
+    ("filter cut-off above Nyquist", scenario(r'^type = "rls_mff"', 'type = "rls_mff"\nspeed_period_s = 0.5\nfilter_cutoff_hz = 2'), RUN, S + r"key 'estimator\[0\]': .*(Nyquist|cutoff|cut-off)"),
+    ("scored window past the end", scenario(r"^score_after_s = 300", "score_after_s = 2000"), RUN, S + r"key 'metrics\.score_after_s': 2000 is outside \[0, 1059\.99\] s"),
+    ("trace period not whole ticks", add_to_scenario("[output]\ntrace_period_s = 0.015\n"), RUN, S + r"key 'output\.trace_period_s': 0\.015 s is not a whole number of ticks of 0\.01 s"),
+    ("trace period below the tick", add_to_scenario("[output]\ntrace_period_s = 0.001\n"), RUN, S + r"key 'output\.trace_period_s': 0\.001 is outside \[0\.01, 100\] s"),
+    ("wheel speed noise beyond its range", add_to_scenario("[sensors]\nwheel_speed_sigma_kmh = 40\n"), RUN, S + r"key 'sensors\.wheel_speed_sigma_kmh': 40 is outside \[0, 36\] km/h"),
+    ("unknown sensor key", add_to_scenario("[sensors]\nwheel_speed_sigma = 0.1\n"), RUN, S + r"key 'sensors\.wheel_speed_sigma': unknown key"),
+    ("message period of zero", add_to_scenario("[bus.ccvs1]\nperiod_s = 0\n"), RUN, S + r"key 'bus\.ccvs1\.period_s': 0 is outside \[0\.001, 10\] s"),
+    ("phase past the period", add_to_scenario("[bus.ccvs1]\nphase_s = 0.2\n"), RUN, S + r"key 'bus\.ccvs1\.phase_s': 0\.2 is outside \[0, 0\.1\] s"),
+    ("jitter of half the period", add_to_scenario("[bus.ccvs1]\njitter_s = 0.05\n"), RUN, S + r"key 'bus\.ccvs1\.jitter_s': must be below period_s / 2"),
+    ("drop probability above 1", add_to_scenario("[bus.ccvs1]\ndrop_probability = 1.5\n"), RUN, S + r"key 'bus\.ccvs1\.drop_probability': 1\.5 is outside \[0, 1\]"),
+    ("unknown message", add_to_scenario("[bus.ccvs9]\nperiod_s = 0.1\n"), RUN, S + r"key 'bus\.ccvs9': unknown key; accepted keys: eec1"),
+    ("rolling resistance scale", scenario(r"^payload_kg = 11000", "payload_kg = 11000\nrolling_resistance_scale = 10"), RUN, S + r"key 'truth\.rolling_resistance_scale': 10 is outside \[0\.2, 5\]"),
+    ("efficiency scale above 1/efficiency", scenario(r"^payload_kg = 11000", "payload_kg = 11000\ndriveline_efficiency_scale = 1.1"), RUN, S + r"key 'truth\.driveline_efficiency_scale': 1\.1 is outside \[0\.5, 1\.05"),
+    ("true accessories the engine cannot carry", scenario(r"^payload_kg = 11000", "payload_kg = 11000\naccessory_torque_nm = 400"), RUN, S + r"key 'truth\.accessory_torque_nm': .*accessory_torque_nm = 400 N·m is not below the full-load torque at idle \(350 N·m\)"),
+    ("upshift where the engine gives nothing", scenario(r"^\[driver\]", "[driver]\nupshift_rpm = 2700"), RUN, S + r"key 'driver\.upshift_rpm': 2700 rpm is where the engine gives no full-load torque"),
+    ("downshift below idle", scenario(r"^\[driver\]", "[driver]\ndownshift_rpm = 500"), RUN, S + r"key 'driver\.downshift_rpm': 500 rpm is below the engine's idle speed \(600 rpm\)"),
+    ("upshift below downshift", scenario(r"^\[driver\]", "[driver]\nupshift_rpm = 1000"), RUN, S + r"key 'driver\.upshift_rpm': 1000 is outside \[1100, 20000\] rpm"),
+    ("brake hold above 1", scenario(r"^\[driver\]", "[driver]\nhold_brake_demand = 2"), RUN, S + r"key 'driver\.hold_brake_demand': 2 is outside \[0, 1\]"),
+    ("road distances not increasing", scenario(r"^grade_pct = 2.0", "distance_m = [0, 500, 400]\ngrade_pct = [0, 1, 2]"), RUN, S + r"key 'road\.distance_m': values must increase strictly \(entry 2\)"),
+    ("road table sizes differ", scenario(r"^grade_pct = 2.0", "distance_m = [0, 500]\ngrade_pct = [0, 1, 2]"), RUN, S + r"key 'road\.grade_pct': has 3 entries; expected as many as 'road\.distance_m' \(2\)"),
+    ("binary garbage as scenario", {"scenario.toml": "\x00\x01\x02\xff\xfe" * 50}, RUN, r"scenario\.toml:\d+:\d+: TOML syntax error"),
+    ("scenario is a directory", {}, ["run", ".", "-o", "out"], r"'\.' is a directory; expected a TOML file"),
+    ("scenario missing", {}, ["run", "none.toml", "-o", "out"], r"cannot open 'none\.toml'"),
+    # --- vehicle files
+    ("gear ratios ascending", vehicle(r"^ratios       = \[.*\]", "ratios       = [0.78, 1.00, 1.39, 2.13, 3.60, 6.75]"), RUN, V + r"key 'vehicle\.gearbox': gearbox\.ratios\[1\] = 1 is not below gearbox\.ratios\[0\] = 0\.78"),
+    ("no gear ratios", vehicle(r"^ratios       = \[.*\]", "ratios       = []"), RUN, V + r"key 'vehicle\.gearbox\.ratios': expected at least 1 numbers, found 0"),
+    ("efficiencies not one per gear", vehicle(r"^efficiencies = \[.*\](.*)$", r"efficiencies = [0.96, 0.96]\1"), RUN, V + r"key 'vehicle\.gearbox\.efficiencies': has 2 entries; expected as many as 'vehicle\.gearbox\.ratios' \(6\)"),
+    ("no full-load torque", vehicle(r"^full_load_torque_nm = \[.*\]", "full_load_torque_nm = [0, 0, 0, 0, 0, 0, 0, 0]"), RUN, V + r"key 'vehicle\.engine': engine\.full_load_torque_nm is 0 at the idle speed \(600 rpm\): the engine could not run there"),
+    ("reference torque clipping SPN 513", vehicle(r"^reference_torque_nm = 700", "reference_torque_nm = 500"), RUN, V + r"key 'vehicle\.engine': engine\.reference_torque_nm = 500 N·m: .*125 %.*give at least 613\.6 N·m"),
+    ("accessories above idle torque", vehicle(r"^torque_nm = 0.0", "torque_nm = 400"), RUN, V + r"key 'vehicle\.accessories\.torque_nm': accessory_torque_nm = 400 N·m is not below the full-load torque at idle"),
+    ("vehicle upshift past the map", vehicle(r"^upshift_rpm = 1900", "upshift_rpm = 2650"), RUN, V + r"key 'vehicle\.shift\.upshift_rpm': 2650 rpm is where the engine gives no full-load torque"),
+    ("vehicle downshift below idle", vehicle(r"^downshift_rpm = 1100", "downshift_rpm = 400"), RUN, V + r"key 'vehicle\.shift\.downshift_rpm': 400 rpm is below the engine's idle speed"),
+    ("engine speeds not increasing", vehicle(r"^speed_rpm           = \[600, 800", "speed_rpm           = [600, 500"), RUN, V + r"key 'vehicle\.engine\.speed_rpm': values must increase strictly \(entry 1\)"),
+    ("idle outside the map", vehicle(r"^idle_speed_rpm = 600", "idle_speed_rpm = 500"), RUN, V + r"key 'vehicle\.engine\.idle_speed_rpm': 500 is outside \[600, 2600\] rpm"),
+    ("wheel radius of zero", vehicle(r"^wheel_radius_m = 0.50", "wheel_radius_m = 0"), RUN, V + r"key 'vehicle\.body\.wheel_radius_m': 0 is outside \[0\.1, 2\] m"),
+    ("no body", vehicle(r"^\[vehicle\.body\]", "[vehicle.bodywork]"), RUN, V + r"key 'vehicle': missing key 'vehicle\.body'"),
+    ("GVW below the unladen mass", vehicle(r"^max_mass_kg = 19000", "max_mass_kg = 5000"), RUN, V + r"key 'vehicle\.max_mass_kg': 5000 is outside \[7500, 200000\] kg"),
+    ("unknown engine key", vehicle(r"^inertia_kgm2 = 1.35", "inertia_kgm2 = 1.35\ninertia = 1"), RUN, V + r"key 'vehicle\.engine\.inertia': unknown key"),
+    ("shift time beyond 10 s", vehicle(r"^shift_time_s = 1.0", "shift_time_s = 11"), RUN, V + r"key 'vehicle\.gearbox\.shift_time_s': 11 is outside \[0, 10\] s"),
+    ("vehicle file without [vehicle]", {"vehicle.toml": "name = 'x'\n"}, RUN, r"vehicle\.toml:\d+:\d+: key 'vehicle': missing key 'vehicle'|missing key 'vehicle'"),
+    # --- drive cycles
+    ("cycle header", cycle("time,speed\n0,0\n1,1\n"), RUN, C + r"expected the header 't_s,speed_kmh', found 'time,speed'"),
+    ("cycle starting at 100 s", cycle("t_s,speed_kmh\n100,0\n200,5\n"), RUN, r"cycle\.csv:2:1: t_s = 100 in the first row; a drive cycle starts at t_s = 0"),
+    ("cycle starting at -100 s", cycle("t_s,speed_kmh\n-100,0\n200,5\n"), RUN, r"cycle\.csv:2:1: t_s = -100 in the first row"),
+    ("cycle lasting 2e6 s", cycle("t_s,speed_kmh\n0,0\n2000000,5\n"), RUN, r"cycle\.csv:3:1: t_s = 2000000 is outside \[0, 1000000\]"),
+    ("cycle lasting 1e12 s", cycle("t_s,speed_kmh\n0,0\n1e12,5\n"), RUN, r"cycle\.csv:3:1: t_s = 1000000000000 is outside \[0, 1000000\]"),
+    ("cycle row not numeric", cycle("t_s,speed_kmh\n0,0\n1,fast\n"), RUN, r"cycle\.csv:3:1: expected 't_s,speed_kmh' as two numbers, found '1,fast'"),
+    ("cycle negative speed", cycle("t_s,speed_kmh\n0,0\n1,-1\n"), RUN, r"cycle\.csv:3:3: speed_kmh = -1 is outside \[0, 400\)"),
+    ("cycle time going back", cycle("t_s,speed_kmh\n0,0\n2,5\n1,6\n"), RUN, r"cycle\.csv:4:1: t_s = 1 does not increase \(the row before has 2\)"),
+    ("cycle NaN speed", cycle("t_s,speed_kmh\n0,0\n1,nan\n"), RUN, r"cycle\.csv:3:3: speed_kmh = nan is outside"),
+    ("cycle binary garbage", cycle("t_s,speed_kmh\n0,0\n" + "".join(chr(c) for c in range(11, 32)) * 10), RUN, r"cycle\.csv:3:1: expected 't_s,speed_kmh' as two numbers, found '\\x0B\\x0C.*'\.\.\."),
+    ("cycle of one row", cycle("t_s,speed_kmh\n0,0\n"), RUN, r"cycle\.csv:2: a drive cycle needs at least two rows"),
+    ("cycle empty", cycle(""), RUN, r"cycle\.csv: the drive cycle file is empty"),
+    # --- study files
+    ("unknown factor", study(r"^payload_kg = \[0, 11000\]", "payload_kg = [0, 11000]\nwind_kmh = [0, 10]"), SWEEP, T + r"key 'factors\.wind_kmh': unknown key; accepted keys: payload_kg, grade_pct"),
+    ("negative payload level", study(r"^payload_kg = \[0, 11000\]", "payload_kg = [0, -5]"), SWEEP, T + r"key 'factors\.payload_kg\[1\]': -5 is outside \[0, 23000\] kg"),
+    ("repeated level", study(r"^payload_kg = \[0, 11000\]", "payload_kg = [0, 0]"), SWEEP, T + r"key 'factors\.payload_kg': level 0 is given twice"),
+    ("no seeds per cell", study(r"^seeds_per_cell = 2", "seeds_per_cell = 0"), SWEEP, T + r"key 'study\.seeds_per_cell': 0 is outside \[1, 10000\]"),
+    ("study without scenario", study(r'^scenario = "scenario\.toml"\n', ""), SWEEP, T + r"key 'study': missing key 'study\.scenario'"),
+    ("study scenario missing", study(r'"scenario\.toml"', '"none.toml"'), SWEEP, T + r"key 'study\.scenario': cannot open"),
+    ("study scenario is a directory", study(r'"scenario\.toml"', '"."'), SWEEP, T + r"key 'study\.scenario': '.*' is a directory; expected a TOML file"),
+    ("grade level beyond 40 %", study(r"^payload_kg = \[0, 11000\]", "payload_kg = [0, 11000]\ngrade_pct = [0, 50]"), SWEEP, T + r"key 'factors\.grade_pct\[1\]': 50 is outside \[-40, 40\] %"),
+    ("a scenario given to sweep", {}, ["sweep", "scenario.toml", "-o", "out"], S + r"key 'study'|missing key 'study'"),
+    ("a bad base scenario of a study", scenario(r"^grade_pct = 2.0", "grade_pct = 99"), SWEEP, S + r"key 'road\.grade_pct': 99 is outside"),
+    # --- the command line
+    ("unknown command", {}, ["fly"], r"unknown command 'fly'; the commands are run, sweep, list, bench"),
+    ("run without -o", {}, ["run", "scenario.toml"], r"--output is required", False),
+    ("run without a scenario", {}, ["run", "-o", "out"], r"scenario is required", False),
+    ("zero threads", {}, ["sweep", "study.toml", "-o", "out", "--threads", "0"], r"--threads: Value 0 not in range", False),
+    ("threads not a number", {}, ["sweep", "study.toml", "-o", "out", "--threads", "two"], r"--threads.*two", False),
+    ("list of something unknown", {}, ["list", "trucks"], r"what: trucks not in", False),
+    ("bench without repeats", {}, ["bench", "scenario.toml", "--repeat", "0"], r"--repeat: Value 0 not in range", False),
+    ("bench of a missing scenario", {}, ["bench", "none.toml"], r"cannot open 'none\.toml'"),
+    ("unknown option", {}, ["run", "scenario.toml", "-o", "out", "--fast"], r"The following argument was not expected: --fast", False),
+    ("output is a file", {"out": "precious\n"}, RUN, r"output path 'out' exists and is not a directory"),
+    ("output holds foreign files", {"out/notes.txt": "keep me\n"}, RUN, r"output directory 'out' holds 'notes\.txt', which is not a file this command writes"),
+    ("output is the working directory", {}, ["run", "scenario.toml", "-o", "."], r"output directory '\.' is the working directory"),
+    ("output is empty", {}, ["run", "scenario.toml", "-o", ""], r"the output directory is empty"),
+]
+
+
+def listing(root):
+    out = set()
+    for dirpath, dirnames, filenames in os.walk(root):
+        for name in dirnames + filenames:
+            out.add(os.path.relpath(os.path.join(dirpath, name), root))
+    return out
+
+
+def run_case(index, case):
+    name, changes, argv, expected = case[:4]
+    one_line = case[4] if len(case) > 4 else True
+    where = os.path.join(WORK, f"case_{index:03d}")
+    os.makedirs(where)
+    for file, text in {**BASE, **changes}.items():
+        path = os.path.join(where, file)
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        with open(path, "w", encoding="utf-8", errors="surrogateescape", newline="") as f:
+            f.write(text)
+    before = listing(where)
+    proc = subprocess.run([WB] + argv, cwd=where, capture_output=True, timeout=120)
+    problems = []
+    if proc.returncode != 2:
+        problems.append(f"exit {proc.returncode}, expected 2")
+    err = proc.stderr.decode("utf-8", errors="replace")
+    lines = err.strip().splitlines()
+    if not re.search(expected, err):
+        problems.append(f"message does not match {expected!r}")
+    if one_line and len(lines) != 1:
+        problems.append(f"{len(lines)} lines of error, expected one")
+    if any((c < 0x20 and c != 0x0A) or c == 0x7F for c in proc.stderr):
+        problems.append("control characters reached the terminal")
+    after = listing(where)
+    if after != before:
+        problems.append(f"left behind: {sorted(after - before)}; removed: {sorted(before - after)}")
+    if problems:
+        print(f"FAIL {name}: " + "; ".join(problems) + f"\n    stderr: {err.strip()[:400]}")
+    return not problems
+
+
+def main():
+    shutil.rmtree(WORK, ignore_errors=True)
+    os.makedirs(WORK)
+    failed = sum(not run_case(i, case) for i, case in enumerate(CASES))
+    print(f"bad inputs: {len(CASES) - failed} of {len(CASES)} cases refused as expected")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
