@@ -88,7 +88,7 @@ TEST_CASE("a staging folder left by a dead process is removed by the next writer
 }
 
 TEST_CASE("an output directory that cannot be listed is refused, not replaced", "[staged_directory]") {
-  // Before: a failed listing counted as an empty folder, and the folder was replaced.
+  // A folder that cannot be listed is not known to be empty: it must be refused, never replaced.
   ScratchDir scratch;
   const fs::path locked = scratch.path() / "locked";
   fs::create_directories(locked);

@@ -30,7 +30,7 @@ TEST_CASE("a grade table interpolates linearly and is constant past its ends", "
 }
 
 TEST_CASE("an invalid grade table is an internal error", "[road]") {
-  // Loaders check user tables first , so reaching here with a bad one is a bug.
+  // Loaders check user tables first, so reaching here with a bad one is a bug.
   CHECK_THROWS_AS(Road::grade_table({0.0, 0.0}, {0.0, 0.01}), InternalError);
   CHECK_THROWS_AS(Road::grade_table({}, {}), InternalError);
 }
