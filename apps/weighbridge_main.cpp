@@ -143,9 +143,9 @@ int bench_command(const std::string& scenario_path, int repeats) {
   }
   std::sort(walls.begin(), walls.end());
   const double median = walls[walls.size() / 2];
-  fmt::print("bench {}: {:.0f} s simulated, tick {} ms, {} estimators, {} CAN frames, {} CVODE steps, {} re-inits\n",
-             scenario.name, last.simulated_s, scenario.tick_s * 1e3, last.metrics.size(), last.frames,
-             last.integrator_steps, last.integrator_reinits);
+  fmt::print("bench {}: {:.0f} s simulated, tick {} ms, {} estimators, {} CAN frames, {} integration steps, {} events\n",
+             scenario.name, last.simulated_s, scenario.tick_s * 1e3, last.metrics.size(), last.frames, last.plant.steps,
+             last.plant.events);
   fmt::print("wall per run: best {:.4f} s, median {:.4f} s over {} runs (one core)\n", walls.front(), median, repeats);
   fmt::print("real-time factor (simulated / wall): best {:.0f}x, median {:.0f}x\n", last.simulated_s / walls.front(),
              last.simulated_s / median);

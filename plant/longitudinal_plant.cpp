@@ -4,27 +4,23 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/parameter_check.hpp"
 #include "core/units.hpp"
 
 namespace wb {
 namespace {
 
-// Root indices.
-constexpr int kRootStandstill = 0;  // v falls to 0
-constexpr int kRootClutchLock = 1;  // a slipping clutch reaches launch speed and locks
-constexpr int kRootClutchSlip = 2;  // a locked clutch would drag the engine below idle
+// Root indices; each fires when its function falls to 0.
+constexpr std::uint32_t kRootStandstill = 0;  // v falls to 0
+constexpr std::uint32_t kRootClutchLock = 1;  // a slipping clutch reaches launch speed (launch − ω_e falls to 0)
+constexpr std::uint32_t kRootClutchSlip = 2;  // a locked clutch would drag the engine below idle (ω_e − idle falls to 0)
+constexpr std::size_t kRootCount = 3;
 // Relative margin so a state reached exactly at a root is taken as past it.
 constexpr double kRootMargin = 1e-6;
 // A span shorter than this (a shift ending a hair before the tick) is stepped over [s].
 constexpr double kNegligibleSpan_s = 1e-9;
 
-int plant_rhs(double /*t*/, const double* y, double* ydot, void* user) {
-  return static_cast<const LongitudinalPlant*>(user)->calc_derivatives(y, ydot);
-}
-
-int plant_roots(double /*t*/, const double* y, double* g, void* user) {
-  return static_cast<const LongitudinalPlant*>(user)->calc_roots(y, g);
-}
+bool fired(const AdvanceOutcome& outcome, std::uint32_t root) { return (outcome.events >> root & 1u) != 0; }
 
 }  // namespace
 
@@ -44,12 +40,9 @@ struct LongitudinalPlant::Forces {
 };
 
 LongitudinalPlant::LongitudinalPlant(const VehicleParams& params, const Road& road, const PlantOptions& options)
-    : params_((params.validate(), params)), road_(road), driveline_(params_.driveline) {
-  CvodeTolerances tolerances;
-  tolerances.relative = options.relative_tolerance;
-  tolerances.absolute = {options.distance_tolerance_m, options.speed_tolerance_mps};
-  integrator_ = std::make_unique<CvodeIntegrator>(2, plant_rhs, plant_roots, std::vector<int>{-1, +1, -1},
-                                                  tolerances, this);
+    : params_((params.validate(), params)), road_(road), driveline_(params_.driveline), options_(options),
+      integrator_(*this) {
+  require_in("plant.max_step_s", options.max_step_s, Interval::open_closed(0.0, 0.01));
   reset(0.0, 0.0, 0.0);
 }
 
@@ -59,11 +52,7 @@ void LongitudinalPlant::reset(double t_s, double distance_m, double speed_mps) {
   y_[1] = speed_mps;
   at_rest_ = speed_mps <= 0.0;
   clutch_ = select_clutch_state(speed_mps);
-  integrated_gear_ = driveline_.gearbox().engaged();
-  restart_integrator();
 }
-
-void LongitudinalPlant::restart_integrator() { integrator_->reinit(t_, y_); }
 
 LongitudinalPlant::Forces LongitudinalPlant::calc_forces(double distance_m, double speed_mps) const {
   const BodyParams& body = params_.body;
@@ -82,20 +71,20 @@ LongitudinalPlant::Forces LongitudinalPlant::calc_forces(double distance_m, doub
   return f;
 }
 
-int LongitudinalPlant::calc_derivatives(const double* y, double* ydot) const {
+void LongitudinalPlant::calc_derivatives(double /*t*/, const double* y, double* ydot) const {
   ydot[0] = y[1];
   ydot[1] = calc_forces(y[0], y[1]).accel();
-  return std::isfinite(ydot[1]) ? 0 : 1;
 }
 
-int LongitudinalPlant::calc_roots(const double* y, double* g) const {
+std::size_t LongitudinalPlant::root_count() const { return kRootCount; }
+
+void LongitudinalPlant::calc_roots(double /*t*/, const double* y, double* g) const {
   const int gear = driveline_.gearbox().engaged();
   const double engine_speed = gear > 0 ? y[1] / params_.body.wheel_radius_m * driveline_.overall_ratio(gear) : 0.0;
   const EngineParams& engine = params_.driveline.engine;
   g[kRootStandstill] = y[1];
-  g[kRootClutchLock] = clutch_ == ClutchState::kSlipping ? engine_speed - engine.launch_speed_radps : 1.0;
+  g[kRootClutchLock] = clutch_ == ClutchState::kSlipping ? engine.launch_speed_radps - engine_speed : 1.0;
   g[kRootClutchSlip] = clutch_ == ClutchState::kLocked ? engine_speed - engine.idle_speed_radps : 1.0;
-  return 0;
 }
 
 ClutchState LongitudinalPlant::select_clutch_state(double speed_mps) const {
@@ -113,17 +102,14 @@ bool LongitudinalPlant::stays_at_rest() const {
 }
 
 void LongitudinalPlant::advance(const Controls& controls, double t_end_s) {
+  // RK4 starts afresh at every tick and after every event: a jump of the controls or of the
+  // discrete state is taken exactly, with no history to restart.
   Gearbox& gearbox = driveline_.gearbox();
-  const bool clutch_pedal_changed = controls.clutch_depressed != controls_.clutch_depressed;
   controls_ = controls;
   gearbox.request(controls.gear_request, t_);
-  bool restart = clutch_pedal_changed;
   while (t_ < t_end_s) {
     gearbox.update(t_);
-    const ClutchState clutch = select_clutch_state(y_[1]);
-    if (clutch != clutch_ || gearbox.engaged() != integrated_gear_) restart = true;  // the RHS jumps
-    clutch_ = clutch;
-    integrated_gear_ = gearbox.engaged();
+    clutch_ = select_clutch_state(y_[1]);
     const double t_stop = gearbox.shifting() ? std::min(t_end_s, gearbox.shift_end_s()) : t_end_s;
     if (at_rest_) {
       if (stays_at_rest()) {
@@ -131,32 +117,22 @@ void LongitudinalPlant::advance(const Controls& controls, double t_end_s) {
         continue;
       }
       at_rest_ = false;
-      restart = true;
     }
-    if (t_stop - t_ <= kNegligibleSpan_s) {  // CVODE cannot start a step this short; nothing moves in it
+    if (t_stop - t_ <= kNegligibleSpan_s) {  // a shift ending a hair before the tick: nothing moves in it
       t_ = t_stop;
-      restart = true;
       continue;
     }
-    if (restart) restart_integrator();
-    restart = false;
-    const AdvanceResult result = integrator_->advance(t_stop);
-    t_ = integrator_->time();
-    y_[0] = integrator_->state()[0];
-    y_[1] = integrator_->state()[1];
+    const AdvanceOutcome outcome = integrator_.advance(t_, y_, t_stop, options_.max_step_s);
     if (!std::isfinite(y_[0]) || !std::isfinite(y_[1])) {
       throw RunFailure("plant state is not finite at t = " + std::to_string(t_) + " s");
     }
-    if (result == AdvanceResult::kRoot) {
-      const auto& roots = integrator_->roots_found();
-      if (roots[kRootStandstill] != 0) {
-        y_[1] = 0.0;
-        at_rest_ = true;
-      }
-      if (roots[kRootClutchLock] != 0) clutch_ = ClutchState::kLocked;
-      if (roots[kRootClutchSlip] != 0) clutch_ = ClutchState::kSlipping;
-      restart = true;
+    if (fired(outcome, kRootStandstill)) {
+      y_[1] = 0.0;
+      at_rest_ = true;
     }
+    if (fired(outcome, kRootClutchLock)) clutch_ = ClutchState::kLocked;
+    if (fired(outcome, kRootClutchSlip)) clutch_ = ClutchState::kSlipping;
+    if (outcome.events != 0) ++events_;
   }
   t_ = t_end_s;  // the loop may end a rounding error short of it
 }

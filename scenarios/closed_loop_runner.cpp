@@ -49,7 +49,7 @@ std::string estimates_csv_header() { return "t_s,estimator,mass_kg,grade_rad,val
 
 }  // namespace
 
-DriverView make_driver_view(const LongitudinalPlant& plant, const TruthSample& now) {
+DriverView make_driver_view(const Plant& plant, const TruthSample& now) {
   const WheelForceRange range = plant.wheel_force_range();
   DriverView view;
   view.t_s = now.t_s;
@@ -70,7 +70,8 @@ RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
   const VehicleParams truth_params = true_vehicle(scenario);
   const NominalVehicle nominal = nominal_vehicle(scenario.vehicle);
   const Road road = Road::grade_table(scenario.road_distance_m, scenario.road_grade_rad);
-  LongitudinalPlant plant(truth_params, road);
+  LongitudinalPlant longitudinal(truth_params, road);
+  Plant& plant = longitudinal;
   SpeedProfileDriver driver(scenario.driver, *scenario.cycle);
   J1939Bus bus(scenario.bus, scenario.sensors, truth_params.driveline.engine.reference_torque_nm, scenario.seed);
   J1939Decoder decoder;
@@ -131,8 +132,7 @@ RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
     result.ok = false;
     result.failure = failure.what();
   }
-  result.integrator_steps = plant.integrator_steps();
-  result.integrator_reinits = plant.integrator_reinits();
+  result.plant = plant.stats();
   const long ticks_run = std::lround(result.simulated_s / dt);
   if (ticks_run > 0) result.speed_rms_error_mps = std::sqrt(sum_sq_speed_error / static_cast<double>(ticks_run));
   result.driving.distance_m = before.distance_m;

@@ -2,8 +2,8 @@
 /// @file
 /// One closed-loop run of a scenario. The step order of every tick [t, t + Δt]:
 ///   1. synchronise: the driver reads the plant as it stands at t (DriverView) and sets Controls;
-///   2. the plant advances to t + Δt with the controls held (CVODE inside, events at shifts,
-///      clutch lock and standstill);
+///   2. the plant advances to t + Δt with the controls held (its integrator inside, events at
+///      shifts, clutch lock and standstill);
 ///   3. the bus emits every frame due in (t, t + Δt] (the first tick also takes a frame at t = 0),
 ///      each sampled from the truth interpolated at its own time by the sensors, with noise and
 ///      J1939 quantisation;
@@ -21,7 +21,7 @@
 
 #include "can/candump_log.hpp"
 #include "drivers/speed_profile_driver.hpp"
-#include "plant/longitudinal_plant.hpp"
+#include "plant/plant.hpp"
 #include "scenarios/run_metrics.hpp"
 #include "scenarios/scenario.hpp"
 
@@ -52,15 +52,14 @@ struct RunResult {
   std::vector<std::string> estimator_names;  ///< one per estimator, in scenario order
   std::vector<EstimatorMetrics> metrics;   ///< one per estimator, in scenario order
   std::uint64_t frames = 0;                ///< CAN frames sent
-  long integrator_steps = 0;               ///< CVODE internal steps
-  long integrator_reinits = 0;             ///< CVODE re-initialisations (gear, clutch, standstill)
+  PlantStats plant;                        ///< the plant's integration steps and events
   DrivingSummary driving;                  ///< distance driven against the cycle's, and the start
   double speed_rms_error_mps = 0.0;        ///< RMS of (speed − cycle target) over every tick [m/s]
   double max_speed_lag_mps = 0.0;          ///< largest (target − speed) of the run [m/s]
 };
 
 /// What the driver sees of the plant as it stands (step 1 of the tick).
-DriverView make_driver_view(const LongitudinalPlant& plant, const TruthSample& now);
+DriverView make_driver_view(const Plant& plant, const TruthSample& now);
 
 /// Runs `scenario` to its end. A run that diverges is returned with ok = false and its reason; it
 /// does not throw. Input errors have been caught by the loader before. A stop request (SIGINT,

@@ -23,8 +23,8 @@ nlohmann::json metrics_json(const ScenarioSpec& scenario, const RunResult& r) {
   j["simulated_s"] = r.simulated_s;
   j["true_mass_kg"] = r.true_mass_kg;
   j["frames"] = r.frames;
-  j["integrator_steps"] = r.integrator_steps;
-  j["integrator_reinits"] = r.integrator_reinits;
+  j["integrator_steps"] = r.plant.steps;
+  j["plant_events"] = r.plant.events;
   j["distance_m"] = r.driving.distance_m;
   j["cycle_distance_m"] = r.driving.cycle_distance_m;
   j["speed_rms_error_mps"] = r.speed_rms_error_mps;

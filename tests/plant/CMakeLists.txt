@@ -1,3 +1,3 @@
-add_executable(wb_plant_tests longitudinal_plant_test.cpp)
+add_executable(wb_plant_tests longitudinal_plant_test.cpp rk4_integrator_test.cpp)
 target_link_libraries(wb_plant_tests PRIVATE wb_plant Catch2::Catch2WithMain)
 catch_discover_tests(wb_plant_tests)

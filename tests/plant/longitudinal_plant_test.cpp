@@ -158,6 +158,33 @@ TEST_CASE("a shift interrupts the torque for the shift time", "[plant]") {
   CHECK(plant.truth().accel_mps2 > 0.0);
 }
 
+TEST_CASE("a pedal that jumps at every tick is integrated as accurately as a steady one", "[plant]") {
+  // The inputs jump at tick boundaries; a one-step method started afresh at every tick takes each
+  // jump exactly. Against the same plant at 1/100 of the step, after 60 s of a pedal alternating
+  // 0.2/0.8 every tick in 4th gear: the speed agrees to 1e-7 m/s, the tolerance the foundation's
+  // CVODE was set to (and missed by 100× after a step of the pedal).
+  const VehicleParams p = test::truck_params();
+  const Road road = Road::constant_grade(0.01);
+  PlantOptions fine;
+  fine.max_step_s = 1e-4;
+  LongitudinalPlant coarse_plant(p, road), fine_plant(p, road, fine);
+  const double v0 = 1400.0 * kRpmToRadPerS / (p.driveline.gearbox.ratios[3] * p.driveline.final_drive_ratio) * p.body.wheel_radius_m;
+  coarse_plant.reset(0.0, 0.0, v0);
+  fine_plant.reset(0.0, 0.0, v0);
+  Controls c = full_pedal_in(4);
+  double max_difference = 0.0;
+  for (int k = 1; k <= 6000; ++k) {
+    c.accelerator_pedal = k % 2 == 0 ? 0.2 : 0.8;
+    coarse_plant.advance(c, 0.01 * k);
+    fine_plant.advance(c, 0.01 * k);
+    max_difference = std::max(max_difference, std::abs(coarse_plant.truth().speed_mps - fine_plant.truth().speed_mps));
+  }
+  REQUIRE(coarse_plant.clutch_state() == ClutchState::kLocked);
+  CAPTURE(max_difference);
+  CHECK(max_difference > 0.0);  // the two integrations are independent, not the same computation
+  CHECK(max_difference < 1e-7);
+}
+
 TEST_CASE("invalid vehicle parameters are rejected with the parameter's name", "[plant]") {
   VehicleParams p = test::truck_params();
   p.body.wheel_radius_m = std::nan("");
