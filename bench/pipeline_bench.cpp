@@ -9,8 +9,8 @@
 #include <utility>
 #include <vector>
 
-#include "can/j1939_bus.hpp"
-#include "can/j1939_decoder.hpp"
+#include "can/can_bus.hpp"
+#include "can/can_decoder.hpp"
 #include "estimators/estimator_registry.hpp"
 #include "plant/longitudinal_plant.hpp"
 #include "scenarios/closed_loop_runner.hpp"
@@ -27,7 +27,9 @@ const wb::ScenarioSpec& highway() {
 void BM_PlantTick(benchmark::State& state) {
   const wb::ScenarioSpec& s = highway();
   const wb::Road road = wb::Road::constant_grade(0.0);
-  wb::LongitudinalPlant plant(wb::true_vehicle(s), road);
+  wb::PlantOptions options;
+  options.model = s.driveline;
+  wb::LongitudinalPlant plant(wb::true_vehicle(s), road, options);
   plant.reset(0.0, 0.0, 22.0);
   wb::Controls c;
   c.clutch_depressed = false;
@@ -45,9 +47,11 @@ BENCHMARK(BM_PlantTick);
 // Sensors and J1939 encoding of one 10 ms tick (about one frame on average).
 void BM_BusEmitTick(benchmark::State& state) {
   const wb::ScenarioSpec& s = highway();
-  wb::J1939Bus bus(s.bus, s.sensors, s.vehicle.driveline.engine.reference_torque_nm, 1);
+  const wb::MessageCatalog& catalog = wb::message_catalog(s.vehicle.catalog);
+  wb::CanBus bus(catalog, s.bus, s.sensors, wb::sensor_calibration(wb::nominal_vehicle(s.vehicle)), 1);
   wb::TruthSample a, b;
   a.speed_mps = b.speed_mps = 22.0;
+  a.wheel_speed_radps = b.wheel_speed_radps = 44.0;
   a.engine_speed_radps = b.engine_speed_radps = 190.0;
   std::vector<wb::CanFrame> frames;
   double t = 0.0;
@@ -65,12 +69,13 @@ BENCHMARK(BM_BusEmitTick);
 // Decoding one frame into the snapshot.
 void BM_DecodeFrame(benchmark::State& state) {
   const wb::ScenarioSpec& s = highway();
-  wb::J1939Bus bus(s.bus, s.sensors, s.vehicle.driveline.engine.reference_torque_nm, 1);
+  const wb::MessageCatalog& catalog = wb::message_catalog(s.vehicle.catalog);
+  wb::CanBus bus(catalog, s.bus, s.sensors, wb::sensor_calibration(wb::nominal_vehicle(s.vehicle)), 1);
   wb::TruthSample a, b;
   b.t_s = 1.0;
   std::vector<wb::CanFrame> frames;
   bus.emit(a, b, frames);
-  wb::J1939Decoder decoder;
+  wb::CanDecoder decoder(catalog);
   wb::SignalSnapshot snapshot;
   std::size_t i = 0;
   for (auto _ : state) {

@@ -5,7 +5,6 @@
 #include <string_view>
 #include <vector>
 
-#include "can/j1939_catalog.hpp"
 #include "can/j1939_codec.hpp"
 
 namespace wb {
@@ -13,20 +12,21 @@ namespace wb {
 namespace {
 
 constexpr std::uint32_t kDbcExtendedFlag = 0x80000000u;
-constexpr int kJ1939PgFrameFormat = 3;  // index of "J1939PG" in the VFrameFormat enum below
+constexpr int kStandardFrameFormat = 0;  // "StandardCAN" in the VFrameFormat enum below
+constexpr int kJ1939PgFrameFormat = 3;   // "J1939PG"
 constexpr double kMsPerS = 1000.0;
 constexpr std::string_view kNoReceiver = "Vector__XXX";
 constexpr int kClassicDlc = 8;
 
-std::uint32_t dbc_id(const MessageSpec& message) { return j1939_can_id(message) | kDbcExtendedFlag; }
+std::uint32_t dbc_id(const MessageSpec& message) { return message.extended ? message.can_id | kDbcExtendedFlag : message.can_id; }
 
 bool is_state(const SignalSpec& signal) { return !signal.state_names[0].empty(); }
 
-std::vector<std::string_view> nodes() {
-  std::vector<std::string_view> out;
-  for (const MessageSpec& message : j1939_messages()) {
+std::vector<std::string> nodes(const MessageCatalog& catalog) {
+  std::vector<std::string> out;
+  for (const MessageSpec& message : catalog.messages()) {
     bool known = false;
-    for (const std::string_view node : out) known = known || node == message.transmitter;
+    for (const std::string& node : out) known = known || node == message.transmitter;
     if (!known) out.push_back(message.transmitter);
   }
   return out;
@@ -34,30 +34,27 @@ std::vector<std::string_view> nodes() {
 
 }  // namespace
 
-void write_dbc(std::ostream& out) {
-  out << "VERSION \"weighbridge J1939\"\n\n"
-         "NS_ :\n\tNS_DESC_\n\tCM_\n\tBA_DEF_\n\tBA_\n\tVAL_\n\tBA_DEF_DEF_\n\tVAL_TABLE_\n\n"
+void write_dbc(std::ostream& out, const MessageCatalog& catalog) {
+  out << fmt::format("VERSION \"weighbridge {}\"\n\n", catalog.name())
+      << "NS_ :\n\tNS_DESC_\n\tCM_\n\tBA_DEF_\n\tBA_\n\tVAL_\n\tBA_DEF_DEF_\n\tVAL_TABLE_\n\n"
          "BS_:\n\nBU_:";
-  for (const std::string_view node : nodes()) out << ' ' << node;
+  for (const std::string& node : nodes(catalog)) out << ' ' << node;
   out << "\n\n";
 
-  for (const MessageSpec& message : j1939_messages()) {
-    out << fmt::format("BO_ {} {}: {} {}\n", dbc_id(message), message.name, kClassicDlc,
-                       message.transmitter);
-    for (std::size_t i = 0; i < message.signal_count; ++i) {
-      const SignalSpec& s = message.signals[i];
-      out << fmt::format(" SG_ {} : {}|{}@1+ ({},{}) [{}|{}] \"{}\" {}\n", s.name, s.start_bit,
-                         s.bit_length, s.factor, s.offset, s.min, s.max, s.unit, kNoReceiver);
+  for (const MessageSpec& message : catalog.messages()) {
+    out << fmt::format("BO_ {} {}: {} {}\n", dbc_id(message), message.name, kClassicDlc, message.transmitter);
+    for (const SignalSpec& s : message.signals) {
+      out << fmt::format(" SG_ {} : {}|{}@1{} ({},{}) [{}|{}] \"{}\" {}\n", s.name, s.start_bit, s.bit_length,
+                         s.is_signed ? '-' : '+', s.factor, s.offset, s.min, s.max, s.unit, kNoReceiver);
     }
     out << '\n';
   }
 
-  for (const MessageSpec& message : j1939_messages()) {
-    out << fmt::format("CM_ BO_ {} \"{}, PGN {}\";\n", dbc_id(message), message.description,
-                       message.pgn);
-    for (std::size_t i = 0; i < message.signal_count; ++i) {
-      const SignalSpec& s = message.signals[i];
-      out << fmt::format("CM_ SG_ {} {} \"SPN {}\";\n", dbc_id(message), s.name, s.spn);
+  for (const MessageSpec& message : catalog.messages()) {
+    out << fmt::format("CM_ BO_ {} \"{}{}\";\n", dbc_id(message), message.description,
+                       catalog.j1939() ? fmt::format(", PGN {}", message.pgn) : std::string());
+    for (const SignalSpec& s : message.signals) {
+      if (s.spn > 0) out << fmt::format("CM_ SG_ {} {} \"SPN {}\";\n", dbc_id(message), s.name, s.spn);
     }
   }
 
@@ -67,26 +64,26 @@ void write_dbc(std::ostream& out) {
          "BA_DEF_ SG_ \"SPN\" INT 0 524287;\n"
          "BA_DEF_DEF_ \"ProtocolType\" \"\";\n"
          "BA_DEF_DEF_ \"GenMsgCycleTime\" 0;\n"
-         "BA_DEF_DEF_ \"VFrameFormat\" \"J1939PG\";\n"
-         "BA_DEF_DEF_ \"SPN\" 0;\n"
-         "BA_ \"ProtocolType\" \"J1939\";\n";
-  for (const MessageSpec& message : j1939_messages()) {
-    out << fmt::format("BA_ \"GenMsgCycleTime\" BO_ {} {};\n", dbc_id(message),
-                       static_cast<int>(message.period_s * kMsPerS + 0.5));
-    out << fmt::format("BA_ \"VFrameFormat\" BO_ {} {};\n", dbc_id(message), kJ1939PgFrameFormat);
-    for (std::size_t i = 0; i < message.signal_count; ++i) {
-      const SignalSpec& s = message.signals[i];
-      out << fmt::format("BA_ \"SPN\" SG_ {} {} {};\n", dbc_id(message), s.name, s.spn);
+      << fmt::format("BA_DEF_DEF_ \"VFrameFormat\" \"{}\";\n", catalog.j1939() ? "J1939PG" : "StandardCAN")
+      << "BA_DEF_DEF_ \"SPN\" 0;\n"
+      << fmt::format("BA_ \"ProtocolType\" \"{}\";\n", catalog.j1939() ? "J1939" : "");
+  for (const MessageSpec& message : catalog.messages()) {
+    out << fmt::format("BA_ \"GenMsgCycleTime\" BO_ {} {};\n", dbc_id(message), static_cast<int>(message.period_s * kMsPerS + 0.5));
+    out << fmt::format("BA_ \"VFrameFormat\" BO_ {} {};\n", dbc_id(message),
+                       catalog.j1939() ? kJ1939PgFrameFormat : kStandardFrameFormat);
+    for (const SignalSpec& s : message.signals) {
+      if (s.spn > 0) out << fmt::format("BA_ \"SPN\" SG_ {} {} {};\n", dbc_id(message), s.name, s.spn);
     }
   }
 
-  for (const MessageSpec& message : j1939_messages()) {
-    for (std::size_t i = 0; i < message.signal_count; ++i) {
-      const SignalSpec& s = message.signals[i];
+  for (const MessageSpec& message : catalog.messages()) {
+    for (const SignalSpec& s : message.signals) {
       if (!is_state(s)) continue;
-      out << fmt::format("VAL_ {} {} 0 \"{}\" 1 \"{}\" {} \"Error\" {} \"NotAvailable\" ;\n",
-                         dbc_id(message), s.name, s.state_names[0], s.state_names[1],
-                         raw_error(s.bit_length), raw_not_available(s.bit_length));
+      out << fmt::format("VAL_ {} {} 0 \"{}\" 1 \"{}\"", dbc_id(message), s.name, s.state_names[0], s.state_names[1]);
+      if (s.coding == SignalCoding::kJ1939) {
+        out << fmt::format(" {} \"Error\" {} \"NotAvailable\"", raw_error(s.bit_length), raw_not_available(s.bit_length));
+      }
+      out << " ;\n";
     }
   }
 }

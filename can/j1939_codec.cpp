@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <string>
+
 #include "core/error.hpp"
 
 namespace wb {
@@ -54,6 +56,12 @@ std::uint64_t raw_error(int bit_length) {
 }
 
 std::uint64_t encode_raw(const SignalSpec& signal, double physical) {
+  if (signal.coding == SignalCoding::kPlain) {
+    WB_CHECK(!std::isnan(physical), "plain signal '" + signal.name + "' has no not-available code");
+    const double steps = std::floor((std::clamp(physical, signal.min, signal.max) - signal.offset) / signal.factor + 0.5);
+    const auto value = static_cast<std::int64_t>(steps);
+    return static_cast<std::uint64_t>(value) & all_ones(signal.bit_length);  // two's complement in the field
+  }
   if (std::isnan(physical)) return raw_not_available(signal.bit_length);
   const double clamped = std::clamp(physical, signal.min, signal.max);
   const double steps = std::floor((clamped - signal.offset) / signal.factor + 0.5);
@@ -62,6 +70,13 @@ std::uint64_t encode_raw(const SignalSpec& signal, double physical) {
 }
 
 double decode_raw(const SignalSpec& signal, std::uint64_t raw) {
+  if (signal.coding == SignalCoding::kPlain) {
+    const std::uint64_t sign_bit = std::uint64_t{1} << (signal.bit_length - 1);
+    const double value = signal.is_signed && (raw & sign_bit) != 0
+                             ? -static_cast<double>((~raw & all_ones(signal.bit_length)) + 1)
+                             : static_cast<double>(raw);
+    return signal.offset + signal.factor * value;
+  }
   if (raw > raw_valid_max(signal.bit_length)) return std::nan("");
   return signal.offset + signal.factor * static_cast<double>(raw);
 }

@@ -1,7 +1,9 @@
 #pragma once
 /// @file
-/// J1939-71 encoding of one signal's field, and Intel (little-endian) bit packing in an 8-byte
-/// payload. Physical values are in the catalog's J1939 unit; the callers convert to and from SI.
+/// Encoding of one signal's field, J1939-71 or plain, and Intel (little-endian) bit packing in an
+/// 8-byte payload. Physical values are in the catalog's unit; the callers convert to and from SI.
+/// A plain field (SignalCoding::kPlain) takes every raw value, two's complement when signed: the
+/// physical value is saturated to [min, max] and rounded; there is no not-available code.
 ///
 /// Raw codes (J1939-71 §5.1.4), for a field of n bits:
 /// - n a multiple of 8: valid 0 .. 0xFA then all 0xFF bytes (1 byte 0..0xFA, 2 bytes 0..0xFAFF);
@@ -13,7 +15,7 @@
 #include <array>
 #include <cstdint>
 
-#include "can/j1939_catalog.hpp"
+#include "can/message_catalog.hpp"
 
 namespace wb {
 

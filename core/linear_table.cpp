@@ -17,13 +17,16 @@ LinearTable::LinearTable(std::vector<double> x, std::vector<double> y) : x_(std:
 
 double LinearTable::operator()(double x) const {
   if (std::isnan(x)) return x;  // no segment holds NaN: answer in kind, never index past the ends
+  return at(locate(x));
+}
+
+LinearTable::Position LinearTable::locate(double x) const {
   const std::size_t n = x_.size();
-  if (n == 1 || x <= x_.front()) return y_.front();
-  if (x >= x_.back()) return y_.back();
+  if (n == 1 || x <= x_.front()) return {0, 0.0};
+  if (x >= x_.back()) return {n - 1, 0.0};
   const auto upper = std::upper_bound(x_.begin(), x_.end(), x);
   const std::size_t i = static_cast<std::size_t>(upper - x_.begin()) - 1;
-  const double w = (x - x_[i]) / (x_[i + 1] - x_[i]);
-  return y_[i] + w * (y_[i + 1] - y_[i]);
+  return {i, (x - x_[i]) / (x_[i + 1] - x_[i])};
 }
 
 

@@ -15,8 +15,20 @@ class LinearTable {
   /// otherwise (loaders validate user tables before they get here).
   LinearTable(std::vector<double> x, std::vector<double> y);
 
+  /// Where x falls: the segment and the weight within it, so tables on the same breakpoints can
+  /// share one search (see at()).
+  struct Position {
+    std::size_t index = 0;  ///< first breakpoint of the segment
+    double weight = 0.0;    ///< 0 at x[index], 1 at x[index + 1] (clamped to the ends)
+  };
   /// y at x, NaN for a NaN x (binary search: no cached state, so one table may be shared between threads).
   double operator()(double x) const;
+  /// The position of x (x must not be NaN).
+  Position locate(double x) const;
+  /// y at a position located in a table with the same breakpoints.
+  double at(const Position& p) const {
+    return p.index + 1 < y_.size() ? y_[p.index] + p.weight * (y_[p.index + 1] - y_[p.index]) : y_[p.index];
+  }
   /// The breakpoints' abscissae.
   const std::vector<double>& x() const { return x_; }
   /// The breakpoints' ordinates.

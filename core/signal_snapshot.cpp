@@ -14,6 +14,9 @@ std::string_view signal_name(SignalId id) {
     case SignalId::kBrakeSwitch: return "brake_switch";
     case SignalId::kClutchSwitch: return "clutch_switch";
     case SignalId::kCurrentGear: return "current_gear";
+    case SignalId::kMotorTorque: return "motor_torque";
+    case SignalId::kVehicleSpeed: return "vehicle_speed";
+    case SignalId::kLongitudinalAccel: return "longitudinal_accel";
     case SignalId::kCount: break;
   }
   WB_CHECK(false, "signal id out of range");

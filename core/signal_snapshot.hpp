@@ -21,6 +21,9 @@ enum class SignalId : std::uint8_t {
   kBrakeSwitch,            ///< service brake switch, 1 = depressed (SPN 597)
   kClutchSwitch,           ///< clutch switch, 1 = depressed (SPN 598)
   kCurrentGear,            ///< transmission current gear, 0 = neutral, < 0 reverse (SPN 523)
+  kMotorTorque,            ///< traction motor torque as the inverter reports it [N·m]
+  kVehicleSpeed,           ///< vehicle speed computed from the motor speed [m/s]
+  kLongitudinalAccel,      ///< longitudinal acceleration from the brake ECU: specific force [m/s²]
   kCount                   ///< number of signals, not a signal
 };
 

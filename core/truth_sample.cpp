@@ -11,11 +11,17 @@ TruthSample interpolate_truth(const TruthSample& a, const TruthSample& b, double
   out.distance_m = lerp(a.distance_m, b.distance_m);
   out.speed_mps = lerp(a.speed_mps, b.speed_mps);
   out.accel_mps2 = lerp(a.accel_mps2, b.accel_mps2);
+  out.specific_force_mps2 = lerp(a.specific_force_mps2, b.specific_force_mps2);
+  out.wheel_speed_radps = lerp(a.wheel_speed_radps, b.wheel_speed_radps);
   out.mass_kg = lerp(a.mass_kg, b.mass_kg);
   out.grade_rad = lerp(a.grade_rad, b.grade_rad);
   out.engine_speed_radps = lerp(a.engine_speed_radps, b.engine_speed_radps);
   out.engine_torque_nm = lerp(a.engine_torque_nm, b.engine_torque_nm);
   out.engine_friction_torque_nm = lerp(a.engine_friction_torque_nm, b.engine_friction_torque_nm);
+  out.shaft_torque_nm = lerp(a.shaft_torque_nm, b.shaft_torque_nm);
+  out.accessory_torque_nm = lerp(a.accessory_torque_nm, b.accessory_torque_nm);
+  out.retarder_force_n = lerp(a.retarder_force_n, b.retarder_force_n);
+  out.coupling_force_n = lerp(a.coupling_force_n, b.coupling_force_n);
   out.accelerator_pedal = lerp(a.accelerator_pedal, b.accelerator_pedal);
   out.brake_demand = lerp(a.brake_demand, b.brake_demand);
   return out;

@@ -10,21 +10,29 @@
 
 namespace wb {
 
-/// The true state of the vehicle at time t_s. SI units; grade is positive uphill.
+/// The true state of the vehicle at time t_s. SI units; grade is positive uphill. "Engine" is the
+/// prime mover, a diesel engine or an electric motor.
 struct TruthSample {
   double t_s = 0.0;                     ///< simulation time [s]
   double distance_m = 0.0;              ///< travelled distance along the road [m]
   double speed_mps = 0.0;               ///< longitudinal speed over ground [m/s]
   double accel_mps2 = 0.0;              ///< longitudinal acceleration dv/dt [m/s²] (not specific force)
+  double specific_force_mps2 = 0.0;     ///< what a body-fixed accelerometer reads: dv/dt + g·sin θ [m/s²]
+  double wheel_speed_radps = 0.0;       ///< driven wheels' (or sprockets') angular speed [rad/s]
   double mass_kg = 0.0;                 ///< true total vehicle mass [kg]
   double grade_rad = 0.0;               ///< road grade angle at the vehicle, positive uphill [rad]
-  double engine_speed_radps = 0.0;      ///< crankshaft speed [rad/s]
-  double engine_torque_nm = 0.0;        ///< net brake torque at the flywheel, before accessories [N·m]
-  double engine_friction_torque_nm = 0.0;  ///< engine friction torque at this speed [N·m], ≥ 0
+  double engine_speed_radps = 0.0;      ///< crankshaft or rotor speed [rad/s]
+  double engine_torque_nm = 0.0;        ///< net torque at the crank or rotor shaft, before accessories [N·m]
+  double engine_friction_torque_nm = 0.0;  ///< what its controller adds when it reports (engine friction, motor losses) [N·m] ≥ 0
+  double shaft_torque_nm = 0.0;         ///< torque the driveline puts on the driven wheels [N·m]
+  double accessory_torque_nm = 0.0;     ///< torque the accessories take at the crank [N·m]
+  double retarder_force_n = 0.0;        ///< braking force of the retarder [N]
+  double coupling_force_n = 0.0;        ///< force in the trailer coupling, positive pulling [N]
   double accelerator_pedal = 0.0;       ///< pedal position [0, 1]
   double brake_demand = 0.0;            ///< service brake demand [0, 1]
   int gear = 0;                         ///< engaged gear, 0 = neutral (also during a shift)
-  bool clutch_depressed = false;        ///< clutch pedal down (open or slipping clutch)
+  bool clutch_depressed = false;        ///< the driver's clutch pedal is down (what CCVS1's switch reports)
+  bool driveline_engaged = false;       ///< a gear is engaged and the clutch locked: torque reaches the wheels
   bool brake_applied = false;           ///< service brake switch
 };
 

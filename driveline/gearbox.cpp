@@ -7,8 +7,19 @@
 
 namespace wb {
 
+GearboxParams GearboxParams::direct_drive() {
+  GearboxParams p;
+  p.kind = GearboxKind::kSingleReduction;
+  p.ratios = {1.0};
+  p.efficiencies = {1.0};
+  return p;
+}
+
 void GearboxParams::validate() const {
   if (ratios.empty()) throw InputError("gearbox.ratios is empty; expected one ratio per forward gear");
+  if (kind == GearboxKind::kSingleReduction && ratios.size() != 1) {
+    throw InputError("gearbox.ratios has " + std::to_string(ratios.size()) + " entries; a single reduction has one");
+  }
   check_values("gearbox.ratios", ratios, 0.05, 50.0);
   for (std::size_t i = 1; i < ratios.size(); ++i) {
     if (!(ratios[i] < ratios[i - 1])) {

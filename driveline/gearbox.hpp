@@ -7,18 +7,30 @@
 /// output:  engaged gear g (0 while a shift is under way), ratio i_g, efficiency η_g
 /// state:   engaged gear, target gear, time the shift ends
 /// A change of gear disengages at once and engages the target shift_time_s later: torque is
-/// interrupted for that long (manual and automated boxes without powershift).
+/// interrupted for that long (manual and automated boxes without powershift). A single reduction
+/// is a gearbox of one ratio that is never shifted.
 
 #include <vector>
 
 namespace wb {
 
+/// Who shifts a gearbox, and whether it shifts at all.
+enum class GearboxKind {
+  kManual,           ///< the driver shifts, with the clutch pedal
+  kAutomated,        ///< an automated manual transmission: its controller shifts by a schedule, no pedal
+  kSingleReduction,  ///< one ratio, never shifted (an electric drive)
+};
+
 /// Parameters of a stepped gearbox.
 struct GearboxParams {
+  GearboxKind kind = GearboxKind::kManual;  ///< who shifts it
   std::vector<double> ratios;        ///< i_g per forward gear, first gear first [-], > 0, decreasing
   std::vector<double> efficiencies;  ///< η_g per forward gear [-], (0, 1]
   double inertia_kgm2 = 0.0;         ///< rotating parts referred to the input shaft [kg·m²]
   double shift_time_s = 0.0;         ///< torque interruption of one shift [s]
+
+  /// A direct drive: one ratio of 1, lossless, no inertia (a vehicle without a gearbox).
+  static GearboxParams direct_drive();
 
   /// Throws InputError naming the first parameter that is NaN or outside its domain.
   void validate() const;

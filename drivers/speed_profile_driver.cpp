@@ -13,9 +13,8 @@ void SpeedProfileDriverParams::validate() const {
   check_range("driver.speed_gain_per_s", speed_gain_per_s, 0.0, 100.0);
   check_range("driver.integral_gain_per_s2", integral_gain_per_s2, 0.0, 100.0);
   check_range("driver.accel_window_s", accel_window_s, 0.01, 10.0);
-  check_range("driver.downshift_speed_radps", downshift_speed_radps, 1.0, 1e4);
-  check_range("driver.upshift_speed_radps", upshift_speed_radps, downshift_speed_radps, 1e4);
-  check_range("driver.min_shift_interval_s", min_shift_interval_s, 0.0, 60.0);
+  if (transmission != Transmission::kSingleSpeed) shifting.validate();
+  check_range("driver.declutch_speed_radps", declutch_speed_radps, 0.0, 1e4);
   check_range("driver.stop_speed_mps", stop_speed_mps, 0.0, 10.0);
   check_range("driver.hold_brake_demand", hold_brake_demand, 0.0, 1.0);
   check_range("driver.mass_kg", mass_kg, 100.0, 200000.0);
@@ -27,42 +26,34 @@ void SpeedProfileDriverParams::validate() const {
   check_values("driver.engine_speed_per_speed", engine_speed_per_speed, 1e-3, 1e4);
 }
 
-SpeedProfileDriver::SpeedProfileDriver(SpeedProfileDriverParams params, const DriveCycle& cycle)
-    : params_((params.validate(), std::move(params))), cycle_(cycle) {}
+namespace {
 
-int SpeedProfileDriver::choose_gear(const DriverView& view) {
-  if (selected_gear_ == 0) return 1;
-  if (view.shifting || view.t_s - last_shift_s_ < params_.min_shift_interval_s) return selected_gear_;
-  const auto ratio = [this](int gear) { return params_.engine_speed_per_speed[static_cast<std::size_t>(gear - 1)]; };
-  const double engine_speed = view.speed_mps * ratio(selected_gear_);
-  int gear = selected_gear_;
-  // Shift up only if the next gear does not land below the downshift speed (no hunting).
-  if (engine_speed > params_.upshift_speed_radps && gear < gear_count() &&
-      view.speed_mps * ratio(gear + 1) > params_.downshift_speed_radps * 1.05) {
-    ++gear;
-  } else if (engine_speed < params_.downshift_speed_radps && gear > 1 &&
-             view.speed_mps * ratio(gear - 1) < params_.upshift_speed_radps) {
-    --gear;
-  }
-  if (gear != selected_gear_) last_shift_s_ = view.t_s;
-  return gear;
+std::unique_ptr<ShiftStrategy> make_shift_strategy(const SpeedProfileDriverParams& p) {
+  if (p.transmission == Transmission::kSingleSpeed) return std::make_unique<SingleSpeed>();
+  return std::make_unique<EngineSpeedShifting>(p.shifting, p.engine_speed_per_speed);
 }
+
+}  // namespace
+
+SpeedProfileDriver::SpeedProfileDriver(SpeedProfileDriverParams params, const DriveCycle& cycle)
+    : params_((params.validate(), std::move(params))), cycle_(cycle), shift_strategy_(make_shift_strategy(params_)) {}
 
 Controls SpeedProfileDriver::calc_controls(const DriverView& view, double dt_s) {
   Controls c;
   const double target = cycle_.speed_mps(view.t_s + dt_s);
   if (target <= 0.0 && view.speed_mps < params_.stop_speed_mps) {
-    // Standing or coming to a stop: clutch down, first gear ready, brake held.
-    selected_gear_ = 1;
+    // Standing or coming to a stop: clutch down (a manual box), first gear ready, brake held.
+    shift_strategy_->restart();
     error_integral_ = 0.0;
-    c.clutch_depressed = true;
-    c.gear_request = selected_gear_;
+    c.clutch_depressed = uses_clutch_pedal();
+    c.gear_request = 1;
     c.brake_demand = params_.hold_brake_demand;
+    last_pedal_ = 0.0;
     return c;
   }
-  selected_gear_ = choose_gear(view);
-  c.gear_request = selected_gear_;
-  c.clutch_depressed = false;
+  c.gear_request = shift_strategy_->choose_gear(view, last_pedal_);
+  // A manual shift is made with the clutch pedal down, from the request to the end of the shift.
+  c.clutch_depressed = uses_clutch_pedal() && (view.shifting || (view.gear > 0 && c.gear_request != view.gear));
 
   const double m = params_.mass_kg;
   const double error = target - view.speed_mps;
@@ -88,6 +79,11 @@ Controls SpeedProfileDriver::calc_controls(const DriverView& view, double dt_s) 
     saturated = brake > 1.0;
   }
   if (!saturated) error_integral_ += error * dt_s;  // anti-windup: integrate only while the controls can act
+  // Braking or coasting down to a stop in first, the driver declutches before the engine falls to idle.
+  if (uses_clutch_pedal() && view.gear == 1 && wanted < up && view.engine_speed_radps < params_.declutch_speed_radps) {
+    c.clutch_depressed = true;
+  }
+  last_pedal_ = c.accelerator_pedal;
   return c;
 }
 

@@ -1,8 +1,9 @@
 #pragma once
 /// @file
 /// A driver who follows a drive cycle's target speed: feed-forward of the force the target needs
-/// plus a PI loop on the speed error, gear changes on engine speed, the brake when the engine's drag
-/// is not enough, and the clutch at standstill.
+/// plus a PI loop on the speed error, gears from a shift strategy (drivers/shift_strategy.hpp), the
+/// brake when the driveline's drag is not enough, and, with a manual box, the clutch pedal at
+/// standstill, through each shift and when braking to a stop in first.
 ///
 /// @system SpeedProfileDriver
 /// input:   DriverView (what a driver sees and feels)
@@ -11,10 +12,13 @@
 /// F_des = m·(a_ref + k_p·e + k_i·∫e) + C_r·m·g·cos θ + ½ρ·C_dA·v² + m·g·sin θ,  e = v_ref − v;
 /// the pedal maps F_des linearly between the wheel forces at pedal up and pedal down.
 
+#include <memory>
 #include <vector>
 
 #include "core/controls.hpp"
+#include "core/units.hpp"
 #include "drivers/drive_cycle.hpp"
+#include "drivers/shift_strategy.hpp"
 
 namespace wb {
 
@@ -35,10 +39,10 @@ struct SpeedProfileDriverParams {
   double speed_gain_per_s = 0.6;       ///< k_p: acceleration asked per speed error [1/s]
   double integral_gain_per_s2 = 0.06;  ///< k_i [1/s²]
   double accel_window_s = 1.0;         ///< half window of the target-acceleration difference [s]
-  double upshift_speed_radps = 0.0;    ///< engine speed above which the driver shifts up [rad/s]
-  double downshift_speed_radps = 0.0;  ///< engine speed below which the driver shifts down [rad/s]
-  double min_shift_interval_s = 2.0;   ///< time between two shifts at least [s]
-  double stop_speed_mps = 0.5;         ///< below this, with a target of 0, the driver stops and holds [m/s]
+  ShiftSchedule shifting;              ///< when to shift (ignored for a single reduction)
+  Transmission transmission = Transmission::kManual;  ///< who shifts, and whether the driver has a clutch pedal
+  double declutch_speed_radps = 0.0;   ///< manual: braking in first, the clutch goes down below this engine speed [rad/s]
+  double stop_speed_mps = 1.8 * kKmhToMps;  ///< below this, with a target of 0, the driver stops and holds [m/s]
   double hold_brake_demand = 0.3;      ///< brake demand that holds the vehicle at standstill [0, 1]
   double mass_kg = 0.0;                ///< mass the driver reckons with [kg]
   double rolling_resistance_coeff = 0.0;  ///< C_r the driver reckons with [-]
@@ -56,6 +60,8 @@ class SpeedProfileDriver {
  public:
   /// Validates the parameters; `cycle` must outlive the driver.
   SpeedProfileDriver(SpeedProfileDriverParams params, const DriveCycle& cycle);
+  SpeedProfileDriver(const SpeedProfileDriver&) = delete;
+  SpeedProfileDriver& operator=(const SpeedProfileDriver&) = delete;
 
   /// The controls for the coming tick of length dt.
   Controls calc_controls(const DriverView& view, double dt_s);
@@ -63,14 +69,13 @@ class SpeedProfileDriver {
   double target_speed_mps(double t_s) const { return cycle_.speed_mps(t_s); }
 
  private:
-  int choose_gear(const DriverView& view);
-  int gear_count() const { return static_cast<int>(params_.engine_speed_per_speed.size()); }
+  bool uses_clutch_pedal() const { return params_.transmission == Transmission::kManual; }
 
   SpeedProfileDriverParams params_;
   const DriveCycle& cycle_;
+  std::unique_ptr<ShiftStrategy> shift_strategy_;
   double error_integral_ = 0.0;
-  double last_shift_s_ = -1e9;
-  int selected_gear_ = 0;
+  double last_pedal_ = 0.0;
 };
 
 }  // namespace wb

@@ -23,6 +23,9 @@ LongitudinalRegression::LongitudinalRegression(const NominalVehicle& vehicle, co
     : options_((options.validate(), options)),
       air_coeff_(0.5 * vehicle.air_density_kgpm3 * vehicle.drag_area_m2),
       reference_torque_nm_(vehicle.reference_torque_nm),
+      torque_report_(vehicle.torque_report),
+      has_gear_signal_(vehicle.has_gear_signal),
+      has_clutch_switch_(vehicle.has_clutch_switch),
       accel_filter_(options.filter_cutoff_hz, options.speed_period_s),
       force_filter_(options.filter_cutoff_hz, options.speed_period_s),
       gate_(UpdateGate::Options{options.shift_hold_s, options.settle_s}) {
@@ -39,7 +42,8 @@ LongitudinalRegression::LongitudinalRegression(const NominalVehicle& vehicle, co
     force_per_nm_neg_[i] = ratio_per_r / vehicle.driveline_efficiency(g);
     reflected_mass_[i] = vehicle.reflected_mass_kg(g);
   }
-  gear_value_ = std::nan("");
+  gear_value_ = has_gear_signal_ ? std::nan("") : 1.0;  // a single reduction is always in "first"
+  clutch_pressed_ = has_clutch_switch_;                 // no pedal: never pressed; unknown: pressed
 }
 
 int LongitudinalRegression::valid_gear(double value) const {
@@ -51,7 +55,7 @@ int LongitudinalRegression::valid_gear(double value) const {
 
 bool LongitudinalRegression::update(double /*t_s*/, const SignalSnapshot& signals) {
   const SignalValue& speed = signals.get(SignalId::kWheelSpeed);
-  const SignalValue& torque = signals.get(SignalId::kActualEngineTorque);
+  const SignalValue& torque = signals.get(torque_id());
   const SignalValue& gear = signals.get(SignalId::kCurrentGear);
   const SignalValue& brake = signals.get(SignalId::kBrakeSwitch);
   const SignalValue& clutch = signals.get(SignalId::kClutchSwitch);
@@ -59,8 +63,8 @@ bool LongitudinalRegression::update(double /*t_s*/, const SignalSnapshot& signal
       clutch.count == n_clutch_) {
     return false;  // the common tick: nothing new
   }
-  if (gear.count != n_gear_) on_gear(gear.t_s, gear.value);
-  if (clutch.count != n_clutch_) on_clutch(clutch.t_s, clutch.value);
+  if (has_gear_signal_ && gear.count != n_gear_) on_gear(gear.t_s, gear.value);
+  if (has_clutch_switch_ && clutch.count != n_clutch_) on_clutch(clutch.t_s, clutch.value);
   if (brake.count != n_brake_) on_brake(brake.value);
   const bool new_speed = speed.count != n_speed_;
   bool new_torque = torque.count != n_torque_;
@@ -101,14 +105,21 @@ void LongitudinalRegression::on_brake(double value) {
   if (brake_pressed_) interval_disturbed_ = true;
 }
 
+SignalId LongitudinalRegression::torque_id() const {
+  return torque_report_ == TorqueReport::kNewtonMetres ? SignalId::kMotorTorque : SignalId::kActualEngineTorque;
+}
+
+double LongitudinalRegression::net_torque_nm(const SignalSnapshot& signals) const {
+  if (torque_report_ == TorqueReport::kNewtonMetres) return signals.value(SignalId::kMotorTorque);
+  return (signals.value(SignalId::kActualEngineTorque) - signals.value(SignalId::kNominalFrictionTorque)) * reference_torque_nm_;
+}
+
 void LongitudinalRegression::on_torque(double t_s, const SignalSnapshot& signals) {
-  const double actual = signals.value(SignalId::kActualEngineTorque);
-  const double friction = signals.value(SignalId::kNominalFrictionTorque);
+  const double net_nm = net_torque_nm(signals);
   const int gear = valid_gear(gear_value_);
-  const bool valid = std::isfinite(actual) && std::isfinite(friction) && gear >= 0;
+  const bool valid = std::isfinite(net_nm) && gear >= 0;
   double force = 0.0;
   if (valid && gear > 0 && !clutch_pressed_) {  // neutral or clutch open: no drive force
-    const double net_nm = (actual - friction) * reference_torque_nm_;
     const auto g = static_cast<std::size_t>(gear);
     force = net_nm * (net_nm >= 0.0 ? force_per_nm_pos_[g] : force_per_nm_neg_[g]);
   }

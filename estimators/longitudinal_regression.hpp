@@ -4,16 +4,18 @@
 /// into regression samples of the longitudinal equation, pre-filtered and gated.
 ///
 /// @system LongitudinalRegression
-///   inputs (SignalSnapshot, SI):  kWheelSpeed v [m/s]; kActualEngineTorque, kNominalFrictionTorque
-///            [fraction of reference torque]; kCurrentGear [-] (0 neutral); kBrakeSwitch,
-///            kClutchSwitch [0/1]. Any may be NaN or never received.
+///   inputs (SignalSnapshot, SI):  kWheelSpeed v [m/s]; the torque: kActualEngineTorque,
+///            kNominalFrictionTorque [fraction of reference torque] (J1939) or kMotorTorque [N·m]
+///            (NominalVehicle::torque_report); kCurrentGear [-] (0 neutral; none for a single
+///            reduction); kBrakeSwitch, kClutchSwitch [0/1] (none without a pedal). Any may be NaN
+///            or never received.
 ///   output  one RegressionSample per new wheel-speed frame (SignalValue::count changed)
 ///   state   the two pre-filters, the force integral over the current speed interval, the gate
 ///   parameters  Options below; NominalVehicle (r_w, i_g, i_0, η_g, η_0, J_e, J_gb, J_w, C_dA, ρ, T_ref)
 ///
 /// Model (locked driveline, no brake; [Shuttle 2024] §3.5, [Vahidi 2005]):
 ///   (m + m_rot(g))·v̇ = F_t − F_aero − m·g·(C_r·cos θ + sin θ)
-///   F_t    = T_net·i_g·i_0·η/r_w,  η → 1/η when T_net < 0,  T_net = (actual − friction)·T_ref
+///   F_t    = T_net·i_g·i_0·η/r_w,  η → 1/η when T_net < 0,  T_net = (actual − friction)·T_ref or the motor torque
 ///   F_aero = ½·ρ·C_dA·v²,  m_rot(g) = NominalVehicle::reflected_mass_kg(g)
 /// Integrated over one wheel-speed interval [t_{k−1}, t_k] this is exact:
 ///   (m + m_rot)·Δv_k/Δt_k = ū_k − m·g·θ2,   ū_k = mean over the interval of (F_t − F_aero).
@@ -99,8 +101,14 @@ class LongitudinalRegression {
   int valid_gear(double value) const;
 
   Options options_;
+  SignalId torque_id() const;
+  double net_torque_nm(const SignalSnapshot& signals) const;
+
   double air_coeff_;                          // ½·ρ·C_dA [kg/m]
   double reference_torque_nm_;
+  TorqueReport torque_report_;
+  bool has_gear_signal_;
+  bool has_clutch_switch_;
   std::vector<double> force_per_nm_pos_;      // index gear: i_g·i_0·η/r_w [N/(N·m)], index 0 unused
   std::vector<double> force_per_nm_neg_;      // i_g·i_0/(η·r_w)
   std::vector<double> reflected_mass_;        // m_rot per gear [kg]

@@ -33,10 +33,13 @@ void NominalVehicle::validate() const {
     require(positive(gear_ratios[i]), "gear_ratios[i]", gear_ratios[i], "(0, inf)");
     require(fraction(gear_efficiencies[i]), "gear_efficiencies[i]", gear_efficiencies[i], "(0, 1]");
   }
-  require(non_negative(engine_inertia_kgm2), "engine_inertia_kgm2", engine_inertia_kgm2, "[0, inf)");
+  require(non_negative(prime_mover_inertia_kgm2), "prime_mover_inertia_kgm2", prime_mover_inertia_kgm2, "[0, inf)");
   require(non_negative(gearbox_inertia_kgm2), "gearbox_inertia_kgm2", gearbox_inertia_kgm2, "[0, inf)");
   require(non_negative(wheel_inertia_kgm2), "wheel_inertia_kgm2", wheel_inertia_kgm2, "[0, inf)");
-  require(positive(reference_torque_nm), "reference_torque_nm", reference_torque_nm, "(0, inf)");
+  if (torque_report == TorqueReport::kPercentOfReference) {
+    require(positive(reference_torque_nm), "reference_torque_nm", reference_torque_nm, "(0, inf)");
+  }
+  WB_CHECK(has_gear_signal || gear_count() == 1, "nominal vehicle: without a gear signal there is one gear");
 }
 
 double NominalVehicle::overall_ratio(int gear) const {
@@ -52,7 +55,7 @@ double NominalVehicle::driveline_efficiency(int gear) const {
 double NominalVehicle::reflected_mass_kg(int gear) const {
   const double ratio = overall_ratio(gear);
   const double r2 = wheel_radius_m * wheel_radius_m;
-  return ((engine_inertia_kgm2 + gearbox_inertia_kgm2) * ratio * ratio + wheel_inertia_kgm2) / r2;
+  return ((prime_mover_inertia_kgm2 + gearbox_inertia_kgm2) * ratio * ratio + wheel_inertia_kgm2) / r2;
 }
 
 }  // namespace wb

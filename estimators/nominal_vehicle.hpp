@@ -7,22 +7,32 @@
 
 namespace wb {
 
-/// Nominal parameters of a wheeled vehicle with a stepped gearbox. SI units.
+/// How the bus reports the prime mover's torque.
+enum class TorqueReport {
+  kPercentOfReference,  ///< J1939: actual and friction torque in % of the reference torque (SPN 513, 514, 544)
+  kNewtonMetres,        ///< an inverter's motor torque in N·m
+};
+
+/// Nominal parameters of a vehicle, from the parts of its vehicle file: running gear (wheels or
+/// sprockets), prime mover, gearbox (one ratio for a single reduction), final drive. SI units.
 struct NominalVehicle {
   double unladen_mass_kg = 0.0;           ///< kerb mass [kg]
   double max_mass_kg = 0.0;               ///< gross vehicle weight rating [kg]
   double rolling_resistance_coeff = 0.0;  ///< C_r [-]
   double drag_area_m2 = 0.0;              ///< C_d·A [m²]
   double air_density_kgpm3 = 1.2;         ///< ρ [kg/m³]
-  double wheel_radius_m = 0.0;            ///< dynamic rolling radius [m]
+  double wheel_radius_m = 0.0;            ///< dynamic rolling radius, or the sprockets' radius [m]
   double final_drive_ratio = 1.0;         ///< i_0 [-]
   double final_drive_efficiency = 1.0;    ///< η_0 [-]
   std::vector<double> gear_ratios;        ///< i_g per gear, index 0 = first gear [-]
   std::vector<double> gear_efficiencies;  ///< η_g per gear, index 0 = first gear [-]
-  double engine_inertia_kgm2 = 0.0;       ///< engine, flywheel and clutch at the crank [kg·m²]
+  double prime_mover_inertia_kgm2 = 0.0; ///< engine, flywheel and clutch at the crank, or the motor's rotor [kg·m²]
   double gearbox_inertia_kgm2 = 0.0;      ///< gearbox referred to its input shaft [kg·m²]
-  double wheel_inertia_kgm2 = 0.0;        ///< all wheels, tyres and axles together [kg·m²]
-  double reference_torque_nm = 0.0;       ///< J1939 engine reference torque, SPN 544 [N·m]
+  double wheel_inertia_kgm2 = 0.0;        ///< all wheels, tyres and axles (or the track system) together [kg·m²]
+  double reference_torque_nm = 0.0;       ///< J1939 engine reference torque, SPN 544 [N·m] (percent reports only)
+  TorqueReport torque_report = TorqueReport::kPercentOfReference;  ///< how the bus carries the torque
+  bool has_gear_signal = true;            ///< the bus reports the gear (no: a single reduction, always "first")
+  bool has_clutch_switch = true;          ///< the bus reports a clutch pedal (no: never pressed)
 
   /// Throws InternalError naming the first parameter that is NaN or outside its domain.
   void validate() const;

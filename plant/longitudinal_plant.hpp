@@ -1,45 +1,101 @@
 #pragma once
 /// @file
-/// The fast longitudinal plant: a point-mass vehicle on a graded road driven through the driveline,
-/// integrated by fixed-step RK4 (plant/rk4_integrator.hpp). The Monte-Carlo workhorse.
+/// The fast longitudinal plant: the vehicle (and its trailer) on a graded road, driven through the
+/// driveline its parts make up, integrated by fixed-step RK4 (plant/rk4_integrator.hpp). The
+/// Monte-Carlo workhorse; every vehicle kind stands behind it.
 ///
 /// @system LongitudinalPlant
-/// inputs:  Controls (pedal, brake demand, clutch, gear request), held over a tick
+/// inputs:  Controls (pedal, brake demand, clutch pedal, gear request), held over a tick
 /// outputs: TruthSample
-/// states:  distance s [m], speed v [m/s]; discrete: gearbox gear and shift, clutch state, standstill
-/// params:  VehicleParams, Road
-/// (m + (J_w + J_d)/r²)·v̇ = T_w/r − C_r·m·g·cos θ(s) − ½ρ·C_dA·v² − m·g·sin θ(s) − b·F_brake,max
-///                                                            ([RTME 2023] eq. 2-11; J_d, T_w from Driveline)
+/// states:  distance s [m], speed v [m/s]; with the full driveline model also, where the vehicle
+///          has the part: lagged demand d (torque lag), gearbox input speed ω_in and shaft twist φ
+///          (compliant shafts), tyre slip κ (a tyre model), trailer offset x = s − s_t and speed v_t;
+///          discrete: gear and shift, clutch (open, slipping, locked), standstill, coupling contact
+/// params:  VehicleParams, Road, PlantOptions
+///
+/// Rigid driveline, clutch locked in gear g (R = i_g·i_0, r the rolling radius, q = (1 + κ)/r):
+///   (m + (J_w + (J_pm + J_gb)·R²)·q/r)·v̇ = T_w/r − J_rot·v·κ̇/r² − f(v)·m·g·cos θ − ½ρ·C_dA·v² − m·g·sin θ
+///                                          − F_brake − F_retarder − F_coupling          ([RTME 2023] eq. 2-11)
+///   T_w = (T_pm(ω_pm, d) − T_acc(t))·R·η^±1,  ω_pm = R·q·v
+/// Compliant shafts (spring k, damper c at the wheels):
+///   (J_pm + J_gb)·ω̇_in = T_pm − T_acc − T_in(T_s),  T_s = k·φ + c·φ̇,  φ̇ = ω_in/R − q·v,
+///   (m + J_w·q/r)·v̇ = T_s/r − J_w·v·κ̇/r² − resistances
+/// Slipping clutch at launch: the engine held at launch speed passes T_c = max(0, T_pm − T_acc);
+/// J_pm leaves the inertia. Open (neutral, shift, clutch pedal down): no torque; the gearbox input
+/// turns with the wheels.
+/// Torque lag: ḋ = (pedal − d)/τ. Tyre slip (relaxation length σ): κ̇ = (v/σ)·(κ_ss(T_w/r, F_z) − κ),
+/// F_z = share·M·g·cos θ + M·(a + g·sin θ)·h/L. Trailer: m_t·v̇_t = F_c − f_t(v_t)·m_t·g·cos θ − m_t·g·sin θ − F_brake,t,
+/// F_c = sign(x)·max(0, k_c·(|x| − p/2) + c_c·ẋ·sign(x)) in contact, 0 in the play p.
+/// Brake blending: the demanded force b·F_brake,max is taken first by the endurance brake (the
+/// motor's regeneration above its cut-off speed, or the retarder) within its capacity, the rest by
+/// the friction brakes (tractor and trailer in proportion to their brakes). The electric drive
+/// regenerates its coast torque with the pedal released.
+/// The rigid model (DrivelineModel::kRigid) is the estimators' textbook equation: rigid shafts, no
+/// torque lag, no slip, the trailer a rigid part of the body.
 /// The vehicle does not roll backwards: at standstill, rolling resistance and brake hold it until
 /// the driving force beats them.
 
+#include <array>
 #include <memory>
 
 #include "driveline/driveline.hpp"
 #include "plant/plant.hpp"
 #include "plant/rk4_integrator.hpp"
+#include "plant/running_gear.hpp"
 #include "plant/vehicle_params.hpp"
 #include "road_profiles/road.hpp"
 
 namespace wb {
 
-/// Integration settings of the plant.
-struct PlantOptions {
-  double max_step_s = 0.01;  ///< longest RK4 step [s], in (0, 0.01]: one step per 10 ms tick
+/// How much of the driveline the plant simulates.
+enum class DrivelineModel {
+  kRigid,  ///< rigid shafts, no torque lag, no tyre slip, a rigid trailer: the estimators' own model
+  kFull,   ///< every part the vehicle file gives: compliance, lag, slip, the trailer's coupling
 };
 
-/// Longitudinal plant of a wheeled vehicle with a stepped gearbox.
+/// Integration settings of the plant.
+struct PlantOptions {
+  double max_step_s = 0.01;            ///< longest RK4 step [s], in (0, 0.01]; shorter where a mode needs it
+  DrivelineModel model = DrivelineModel::kFull;  ///< which physics to simulate
+  bool track_energy = false;           ///< integrate the energy ledger (tests; costs a little)
+};
+
+/// Clutch state: how the prime mover couples to the gearbox.
+enum class ClutchState { kOpen, kSlipping, kLocked };
+
+/// Where the energy went, integrated over the run [J] (PlantOptions::track_energy).
+struct EnergyLedger {
+  double prime_mover_j = 0.0;      ///< work of the engine or motor at its shaft (negative when regenerating)
+  double accessories_j = 0.0;      ///< taken by the accessories
+  double clutch_slip_j = 0.0;      ///< dissipated in the slipping clutch
+  double gears_j = 0.0;            ///< lost in gearbox and final drive (their efficiencies)
+  double shaft_damping_j = 0.0;    ///< dissipated in the shafts' damping
+  double tyre_slip_j = 0.0;        ///< dissipated in the tyres' longitudinal slip
+  double rolling_j = 0.0;          ///< rolling resistance of vehicle and trailer
+  double aero_j = 0.0;             ///< aerodynamic drag
+  double friction_brakes_j = 0.0;  ///< friction brakes of vehicle and trailer
+  double retarder_j = 0.0;         ///< retarder
+  double coupling_damping_j = 0.0; ///< dissipated in the trailer coupling
+  double potential_j = 0.0;        ///< gain of potential energy, ∫ m·g·sin θ·v dt
+  double discrete_j = 0.0;         ///< kinetic energy the parts' joining and parting changed at once (clutch lock, shift)
+  /// Every loss, accessories included.
+  double losses_j() const;
+};
+
+/// Longitudinal plant of any vehicle the parts describe (see the file comment).
 class LongitudinalPlant final : public Plant, private OdeSystem {
  public:
   /// Builds the plant at rest at distance 0, in neutral with the clutch open. `road` must outlive it.
   LongitudinalPlant(const VehicleParams& params, const Road& road, const PlantOptions& options = {});
+  ~LongitudinalPlant() override;
   // The integrator holds a reference to the plant: it must stay where it was built.
   LongitudinalPlant(const LongitudinalPlant&) = delete;
   LongitudinalPlant& operator=(const LongitudinalPlant&) = delete;
   LongitudinalPlant(LongitudinalPlant&&) = delete;
   LongitudinalPlant& operator=(LongitudinalPlant&&) = delete;
 
-  /// Restarts at time t, distance s and speed v (no history kept).
+  /// Restarts at time t, distance s and speed v, everything else relaxed (the trailer at the same
+  /// speed in the middle of its play, no twist, no slip, the lag at the pedal).
   void reset(double t_s, double distance_m, double speed_mps);
   /// Advances to t_end with `controls` held (the controls apply from the current time).
   /// Throws RunFailure if the state stops being finite.
@@ -50,42 +106,65 @@ class LongitudinalPlant final : public Plant, private OdeSystem {
   WheelForceRange wheel_force_range() const override;
   /// True while a gear change interrupts the torque.
   bool shifting() const override { return driveline_.gearbox().shifting(); }
-  /// RK4 steps and right-hand sides, located events (standstill, clutch lock and slip).
+  /// RK4 steps and right-hand sides, located events (standstill, clutch lock and slip, coupling contact).
   PlantStats stats() const override { return {integrator_.steps(), integrator_.rhs_evaluations(), events_}; }
   /// Current time [s].
   double time() const { return t_; }
   /// Clutch state now.
-  ClutchState clutch_state() const { return clutch_; }
+  ClutchState clutch_state() const { return mode_.clutch; }
+  /// Kinetic energy of everything moving with the vehicle now, springs' energy included [J].
+  double kinetic_energy_j() const;
+  /// The energy ledger so far (zero unless PlantOptions::track_energy).
+  EnergyLedger energy() const;
   /// The true parameters.
   const VehicleParams& params() const { return params_; }
+  /// The driveline (its parts and gearbox state).
+  const Driveline& driveline() const { return driveline_; }
 
  private:
+  struct Layout;
+  struct Evaluation;
+
   // OdeSystem, for the integrator.
-  /// Two states: distance [m], speed [m/s].
-  std::size_t state_count() const override { return 2; }
-  /// ẏ = f(y) with the current discrete state and controls.
+  std::size_t state_count() const override;
   void calc_derivatives(double t, const double* y, double* ydot) const override;
-  /// Three roots: standstill, clutch lock, clutch slip.
   std::size_t root_count() const override;
-  /// Root functions: standstill, clutch lock, clutch slip.
   void calc_roots(double t, const double* y, double* g) const override;
 
-  struct Forces;
-  Forces calc_forces(double distance_m, double speed_mps) const;
-  ClutchState select_clutch_state(double speed_mps) const;
+  // The discrete state the continuous states are set up for: gear engaged and clutch.
+  struct Mode {
+    int gear = 0;
+    ClutchState clutch = ClutchState::kOpen;
+    bool connected() const { return gear > 0 && clutch != ClutchState::kOpen; }
+  };
+
+  Evaluation evaluate(const double* y, EnergyLedger* power) const;
+  double kinetic_energy_j(const double* y, const Mode& mode) const;
+  bool compliant(const Mode& mode) const;
+  ClutchState select_clutch_state(const double* y, int gear) const;
+  double input_speed_radps(const double* y, const Mode& mode) const;
   bool stays_at_rest() const;
+  double step_limit_s() const;
+  void change_mode(const Mode& mode);
+  void set_rest();
+  void book_discrete(double energy_before_j);
 
   VehicleParams params_;
   const Road& road_;
   Driveline driveline_;
+  std::unique_ptr<RunningGear> running_gear_;
   PlantOptions options_;
+  std::unique_ptr<const Layout> layout_;
   Rk4Integrator integrator_;
   Controls controls_;
-  ClutchState clutch_ = ClutchState::kOpen;
+  Mode mode_;
+  bool in_contact_ = false;     // trailer coupling beyond its play
+  double accessory_nm_ = 0.0;   // T_acc over the current integration span
+  double last_accel_mps2_ = 0.0;  // for the load transfer of the slip's normal load
   long events_ = 0;
   bool at_rest_ = true;
   double t_ = 0.0;
-  double y_[2] = {0.0, 0.0};  // distance [m], speed [m/s]
+  std::array<double, kMaxStates> y_{};
 };
 
 }  // namespace wb

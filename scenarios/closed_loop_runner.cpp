@@ -5,8 +5,8 @@
 #include <cmath>
 #include <memory>
 
-#include "can/j1939_bus.hpp"
-#include "can/j1939_decoder.hpp"
+#include "can/can_bus.hpp"
+#include "can/can_decoder.hpp"
 #include "core/error.hpp"
 #include "core/interrupt.hpp"
 #include "core/units.hpp"
@@ -49,6 +49,14 @@ std::string estimates_csv_header() { return "t_s,estimator,mass_kg,grade_rad,val
 
 }  // namespace
 
+SensorCalibration sensor_calibration(const NominalVehicle& nominal) {
+  SensorCalibration c;
+  c.reference_torque_nm = nominal.torque_report == TorqueReport::kPercentOfReference ? nominal.reference_torque_nm : 0.0;
+  c.wheel_radius_m = nominal.wheel_radius_m;
+  c.speed_per_motor_speed = nominal.wheel_radius_m / nominal.overall_ratio(1);
+  return c;
+}
+
 DriverView make_driver_view(const Plant& plant, const TruthSample& now) {
   const WheelForceRange range = plant.wheel_force_range();
   DriverView view;
@@ -69,12 +77,15 @@ RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
   WB_CHECK(scenario.cycle != nullptr, "a scenario reaches the runner with its cycle read");
   const VehicleParams truth_params = true_vehicle(scenario);
   const NominalVehicle nominal = nominal_vehicle(scenario.vehicle);
-  const Road road = Road::grade_table(scenario.road_distance_m, scenario.road_grade_rad);
-  LongitudinalPlant longitudinal(truth_params, road);
+  const Road road = scenario_road(scenario);
+  PlantOptions plant_options;
+  plant_options.model = scenario.driveline;
+  LongitudinalPlant longitudinal(truth_params, road, plant_options);
   Plant& plant = longitudinal;
   SpeedProfileDriver driver(scenario.driver, *scenario.cycle);
-  J1939Bus bus(scenario.bus, scenario.sensors, truth_params.driveline.engine.reference_torque_nm, scenario.seed);
-  J1939Decoder decoder;
+  const MessageCatalog& catalog = message_catalog(scenario.vehicle.catalog);
+  CanBus bus(catalog, scenario.bus, scenario.sensors, sensor_calibration(nominal), scenario.seed);
+  CanDecoder decoder(catalog);
   SignalSnapshot snapshot;
   std::vector<std::unique_ptr<Estimator>> estimators;
   std::vector<MetricsAccumulator> accumulators;

@@ -58,6 +58,9 @@ struct RunResult {
   double max_speed_lag_mps = 0.0;          ///< largest (target − speed) of the run [m/s]
 };
 
+/// What the vehicle's ECUs were calibrated with: the nominal vehicle's reference torque, wheel
+/// radius and, for a single-speed drive, its speed per motor speed.
+SensorCalibration sensor_calibration(const NominalVehicle& nominal);
 /// What the driver sees of the plant as it stands (step 1 of the tick).
 DriverView make_driver_view(const Plant& plant, const TruthSample& now);
 

@@ -55,7 +55,7 @@ RunResult run_to_directory(const ScenarioSpec& scenario, const std::string& dire
   resolved.cycle_path = "cycle.csv";
   dir.write("cycle.csv", [&](std::ostream& out) { out << scenario.cycle->source_text(); });  // as the user wrote it
   dir.write("scenario.resolved.toml", [&](std::ostream& out) { write_resolved_scenario(out, resolved); });
-  dir.write("bus.dbc", [&](std::ostream& out) { write_dbc(out); });
+  dir.write("bus.dbc", [&](std::ostream& out) { write_dbc(out, message_catalog(scenario.vehicle.catalog)); });
   std::ofstream truth = dir.open("truth.csv");
   std::ofstream estimates = dir.open("estimates.csv");
   std::ofstream log = dir.open("bus.log");

@@ -3,6 +3,16 @@
 #include <algorithm>
 
 namespace wb {
+namespace {
+
+template <class... Fs>
+struct Overloaded : Fs... {
+  using Fs::operator()...;
+};
+template <class... Fs>
+Overloaded(Fs...) -> Overloaded<Fs...>;
+
+}  // namespace
 
 double max_payload_kg(const VehicleModel& v) {
   return std::min(2.0 * (v.max_mass_kg - v.unladen_mass_kg), 2e5 - v.unladen_mass_kg);
@@ -10,32 +20,84 @@ double max_payload_kg(const VehicleModel& v) {
 
 VehicleParams true_vehicle(const ScenarioSpec& scenario) {
   const TruthDeviation& d = scenario.truth;
-  VehicleParams p{scenario.vehicle.body, scenario.vehicle.driveline};
-  p.body.mass_kg = scenario.vehicle.unladen_mass_kg + d.payload_kg;
-  p.body.rolling_resistance_coeff *= d.rolling_resistance_scale;
+  VehicleParams p = scenario.vehicle.params;
+  if (p.trailer) {
+    p.trailer->mass_kg += d.payload_kg;  // a combination's load is on its trailer
+  } else {
+    p.body.mass_kg += d.payload_kg;
+  }
+  const double rr = d.rolling_resistance_scale;
+  std::visit(Overloaded{[&](WheelsParams& w) {
+                          w.rolling_resistance_coeff *= rr;
+                          w.rolling_resistance_per_mps = d.rolling_resistance_per_mps.value_or(w.rolling_resistance_per_mps * rr);
+                          w.radius_m *= d.wheel_radius_scale;
+                        },
+                        [&](TracksParams& t) {
+                          t.internal_resistance_coeff *= rr;
+                          t.internal_resistance_per_mps = d.rolling_resistance_per_mps.value_or(t.internal_resistance_per_mps * rr);
+                          t.sprocket_radius_m *= d.wheel_radius_scale;
+                        }},
+             p.running_gear);
+  if (p.trailer) {
+    p.trailer->rolling_resistance_coeff *= rr;
+    p.trailer->rolling_resistance_per_mps *= rr;
+    if (d.coupling_play_m) p.trailer->coupling_play_m = *d.coupling_play_m;
+  }
   p.body.drag_area_m2 *= d.drag_area_scale;
-  p.driveline.final_drive_efficiency *= d.driveline_efficiency_scale;  // ≤ 1: the loader bounds the scale
-  p.driveline.accessory_torque_nm += d.accessory_torque_nm;
+  DrivelineParams& dl = p.driveline;
+  dl.final_drive_efficiency *= d.driveline_efficiency_scale;  // the loader bounds the scales so efficiencies stay ≤ 1
+  for (double& eta : dl.gearbox.efficiencies) eta *= d.gearbox_efficiency_scale;
+  if (auto* motor = std::get_if<ElectricMotorParams>(&dl.prime_mover)) {
+    for (double& eta : motor->efficiency) eta *= d.motor_efficiency_scale;
+  }
+  dl.accessories = dl.accessories.scaled(d.accessory_scale);
+  dl.accessories.base_torque_nm += d.accessory_torque_nm;
   return p;
 }
 
 NominalVehicle nominal_vehicle(const VehicleModel& v) {
+  const VehicleParams& p = v.params;
   NominalVehicle n;
   n.unladen_mass_kg = v.unladen_mass_kg;
   n.max_mass_kg = v.max_mass_kg;
-  n.rolling_resistance_coeff = v.body.rolling_resistance_coeff;
-  n.drag_area_m2 = v.body.drag_area_m2;
-  n.air_density_kgpm3 = v.body.air_density_kgpm3;
-  n.wheel_radius_m = v.body.wheel_radius_m;
-  n.final_drive_ratio = v.driveline.final_drive_ratio;
-  n.final_drive_efficiency = v.driveline.final_drive_efficiency;
-  n.gear_ratios = v.driveline.gearbox.ratios;
-  n.gear_efficiencies = v.driveline.gearbox.efficiencies;
-  n.engine_inertia_kgm2 = v.driveline.engine.inertia_kgm2;
-  n.gearbox_inertia_kgm2 = v.driveline.gearbox.inertia_kgm2;
-  n.wheel_inertia_kgm2 = v.body.wheel_inertia_kgm2;
-  n.reference_torque_nm = v.driveline.engine.reference_torque_nm;
+  std::visit(Overloaded{[&](const WheelsParams& w) { n.rolling_resistance_coeff = w.rolling_resistance_coeff; },
+                        [&](const TracksParams& t) {
+                          n.rolling_resistance_coeff = known_surfaces().front().track_coefficient + t.internal_resistance_coeff;
+                        }},
+             p.running_gear);
+  n.drag_area_m2 = p.body.drag_area_m2;
+  n.air_density_kgpm3 = p.body.air_density_kgpm3;
+  n.wheel_radius_m = running_gear_radius_m(p.running_gear);
+  n.wheel_inertia_kgm2 = running_gear_inertia_kgm2(p.running_gear);
+  const DrivelineParams& d = p.driveline;
+  n.final_drive_ratio = d.final_drive_ratio;
+  n.final_drive_efficiency = d.final_drive_efficiency;
+  n.gear_ratios = d.gearbox.ratios;
+  n.gear_efficiencies = d.gearbox.efficiencies;
+  n.gearbox_inertia_kgm2 = d.gearbox.inertia_kgm2;
+  n.prime_mover_inertia_kgm2 = make_prime_mover(d.prime_mover)->inertia_kgm2();
+  std::visit(Overloaded{[&](const DieselEngineParams& e) {
+                          n.torque_report = TorqueReport::kPercentOfReference;
+                          n.reference_torque_nm = e.reference_torque_nm;
+                        },
+                        [&](const ElectricMotorParams&) { n.torque_report = TorqueReport::kNewtonMetres; }},
+             d.prime_mover);
+  n.has_gear_signal = d.gearbox.kind != GearboxKind::kSingleReduction;
+  n.has_clutch_switch = d.clutch.has_value() && d.clutch->pedal_operated;
   return n;
+}
+
+Road scenario_road(const ScenarioSpec& s) {
+  return Road::grade_table(s.road_distance_m, s.road_grade_rad, surface_named(s.road_surface));
+}
+
+Transmission transmission_of(const VehicleModel& vehicle) {
+  switch (vehicle.params.driveline.gearbox.kind) {
+    case GearboxKind::kManual: return Transmission::kManual;
+    case GearboxKind::kAutomated: return Transmission::kAutomated;
+    case GearboxKind::kSingleReduction: break;
+  }
+  return Transmission::kSingleSpeed;
 }
 
 }  // namespace wb

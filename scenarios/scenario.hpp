@@ -6,36 +6,44 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "can/j1939_bus.hpp"
+#include "can/can_bus.hpp"
 #include "can/sensors.hpp"
 #include "drivers/speed_profile_driver.hpp"
 #include "estimators/estimator_registry.hpp"
+#include "plant/longitudinal_plant.hpp"
 #include "plant/vehicle_params.hpp"
+#include "road_profiles/road.hpp"
 
 namespace wb {
 
-/// A vehicle file: the catalog (nominal) vehicle.
+/// A vehicle file: the catalog (nominal) vehicle, built from its parts.
 struct VehicleModel {
   std::string name;                    ///< e.g. "truck_4x2_19t"
   std::string description;             ///< one line
-  double unladen_mass_kg = 0.0;        ///< kerb mass [kg]
-  double max_mass_kg = 0.0;            ///< GVW rating [kg]
-  BodyParams body;                     ///< nominal body; body.mass_kg is the unladen mass
-  DrivelineParams driveline;           ///< nominal driveline
-  double upshift_speed_radps = 0.0;    ///< the driver's default upshift engine speed [rad/s]
-  double downshift_speed_radps = 0.0;  ///< the driver's default downshift engine speed [rad/s]
+  std::string catalog = "j1939_truck"; ///< the CAN message catalog it sends (can/message_catalog.hpp)
+  double unladen_mass_kg = 0.0;        ///< kerb mass, with an empty trailer if it has one [kg]
+  double max_mass_kg = 0.0;            ///< GVW or GCW rating [kg]
+  VehicleParams params;                ///< nominal parts; body (+ trailer) mass is the unladen mass
+  ShiftSchedule shifting;              ///< the shift speeds: a driver's habit (manual) or the controller's schedule
 };
 
 /// How the true vehicle of a run departs from the nominal one (docs/models.md, Truth and nominal).
 struct TruthDeviation {
-  double payload_kg = 0.0;                  ///< load on top of the unladen mass [kg]
-  double rolling_resistance_scale = 1.0;    ///< true C_r / nominal C_r
+  double payload_kg = 0.0;                  ///< load on top of the unladen mass [kg] (on the trailer, if any)
+  double rolling_resistance_scale = 1.0;    ///< true / nominal rolling-resistance coefficients (tyres, tracks, trailer)
+  std::optional<double> rolling_resistance_per_mps;  ///< the true speed term f_1 [s/m], where the nominal's is not
   double drag_area_scale = 1.0;             ///< true C_dA / nominal C_dA
   double driveline_efficiency_scale = 1.0;  ///< true / nominal efficiency of the final drive
-  double accessory_torque_nm = 0.0;         ///< accessory torque the calibration does not know [N·m]
+  double gearbox_efficiency_scale = 1.0;    ///< true / nominal efficiency of every gear
+  double motor_efficiency_scale = 1.0;      ///< true / nominal efficiency map of an electric motor
+  double wheel_radius_scale = 1.0;          ///< true / nominal rolling (or sprocket) radius
+  double accessory_torque_nm = 0.0;         ///< steady accessory torque the calibration does not know [N·m]
+  double accessory_scale = 1.0;             ///< true / nominal accessory load profile
+  std::optional<double> coupling_play_m;    ///< the trailer coupling's true play [m], where the nominal's is not
 };
 
 /// One estimator instance of a scenario.
@@ -59,8 +67,10 @@ struct ScenarioSpec {
   std::uint64_t seed = 1;             ///< run seed: every random stream derives from it
   VehicleModel vehicle;               ///< nominal vehicle
   TruthDeviation truth;               ///< the true vehicle relative to the nominal
+  DrivelineModel driveline = DrivelineModel::kFull;  ///< how much of the driveline the plant simulates
   std::vector<double> road_distance_m;  ///< grade breakpoints [m] (one point: constant grade)
   std::vector<double> road_grade_rad;   ///< grade at the breakpoints [rad], positive uphill
+  std::string road_surface = "asphalt"; ///< the road's surface (road_profiles/surface.hpp)
   std::string cycle_path;             ///< drive cycle CSV, as resolved (absolute or relative to the cwd)
   std::shared_ptr<const DriveCycle> cycle;  ///< the cycle, read once and shared by every run of a study
   SpeedProfileDriverParams driver;    ///< driver habits; mass and beliefs are filled from the vehicle
@@ -76,7 +86,11 @@ struct ScenarioSpec {
 double max_payload_kg(const VehicleModel& vehicle);
 /// The true vehicle of a scenario: the nominal one with its payload and deviations applied.
 VehicleParams true_vehicle(const ScenarioSpec& scenario);
-/// What the calibration engineer believes: the nominal vehicle, for estimators.
+/// What the calibration engineer believes: the nominal vehicle, for estimators, from its parts.
 NominalVehicle nominal_vehicle(const VehicleModel& vehicle);
+/// The road of a scenario.
+Road scenario_road(const ScenarioSpec& scenario);
+/// What the driver shifts: from the vehicle's gearbox.
+Transmission transmission_of(const VehicleModel& vehicle);
 
 }  // namespace wb

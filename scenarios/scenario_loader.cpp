@@ -13,6 +13,7 @@ namespace wb {
 namespace {
 
 constexpr double kDefaultTracePeriodS = 0.1;  // the trace period a scenario gets unless it says otherwise
+constexpr double kDeclutchOverIdle = 1.15;    // a manual driver's clutch goes down at 15 % above idle, braking in first
 
 // x is a whole multiple of step, up to rounding.
 bool is_multiple(double x, double step) {
@@ -65,7 +66,18 @@ void revalidate(const SourceLocation& where, Fn&& validate) {
   }
 }
 
-void read_engine(TomlTable& t, EngineParams& e) {
+// A part's table: exactly one of two alternatives (engine or motor, wheels or tracks).
+std::string one_of(TomlTable& v, const std::string& a, const std::string& b) {
+  const bool has_a = v.has(a), has_b = v.has(b);
+  if (has_a == has_b) {
+    throw InputError(v.where(""), "give exactly one of [" + v.path_of(a) + "] and [" + v.path_of(b) + "]" +
+                                      (has_a ? ", not both" : ""));
+  }
+  return has_a ? a : b;
+}
+
+DieselEngineParams read_engine(TomlTable& t) {
+  DieselEngineParams e;
   const std::vector<double> speed_rpm = t.numbers("speed_rpm", 0.0, 20000.0, "rpm", 2);
   require_increasing(t, "speed_rpm", speed_rpm);
   e.speed_radps = scaled(speed_rpm, kRpmToRadPerS);
@@ -74,18 +86,116 @@ void read_engine(TomlTable& t, EngineParams& e) {
   e.friction_torque_nm = t.numbers("friction_torque_nm", 0.0, 1e4, "N·m", 2);
   require_same_size(t, "friction_torque_nm", e.friction_torque_nm.size(), "speed_rpm", speed_rpm.size());
   e.idle_speed_radps = t.number("idle_speed_rpm", speed_rpm.front(), speed_rpm.back(), "rpm") * kRpmToRadPerS;
-  e.launch_speed_radps =
-      t.number("launch_speed_rpm", e.idle_speed_radps / kRpmToRadPerS, speed_rpm.back(), "rpm") * kRpmToRadPerS;
+  e.governor_band_radps = t.number_or("governor_band_rpm", 0.0, 0.0, 1000.0, "rpm") * kRpmToRadPerS;
+  e.torque_lag_s = t.number_or("torque_lag_s", 0.0, 0.0, 5.0, "s");
   e.inertia_kgm2 = t.number("inertia_kgm2", 0.0, 100.0, "kg·m²");
   e.reference_torque_nm = t.number("reference_torque_nm", 1.0, 64255.0, "N·m");
+  return e;
+}
+
+ElectricMotorParams read_motor(TomlTable& t) {
+  ElectricMotorParams m;
+  m.peak_torque_nm = t.number("peak_torque_nm", 1.0, 1e5, "N·m");
+  m.peak_power_w = t.number("peak_power_kw", 0.001, 1e4, "kW") * 1e3;
+  m.regen_peak_torque_nm = t.number("regen_peak_torque_nm", 0.0, 1e5, "N·m");
+  m.regen_peak_power_w = t.number("regen_peak_power_kw", 0.0, 1e4, "kW") * 1e3;
+  m.max_speed_radps = t.number("max_speed_rpm", 1.0, 1e5, "rpm") * kRpmToRadPerS;
+  const std::vector<double> speed_rpm = t.numbers("efficiency_speed_rpm", 0.0, 1e5, "rpm");
+  require_increasing(t, "efficiency_speed_rpm", speed_rpm);
+  m.efficiency_speed_radps = scaled(speed_rpm, kRpmToRadPerS);
+  m.efficiency = t.numbers("efficiency", 0.5, 1.0, "");
+  require_same_size(t, "efficiency", m.efficiency.size(), "efficiency_speed_rpm", speed_rpm.size());
+  m.torque_lag_s = t.number_or("torque_lag_s", 0.0, 0.0, 5.0, "s");
+  m.inertia_kgm2 = t.number("inertia_kgm2", 0.0, 100.0, "kg·m²");
+  return m;
+}
+
+GearboxKind gearbox_kind(TomlTable& t) {
+  const std::string kind = t.string("kind");
+  if (kind == "manual") return GearboxKind::kManual;
+  if (kind == "automated") return GearboxKind::kAutomated;
+  if (kind == "single_reduction") return GearboxKind::kSingleReduction;
+  throw InputError(t.where("kind"), "'" + kind + "' is not a gearbox kind; expected manual, automated or single_reduction");
 }
 
 void read_gearbox(TomlTable& t, GearboxParams& g) {
+  g.kind = gearbox_kind(t);
   g.ratios = t.numbers("ratios", 0.05, 50.0, "");
   g.efficiencies = t.numbers("efficiencies", 0.5, 1.0, "");
   require_same_size(t, "efficiencies", g.efficiencies.size(), "ratios", g.ratios.size());
   g.inertia_kgm2 = t.number("inertia_kgm2", 0.0, 100.0, "kg·m²");
-  g.shift_time_s = t.number("shift_time_s", 0.0, 10.0, "s");
+  g.shift_time_s = t.number_or("shift_time_s", 0.0, 0.0, 10.0, "s");
+}
+
+ClutchParams read_clutch(TomlTable& t) {
+  ClutchParams c;
+  c.launch_speed_radps = t.number("launch_speed_rpm", 1.0, 20000.0, "rpm") * kRpmToRadPerS;
+  const std::string actuation = t.string_or("actuation", "pedal");
+  if (actuation != "pedal" && actuation != "automated") {
+    throw InputError(t.where("actuation"), "'" + actuation + "' is not a clutch actuation; expected pedal or automated");
+  }
+  c.pedal_operated = actuation == "pedal";
+  return c;
+}
+
+MagicFormulaTyreParams read_tyre(TomlTable& t) {
+  MagicFormulaTyreParams p;
+  p.peak_friction = t.number_or("peak_friction", p.peak_friction, 0.05, 2.0, "");
+  p.shape = t.number_or("shape", p.shape, 1.0001, 1.9999, "");
+  p.curvature = t.number_or("curvature", p.curvature, -10.0, 1.0, "");
+  p.slip_stiffness_per_load = t.number_or("slip_stiffness_per_load", p.slip_stiffness_per_load, 1.0, 100.0, "");
+  p.load_sensitivity = t.number_or("load_sensitivity", p.load_sensitivity, -0.9, 0.9, "");
+  p.nominal_load_n = t.number("nominal_load_n", 100.0, 1e6, "N");
+  p.relaxation_length_m = t.number_or("relaxation_length_m", p.relaxation_length_m, 0.01, 5.0, "m");
+  return p;
+}
+
+RunningGearParams read_wheels(TomlTable& t) {
+  WheelsParams w;
+  w.radius_m = t.number("radius_m", 0.1, 2.0, "m");
+  w.inertia_kgm2 = t.number("inertia_kgm2", 0.0, 1000.0, "kg·m²");
+  w.rolling_resistance_coeff = t.number("rolling_resistance_coeff", 0.0, 0.1, "");
+  w.rolling_resistance_per_mps = t.number_or("rolling_resistance_per_kmh", 0.0, 0.0, 0.01, "1/(km/h)") / kKmhToMps;
+  read_optional_table(t, "tyre", [&](TomlTable& tt) { w.tyre = read_tyre(tt); });
+  return w;
+}
+
+RunningGearParams read_tracks(TomlTable& t) {
+  TracksParams k;
+  k.sprocket_radius_m = t.number("sprocket_radius_m", 0.05, 2.0, "m");
+  k.inertia_kgm2 = t.number("inertia_kgm2", 0.0, 1e5, "kg·m²");
+  k.internal_resistance_coeff = t.number("internal_resistance_coeff", 0.0, 0.2, "");
+  k.internal_resistance_per_mps = t.number_or("internal_resistance_per_kmh", 0.0, 0.0, 0.01, "1/(km/h)") / kKmhToMps;
+  return k;
+}
+
+AccessoryCycle read_cycle(TomlTable& t) {
+  AccessoryCycle c;
+  c.torque_nm = t.number("torque_nm", 0.0, 1e4, "N·m");
+  c.period_s = t.number("period_s", 0.001, 1e5, "s");
+  c.on_s = t.number("on_s", 0.0, c.period_s, "s");
+  c.start_s = t.number_or("start_s", 0.0, 0.0, 1e6, "s");
+  return c;
+}
+
+AccessoryLoadParams read_accessories(TomlTable& t) {
+  AccessoryLoadParams a;
+  a.base_torque_nm = t.number_or("torque_nm", 0.0, 0.0, 1e4, "N·m");
+  read_optional_table(t, "compressor", [&](TomlTable& c) { a.compressor = read_cycle(c); });
+  read_optional_table(t, "fan", [&](TomlTable& c) { a.fan = read_cycle(c); });
+  return a;
+}
+
+TrailerParams read_trailer(TomlTable& t) {
+  TrailerParams p;
+  p.mass_kg = t.number("unladen_mass_kg", 100.0, 200000.0, "kg");
+  p.rolling_resistance_coeff = t.number("rolling_resistance_coeff", 0.0, 0.1, "");
+  p.rolling_resistance_per_mps = t.number_or("rolling_resistance_per_kmh", 0.0, 0.0, 0.01, "1/(km/h)") / kKmhToMps;
+  p.max_brake_force_n = t.number("max_brake_force_n", 0.0, 2e6, "N");
+  p.coupling_play_m = t.number("coupling_play_mm", 0.0, 200.0, "mm") * 1e-3;
+  p.coupling_stiffness_n_per_m = t.number("coupling_stiffness_n_per_m", 1e3, 1e10, "N/m");
+  p.coupling_damping_ns_per_m = t.number_or("coupling_damping_ns_per_m", 0.0, 0.0, 1e8, "N·s/m");
+  return p;
 }
 
 void read_road(TomlTable& t, ScenarioSpec& s) {
@@ -99,35 +209,75 @@ void read_road(TomlTable& t, ScenarioSpec& s) {
     s.road_distance_m = {0.0};
     s.road_grade_rad = {grade_pct_to_rad(t.number_or("grade_pct", 0.0, -40.0, 40.0, "%"))};
   }
+  s.road_surface = t.string_or("surface", s.road_surface);
+  try {
+    surface_named(s.road_surface);
+  } catch (const InputError& e) {
+    throw InputError(t.where("surface"), e.what());
+  }
 }
 
 void read_truth(TomlTable& t, ScenarioSpec& s) {
   TruthDeviation& d = s.truth;
+  const VehicleParams& nominal = s.vehicle.params;
   d.payload_kg = t.number_or("payload_kg", d.payload_kg, 0.0, max_payload_kg(s.vehicle), "kg");
   d.rolling_resistance_scale = t.number_or("rolling_resistance_scale", d.rolling_resistance_scale, 0.2, 5.0, "");
+  if (t.has("rolling_resistance_per_kmh")) {
+    d.rolling_resistance_per_mps = t.number("rolling_resistance_per_kmh", 0.0, 0.01, "1/(km/h)") / kKmhToMps;
+  }
   d.drag_area_scale = t.number_or("drag_area_scale", d.drag_area_scale, 0.2, 5.0, "");
-  // The true efficiency must stay a fraction: the scale's upper end is 1 / nominal efficiency.
-  const double max_scale = 1.0 / s.vehicle.driveline.final_drive_efficiency;
-  d.driveline_efficiency_scale = t.number_or("driveline_efficiency_scale", d.driveline_efficiency_scale, 0.5, max_scale, "");
+  // True efficiencies must stay fractions: each scale's upper end is 1 / the largest nominal one.
+  const auto max_scale = [](const std::vector<double>& effs) { return 1.0 / *std::max_element(effs.begin(), effs.end()); };
+  d.driveline_efficiency_scale = t.number_or("driveline_efficiency_scale", d.driveline_efficiency_scale, 0.5,
+                                             1.0 / nominal.driveline.final_drive_efficiency, "");
+  d.gearbox_efficiency_scale = t.number_or("gearbox_efficiency_scale", d.gearbox_efficiency_scale, 0.5,
+                                           max_scale(nominal.driveline.gearbox.efficiencies), "");
+  if (const auto* motor = std::get_if<ElectricMotorParams>(&nominal.driveline.prime_mover)) {
+    d.motor_efficiency_scale = t.number_or("motor_efficiency_scale", d.motor_efficiency_scale, 0.5, max_scale(motor->efficiency), "");
+  }
+  d.wheel_radius_scale = t.number_or("wheel_radius_scale", d.wheel_radius_scale, 0.8, 1.2, "");
   d.accessory_torque_nm = t.number_or("accessory_torque_nm", d.accessory_torque_nm, 0.0, 1000.0, "N·m");
-  revalidate(t.where("accessory_torque_nm"), [&] { true_vehicle(s).validate(); });
+  d.accessory_scale = t.number_or("accessory_scale", d.accessory_scale, 0.0, 5.0, "");
+  if (nominal.trailer && t.has("coupling_play_mm")) d.coupling_play_m = t.number("coupling_play_mm", 0.0, 200.0, "mm") * 1e-3;
+  // What the ranges cannot see: the true accessories beside the engine's idle torque.
+  revalidate(t.where(t.has("accessory_torque_nm") ? "accessory_torque_nm" : ""), [&] { true_vehicle(s).validate(); });
 }
 
-// The driver's shift speeds must lie where the engine runs and pulls: down at idle or above, up
-// where the full-load torque is still positive (past it the engine never gets there under load).
+// The shift speeds must lie where the engine runs and pulls: down at idle or above, up where the
+// full-load torque is still positive (past it the engine never gets there under load).
 void check_shift_speeds(TomlTable& t, const std::string& down_key, double down_rpm, const std::string& up_key,
-                        double up_rpm, const EngineParams& engine) {
-  const double idle_rpm = exact_in_units(engine.idle_speed_radps, kRpmToRadPerS);
+                        double up_rpm, const PrimeMover& mover) {
+  const double idle_rpm = exact_in_units(mover.idle_speed_radps(), kRpmToRadPerS);
   if (down_rpm < idle_rpm) {
     throw InputError(t.where(down_key), format_number(down_rpm) + " rpm is below the engine's idle speed (" +
                                             format_number(idle_rpm) + " rpm)");
   }
-  const Engine map(engine);
-  if (!(map.full_load_torque(up_rpm * kRpmToRadPerS) > 0.0)) {
-    throw InputError(t.where(up_key), format_number(up_rpm) + " rpm is where the engine gives no full-load torque (its map " +
-                                          "ends at " + format_number(exact_in_units(engine.speed_radps.back(), kRpmToRadPerS)) +
-                                          " rpm); the driver would never reach it under load");
+  if (!(mover.max_torque_nm(up_rpm * kRpmToRadPerS) > 0.0)) {
+    throw InputError(t.where(up_key), format_number(up_rpm) + " rpm is where the engine gives no full-load torque; " +
+                                          "the driver would never reach it under load");
   }
+}
+
+// Shift speeds with the pedal up and at full load (full load defaults to the same).
+ShiftSchedule read_shift_schedule(TomlTable& t, const ShiftSchedule& defaults, const PrimeMover& mover) {
+  ShiftSchedule s = defaults;
+  const auto rpm = [](double radps) { return exact_in_units(radps, kRpmToRadPerS); };
+  // Ranges in rpm from the rpm values themselves: converting back from rad/s would print 1500.0000000000002.
+  const double down = t.number_or("downshift_rpm", rpm(defaults.downshift_speed_radps), 100.0, 20000.0, "rpm");
+  const double up = t.number_or("upshift_rpm", rpm(defaults.upshift_speed_radps), down, 20000.0, "rpm");
+  check_shift_speeds(t, "downshift_rpm", down, "upshift_rpm", up, mover);
+  const bool new_down = t.has("downshift_rpm"), new_up = t.has("upshift_rpm");
+  const double down_full = t.number_or("downshift_full_load_rpm", new_down ? down : rpm(defaults.downshift_full_load_speed_radps),
+                                       100.0, 20000.0, "rpm");
+  const double up_full = t.number_or("upshift_full_load_rpm", new_up ? up : rpm(defaults.upshift_full_load_speed_radps),
+                                     down_full, 20000.0, "rpm");
+  check_shift_speeds(t, "downshift_full_load_rpm", down_full, "upshift_full_load_rpm", up_full, mover);
+  s.downshift_speed_radps = down * kRpmToRadPerS;
+  s.upshift_speed_radps = up * kRpmToRadPerS;
+  s.downshift_full_load_speed_radps = down_full * kRpmToRadPerS;
+  s.upshift_full_load_speed_radps = up_full * kRpmToRadPerS;
+  s.min_interval_s = t.number_or("min_shift_interval_s", defaults.min_interval_s, 0.0, 60.0, "s");
+  return s;
 }
 
 void read_driver(TomlTable& t, ScenarioSpec& s) {
@@ -144,15 +294,10 @@ void read_driver(TomlTable& t, ScenarioSpec& s) {
   d.speed_gain_per_s = t.number_or("speed_gain_per_s", d.speed_gain_per_s, 0.0, 100.0, "1/s");
   d.integral_gain_per_s2 = t.number_or("integral_gain_per_s2", d.integral_gain_per_s2, 0.0, 100.0, "1/s²");
   d.accel_window_s = t.number_or("accel_window_s", d.accel_window_s, 0.01, 10.0, "s");
-  // Ranges in rpm from the rpm values themselves: converting back from rad/s would print 1500.0000000000002.
-  const double down_rpm = t.number_or("downshift_rpm", exact_in_units(s.vehicle.downshift_speed_radps, kRpmToRadPerS),
-                                      100.0, 20000.0, "rpm");
-  const double up_rpm = t.number_or("upshift_rpm", exact_in_units(s.vehicle.upshift_speed_radps, kRpmToRadPerS),
-                                    down_rpm, 20000.0, "rpm");
-  check_shift_speeds(t, "downshift_rpm", down_rpm, "upshift_rpm", up_rpm, s.vehicle.driveline.engine);
-  d.downshift_speed_radps = down_rpm * kRpmToRadPerS;
-  d.upshift_speed_radps = up_rpm * kRpmToRadPerS;
-  d.min_shift_interval_s = t.number_or("min_shift_interval_s", d.min_shift_interval_s, 0.0, 60.0, "s");
+  d.transmission = transmission_of(s.vehicle);
+  if (d.transmission != Transmission::kSingleSpeed) {
+    d.shifting = read_shift_schedule(t, s.vehicle.shifting, *make_prime_mover(s.vehicle.params.driveline.prime_mover));
+  }
   d.stop_speed_mps = t.number_or("stop_speed_kmh", exact_in_units(d.stop_speed_mps, kKmhToMps), 0.0, 36.0, "km/h") * kKmhToMps;
   d.hold_brake_demand = t.number_or("hold_brake_demand", d.hold_brake_demand, 0.0, 1.0, "");
 }
@@ -163,14 +308,13 @@ void read_sensors(TomlTable& t, SensorOptions& o) {
   }
 }
 
-void read_bus(TomlTable& t, BusOptions& bus) {
-  for (std::size_t i = 0; i < kMessageCount; ++i) {
-    const MessageSpec& spec = j1939_message(static_cast<MessageIndex>(i));
-    read_optional_table(t, std::string(spec.key), [&](TomlTable& mt) {
+void read_bus(TomlTable& t, const MessageCatalog& catalog, BusOptions& bus) {
+  for (std::size_t i = 0; i < catalog.messages().size(); ++i) {
+    read_optional_table(t, catalog.messages()[i].key, [&](TomlTable& mt) {
       MessageTiming& timing = bus.messages[i];
       timing.period_s = mt.number_or("period_s", timing.period_s, 0.001, 10.0, "s");
       // Unless given, the phase keeps its share of the period, whatever period the file chose.
-      const double phase_s = default_message_timing(static_cast<MessageIndex>(i), timing.period_s).phase_s;
+      const double phase_s = BusOptions::default_timing(catalog, i, timing.period_s).phase_s;
       timing.phase_s = mt.number_or("phase_s", phase_s, 0.0, timing.period_s, "s");
       if (timing.phase_s >= timing.period_s) throw InputError(mt.where("phase_s"), "must be below period_s");
       timing.jitter_s = mt.number_or("jitter_s", timing.jitter_s, 0.0, 0.5 * timing.period_s, "s");
@@ -178,7 +322,7 @@ void read_bus(TomlTable& t, BusOptions& bus) {
       timing.drop_probability = mt.number_or("drop_probability", timing.drop_probability, 0.0, 1.0, "");
     });
   }
-  revalidate(t.where(""), [&] { bus.validate(); });
+  revalidate(t.where(""), [&] { bus.validate(catalog); });
 }
 
 EstimatorSpec read_estimator(TomlTable& t, const VehicleModel& vehicle) {
@@ -221,46 +365,92 @@ VehicleModel read_vehicle(TomlTable& v) {
   VehicleModel m;
   m.name = v.string("name");
   m.description = v.string_or("description", "");
+  m.catalog = v.string_or("catalog", m.catalog);
+  try {
+    message_catalog(m.catalog);
+  } catch (const InputError& e) {
+    throw InputError(v.where("catalog"), e.what());
+  }
   m.unladen_mass_kg = v.number("unladen_mass_kg", 100.0, 200000.0, "kg");
   m.max_mass_kg = v.number("max_mass_kg", m.unladen_mass_kg, 200000.0, "kg");
-  read_table(v, "body", [&](TomlTable& t) {
-    BodyParams& b = m.body;
-    b.mass_kg = m.unladen_mass_kg;
-    b.rolling_resistance_coeff = t.number("rolling_resistance_coeff", 0.0, 0.1, "");
-    b.drag_area_m2 = t.number("drag_area_m2", 0.0, 50.0, "m²");
-    b.air_density_kgpm3 = t.number("air_density_kgpm3", 0.5, 2.0, "kg/m³");
-    b.wheel_radius_m = t.number("wheel_radius_m", 0.1, 2.0, "m");
-    b.wheel_inertia_kgm2 = t.number("wheel_inertia_kgm2", 0.0, 1000.0, "kg·m²");
-    b.max_brake_force_n = t.number("max_brake_force_n", 1.0, 2e6, "N");
-    revalidate(t.where(""), [&] { b.validate(); });
-  });
+  VehicleParams& p = m.params;
+  DrivelineParams& d = p.driveline;
   // The loaders' ranges are the first line; each part's validate() then sees what a part cannot
   // mean as a whole (no torque at idle, ratios out of order), reported at the part's table.
-  read_table(v, "engine", [&](TomlTable& t) {
-    read_engine(t, m.driveline.engine);
-    revalidate(t.where(""), [&] { m.driveline.engine.validate(); });
+  read_optional_table(v, "trailer", [&](TomlTable& t) {
+    p.trailer = read_trailer(t);
+    if (p.trailer->mass_kg >= m.unladen_mass_kg) {
+      throw InputError(t.where("unladen_mass_kg"), format_number(p.trailer->mass_kg) + " kg is not below the vehicle's unladen mass (" +
+                                                       format_number(m.unladen_mass_kg) + " kg), which includes the trailer");
+    }
+    revalidate(t.where(""), [&] { p.trailer->validate(); });
   });
-  read_table(v, "gearbox", [&](TomlTable& t) {
-    read_gearbox(t, m.driveline.gearbox);
-    revalidate(t.where(""), [&] { m.driveline.gearbox.validate(); });
+  read_table(v, "body", [&](TomlTable& t) {
+    BodyParams& b = p.body;
+    b.mass_kg = m.unladen_mass_kg - (p.trailer ? p.trailer->mass_kg : 0.0);
+    b.drag_area_m2 = t.number("drag_area_m2", 0.0, 50.0, "m²");
+    b.air_density_kgpm3 = t.number("air_density_kgpm3", 0.5, 2.0, "kg/m³");
+    b.max_brake_force_n = t.number("max_brake_force_n", 1.0, 2e6, "N");
+    b.driven_axle_load_share = t.number_or("driven_axle_load_share", b.driven_axle_load_share, 0.01, 1.0, "");
+    b.cg_height_m = t.number_or("cg_height_m", 0.0, 0.0, 5.0, "m");
+    b.wheelbase_m = t.number_or("wheelbase_m", 0.0, b.cg_height_m > 0.0 ? 0.5 : 0.0, 20.0, "m");
+    revalidate(t.where(""), [&] { b.validate(); });
+  });
+  const std::string running_gear = one_of(v, "wheels", "tracks");
+  read_table(v, running_gear, [&](TomlTable& t) {
+    p.running_gear = running_gear == "wheels" ? read_wheels(t) : read_tracks(t);
+    revalidate(t.where(""), [&] { make_running_gear(p.running_gear); });
+  });
+  const std::string mover = one_of(v, "engine", "motor");
+  read_table(v, mover, [&](TomlTable& t) {
+    d.prime_mover = mover == "engine" ? PrimeMoverParams(read_engine(t)) : PrimeMoverParams(read_motor(t));
+    revalidate(t.where(""), [&] { make_prime_mover(d.prime_mover); });
+  });
+  read_optional_table(v, "clutch", [&](TomlTable& t) { d.clutch = read_clutch(t); });
+  read_optional_table(v, "gearbox", [&](TomlTable& t) {
+    read_gearbox(t, d.gearbox);
+    revalidate(t.where(""), [&] { d.gearbox.validate(); });
+  });
+  read_optional_table(v, "shafts", [&](TomlTable& t) {
+    d.shafts.stiffness_nm_per_rad = t.number("stiffness_nm_per_rad", 1.0, 1e9, "N·m/rad");
+    d.shafts.damping_nms_per_rad = t.number("damping_nms_per_rad", 0.0, 1e8, "N·m·s/rad");
   });
   read_table(v, "final_drive", [&](TomlTable& t) {
-    m.driveline.final_drive_ratio = t.number("ratio", 0.1, 50.0, "");
-    m.driveline.final_drive_efficiency = t.number("efficiency", 0.5, 1.0, "");
+    d.final_drive_ratio = t.number("ratio", 0.1, 50.0, "");
+    d.final_drive_efficiency = t.number("efficiency", 0.5, 1.0, "");
+  });
+  read_optional_table(v, "retarder", [&](TomlTable& t) {
+    d.retarder = RetarderParams{t.number("max_torque_nm", 0.0, 1e5, "N·m"),
+                                t.number("full_torque_speed_rpm", 1.0, 20000.0, "rpm") * kRpmToRadPerS};
+  });
+  read_optional_table(v, "regen", [&](TomlTable& t) {
+    RegenParams r;
+    r.coast_torque_nm = t.number("coast_torque_nm", 0.0, 1e5, "N·m");
+    r.cutoff_speed_mps = t.number("cutoff_speed_kmh", 0.0, 100.0, "km/h") * kKmhToMps;
+    r.full_speed_mps = t.number("full_speed_kmh", r.cutoff_speed_mps / kKmhToMps, 200.0, "km/h") * kKmhToMps;
+    d.regen = r;
   });
   read_optional_table(v, "accessories", [&](TomlTable& t) {
-    m.driveline.accessory_torque_nm = t.number_or("torque_nm", 0.0, 0.0, 1e4, "N·m");
-    revalidate(t.where("torque_nm"), [&] { m.driveline.validate(); });
+    d.accessories = read_accessories(t);
+    revalidate(t.where(t.has("torque_nm") ? "torque_nm" : ""), [&] { d.validate(); });
   });
-  read_table(v, "shift", [&](TomlTable& t) {
-    const double down_rpm = t.number("downshift_rpm", 100.0, 20000.0, "rpm");
-    const double up_rpm = t.number("upshift_rpm", down_rpm, 20000.0, "rpm");
-    check_shift_speeds(t, "downshift_rpm", down_rpm, "upshift_rpm", up_rpm, m.driveline.engine);
-    m.downshift_speed_radps = down_rpm * kRpmToRadPerS;
-    m.upshift_speed_radps = up_rpm * kRpmToRadPerS;
-  });
+  const std::unique_ptr<PrimeMover> prime_mover = make_prime_mover(d.prime_mover);
+  if (d.gearbox.kind == GearboxKind::kSingleReduction) {
+    if (v.has("shift")) throw InputError(v.where("shift"), "a vehicle with a single reduction does not shift; remove [" + v.path_of("shift") + "]");
+  } else {
+    read_table(v, "shift", [&](TomlTable& t) {
+      ShiftSchedule none;
+      none.upshift_speed_radps = none.upshift_full_load_speed_radps = t.number("upshift_rpm", 100.0, 20000.0, "rpm") * kRpmToRadPerS;
+      none.downshift_speed_radps = none.downshift_full_load_speed_radps = t.number("downshift_rpm", 100.0, 20000.0, "rpm") * kRpmToRadPerS;
+      m.shifting = read_shift_schedule(t, none, *prime_mover);
+    });
+  }
   v.finish();
-  revalidate(v.where(""), [&] { VehicleParams{m.body, m.driveline}.validate(); });
+  revalidate(v.where(""), [&] { p.validate(); });
+  if (message_catalog(m.catalog).j1939() && !std::holds_alternative<DieselEngineParams>(d.prime_mover)) {
+    throw InputError(v.where("catalog"), "the J1939 catalog reports an engine's torque in % of its reference torque; "
+                                         "a vehicle with a motor needs a catalog of its own (shuttle_ev)");
+  }
   return m;
 }
 
@@ -275,6 +465,11 @@ ScenarioSpec read_scenario(TomlTable& root) {
     duration_s = t.number_or("duration_s", 0.0, 0.0, DriveCycle::kMaxDurationS, "s");
     duration_key = t.where("duration_s");
     s.seed = static_cast<std::uint64_t>(t.integer_or("seed", 1, 0, std::numeric_limits<long long>::max()));
+    const std::string model = t.string_or("driveline", "full");
+    if (model != "full" && model != "rigid") {
+      throw InputError(t.where("driveline"), "'" + model + "' is not a driveline model; expected full or rigid");
+    }
+    s.driveline = model == "full" ? DrivelineModel::kFull : DrivelineModel::kRigid;
     if (t.has("vehicle") == root.has("vehicle")) {
       throw InputError(t.where(""), "give the vehicle either as 'scenario.vehicle = \"file.toml\"' or as an inline [vehicle] table, once");
     }
@@ -308,7 +503,9 @@ ScenarioSpec read_scenario(TomlTable& root) {
     read_sensors(t, s.sensors);
     revalidate(t.where(""), [&] { s.sensors.validate(); });
   });
-  read_optional_table(root, "bus", [&](TomlTable& t) { read_bus(t, s.bus); });
+  const MessageCatalog& catalog = message_catalog(s.vehicle.catalog);
+  s.bus = BusOptions::defaults(catalog);
+  read_optional_table(root, "bus", [&](TomlTable& t) { read_bus(t, catalog, s.bus); });
   for (TomlTable& t : root.tables("estimator")) {
     s.estimators.push_back(read_estimator(t, s.vehicle));
     for (std::size_t i = 0; i + 1 < s.estimators.size(); ++i) {
@@ -333,17 +530,24 @@ ScenarioSpec read_scenario(TomlTable& root) {
   });
   root.finish();
 
-  s.driver.mass_kg = s.vehicle.unladen_mass_kg + s.truth.payload_kg;  // the driver knows what was loaded
-  s.driver.rolling_resistance_coeff = s.vehicle.body.rolling_resistance_coeff;
-  s.driver.drag_area_m2 = s.vehicle.body.drag_area_m2;
-  s.driver.air_density_kgpm3 = s.vehicle.body.air_density_kgpm3;
-  s.driver.max_brake_force_n = s.vehicle.body.max_brake_force_n;
-  s.driver.engine_speed_per_speed.clear();
-  for (const double ratio : s.vehicle.driveline.gearbox.ratios) {
-    s.driver.engine_speed_per_speed.push_back(ratio * s.vehicle.driveline.final_drive_ratio / s.vehicle.body.wheel_radius_m);
-  }
+  fill_driver_beliefs(s);
   revalidate(root.where("driver"), [&] { s.driver.validate(); });
   return s;
+}
+
+void fill_driver_beliefs(ScenarioSpec& s) {
+  const VehicleModel& v = s.vehicle;
+  const NominalVehicle nominal = nominal_vehicle(v);
+  SpeedProfileDriverParams& d = s.driver;
+  d.mass_kg = v.unladen_mass_kg + s.truth.payload_kg;  // the driver knows what was loaded
+  d.rolling_resistance_coeff = nominal.rolling_resistance_coeff;
+  d.drag_area_m2 = nominal.drag_area_m2;
+  d.air_density_kgpm3 = nominal.air_density_kgpm3;
+  d.max_brake_force_n = v.params.total_brake_force_n();
+  d.engine_speed_per_speed.clear();
+  for (int g = 1; g <= nominal.gear_count(); ++g) d.engine_speed_per_speed.push_back(nominal.overall_ratio(g) / nominal.wheel_radius_m);
+  // Braking to a stop in first, a driver declutches a little above idle.
+  d.declutch_speed_radps = kDeclutchOverIdle * make_prime_mover(v.params.driveline.prime_mover)->idle_speed_radps();
 }
 
 ScenarioSpec load_scenario(const std::string& path) {

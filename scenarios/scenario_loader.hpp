@@ -17,6 +17,9 @@ ScenarioSpec load_scenario(const std::string& path);
 ScenarioSpec read_scenario(TomlTable& root);
 /// Reads the `vehicle` table of a vehicle file or of a scenario that inlines its vehicle.
 VehicleModel read_vehicle(TomlTable& vehicle);
+/// Fills what the driver believes of the vehicle (mass with its payload, resistances, gear ratios)
+/// from the scenario's vehicle and payload; a study calls it again when it changes the payload.
+void fill_driver_beliefs(ScenarioSpec& scenario);
 /// Resolves `path` against the folder of `file` (absolute paths stay as they are).
 std::string resolve_path(const std::string& file, const std::string& path);
 

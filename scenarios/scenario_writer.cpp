@@ -15,52 +15,154 @@
 namespace wb {
 namespace {
 
+toml::table shift_table(const ShiftSchedule& s) {
+  const double rpm = kRpmToRadPerS;
+  return toml::table{{"upshift_rpm", exact_in_units(s.upshift_speed_radps, rpm)},
+                     {"downshift_rpm", exact_in_units(s.downshift_speed_radps, rpm)},
+                     {"upshift_full_load_rpm", exact_in_units(s.upshift_full_load_speed_radps, rpm)},
+                     {"downshift_full_load_rpm", exact_in_units(s.downshift_full_load_speed_radps, rpm)},
+                     {"min_shift_interval_s", s.min_interval_s}};
+}
+
 toml::array to_array(const std::vector<double>& values, double si_per_unit = 1.0) {
   toml::array a;
   for (const double v : values) a.push_back(exact_in_units(v, si_per_unit));
   return a;
 }
 
-toml::table vehicle_table(const VehicleModel& v) {
-  const EngineParams& e = v.driveline.engine;
-  const GearboxParams& g = v.driveline.gearbox;
-  const double rpm = kRpmToRadPerS;
-  return toml::table{
-      {"name", v.name},
-      {"description", v.description},
-      {"unladen_mass_kg", v.unladen_mass_kg},
-      {"max_mass_kg", v.max_mass_kg},
-      {"body", toml::table{{"rolling_resistance_coeff", v.body.rolling_resistance_coeff},
-                           {"drag_area_m2", v.body.drag_area_m2},
-                           {"air_density_kgpm3", v.body.air_density_kgpm3},
-                           {"wheel_radius_m", v.body.wheel_radius_m},
-                           {"wheel_inertia_kgm2", v.body.wheel_inertia_kgm2},
-                           {"max_brake_force_n", v.body.max_brake_force_n}}},
-      {"engine", toml::table{{"speed_rpm", to_array(e.speed_radps, rpm)},
-                             {"full_load_torque_nm", to_array(e.full_load_torque_nm)},
-                             {"friction_torque_nm", to_array(e.friction_torque_nm)},
-                             {"idle_speed_rpm", exact_in_units(e.idle_speed_radps, rpm)},
-                             {"launch_speed_rpm", exact_in_units(e.launch_speed_radps, rpm)},
-                             {"inertia_kgm2", e.inertia_kgm2},
-                             {"reference_torque_nm", e.reference_torque_nm}}},
-      {"gearbox", toml::table{{"ratios", to_array(g.ratios)},
-                              {"efficiencies", to_array(g.efficiencies)},
-                              {"inertia_kgm2", g.inertia_kgm2},
-                              {"shift_time_s", g.shift_time_s}}},
-      {"final_drive", toml::table{{"ratio", v.driveline.final_drive_ratio},
-                                  {"efficiency", v.driveline.final_drive_efficiency}}},
-      {"accessories", toml::table{{"torque_nm", v.driveline.accessory_torque_nm}}},
-      {"shift", toml::table{{"upshift_rpm", exact_in_units(v.upshift_speed_radps, rpm)}, {"downshift_rpm", exact_in_units(v.downshift_speed_radps, rpm)}}},
-  };
+template <class... Fs>
+struct Overloaded : Fs... {
+  using Fs::operator()...;
+};
+template <class... Fs>
+Overloaded(Fs...) -> Overloaded<Fs...>;
+
+const char* gearbox_kind_name(GearboxKind kind) {
+  switch (kind) {
+    case GearboxKind::kManual: return "manual";
+    case GearboxKind::kAutomated: return "automated";
+    case GearboxKind::kSingleReduction: break;
+  }
+  return "single_reduction";
 }
 
-toml::table bus_table(const BusOptions& bus) {
+toml::table cycle_table(const AccessoryCycle& c) {
+  return toml::table{{"torque_nm", c.torque_nm}, {"period_s", c.period_s}, {"on_s", c.on_s}, {"start_s", c.start_s}};
+}
+
+toml::table vehicle_table(const VehicleModel& v) {
+  const VehicleParams& p = v.params;
+  const DrivelineParams& d = p.driveline;
+  const double rpm = kRpmToRadPerS;
+  const double per_kmh = 1.0 / kKmhToMps;  // [1/(km/h)] per [s/m]
+  toml::table t{
+      {"name", v.name},
+      {"description", v.description},
+      {"catalog", v.catalog},
+      {"unladen_mass_kg", v.unladen_mass_kg},
+      {"max_mass_kg", v.max_mass_kg},
+      {"body", toml::table{{"drag_area_m2", p.body.drag_area_m2},
+                           {"air_density_kgpm3", p.body.air_density_kgpm3},
+                           {"max_brake_force_n", p.body.max_brake_force_n},
+                           {"driven_axle_load_share", p.body.driven_axle_load_share},
+                           {"cg_height_m", p.body.cg_height_m},
+                           {"wheelbase_m", p.body.wheelbase_m}}},
+      {"final_drive", toml::table{{"ratio", d.final_drive_ratio}, {"efficiency", d.final_drive_efficiency}}},
+  };
+  std::visit(Overloaded{[&](const WheelsParams& w) {
+                          toml::table wheels{{"radius_m", w.radius_m},
+                                             {"inertia_kgm2", w.inertia_kgm2},
+                                             {"rolling_resistance_coeff", w.rolling_resistance_coeff},
+                                             {"rolling_resistance_per_kmh", exact_in_units(w.rolling_resistance_per_mps, per_kmh)}};
+                          if (w.tyre) {
+                            const MagicFormulaTyreParams& y = *w.tyre;
+                            wheels.insert("tyre", toml::table{{"peak_friction", y.peak_friction},
+                                                              {"shape", y.shape},
+                                                              {"curvature", y.curvature},
+                                                              {"slip_stiffness_per_load", y.slip_stiffness_per_load},
+                                                              {"load_sensitivity", y.load_sensitivity},
+                                                              {"nominal_load_n", y.nominal_load_n},
+                                                              {"relaxation_length_m", y.relaxation_length_m}});
+                          }
+                          t.insert("wheels", std::move(wheels));
+                        },
+                        [&](const TracksParams& k) {
+                          t.insert("tracks", toml::table{{"sprocket_radius_m", k.sprocket_radius_m},
+                                                         {"inertia_kgm2", k.inertia_kgm2},
+                                                         {"internal_resistance_coeff", k.internal_resistance_coeff},
+                                                         {"internal_resistance_per_kmh",
+                                                          exact_in_units(k.internal_resistance_per_mps, per_kmh)}});
+                        }},
+             p.running_gear);
+  std::visit(Overloaded{[&](const DieselEngineParams& e) {
+                          t.insert("engine", toml::table{{"speed_rpm", to_array(e.speed_radps, rpm)},
+                                                         {"full_load_torque_nm", to_array(e.full_load_torque_nm)},
+                                                         {"friction_torque_nm", to_array(e.friction_torque_nm)},
+                                                         {"idle_speed_rpm", exact_in_units(e.idle_speed_radps, rpm)},
+                                                         {"governor_band_rpm", exact_in_units(e.governor_band_radps, rpm)},
+                                                         {"torque_lag_s", e.torque_lag_s},
+                                                         {"inertia_kgm2", e.inertia_kgm2},
+                                                         {"reference_torque_nm", e.reference_torque_nm}});
+                        },
+                        [&](const ElectricMotorParams& m) {
+                          t.insert("motor", toml::table{{"peak_torque_nm", m.peak_torque_nm},
+                                                        {"peak_power_kw", exact_in_units(m.peak_power_w, 1e3)},
+                                                        {"regen_peak_torque_nm", m.regen_peak_torque_nm},
+                                                        {"regen_peak_power_kw", exact_in_units(m.regen_peak_power_w, 1e3)},
+                                                        {"max_speed_rpm", exact_in_units(m.max_speed_radps, rpm)},
+                                                        {"efficiency_speed_rpm", to_array(m.efficiency_speed_radps, rpm)},
+                                                        {"efficiency", to_array(m.efficiency)},
+                                                        {"torque_lag_s", m.torque_lag_s},
+                                                        {"inertia_kgm2", m.inertia_kgm2}});
+                        }},
+             d.prime_mover);
+  if (d.clutch) {
+    t.insert("clutch", toml::table{{"launch_speed_rpm", exact_in_units(d.clutch->launch_speed_radps, rpm)},
+                                   {"actuation", d.clutch->pedal_operated ? "pedal" : "automated"}});
+  }
+  const GearboxParams& g = d.gearbox;
+  t.insert("gearbox", toml::table{{"kind", gearbox_kind_name(g.kind)},
+                                  {"ratios", to_array(g.ratios)},
+                                  {"efficiencies", to_array(g.efficiencies)},
+                                  {"inertia_kgm2", g.inertia_kgm2},
+                                  {"shift_time_s", g.shift_time_s}});
+  if (d.shafts.compliant()) {
+    t.insert("shafts", toml::table{{"stiffness_nm_per_rad", d.shafts.stiffness_nm_per_rad},
+                                   {"damping_nms_per_rad", d.shafts.damping_nms_per_rad}});
+  }
+  if (d.retarder) {
+    t.insert("retarder", toml::table{{"max_torque_nm", d.retarder->max_torque_nm},
+                                     {"full_torque_speed_rpm", exact_in_units(d.retarder->full_torque_speed_radps, rpm)}});
+  }
+  if (d.regen) {
+    t.insert("regen", toml::table{{"coast_torque_nm", d.regen->coast_torque_nm},
+                                  {"cutoff_speed_kmh", exact_in_units(d.regen->cutoff_speed_mps, kKmhToMps)},
+                                  {"full_speed_kmh", exact_in_units(d.regen->full_speed_mps, kKmhToMps)}});
+  }
+  toml::table accessories{{"torque_nm", d.accessories.base_torque_nm}};
+  if (d.accessories.compressor.torque_nm > 0.0) accessories.insert("compressor", cycle_table(d.accessories.compressor));
+  if (d.accessories.fan.torque_nm > 0.0) accessories.insert("fan", cycle_table(d.accessories.fan));
+  t.insert("accessories", std::move(accessories));
+  if (p.trailer) {
+    const TrailerParams& r = *p.trailer;
+    t.insert("trailer", toml::table{{"unladen_mass_kg", r.mass_kg},
+                                    {"rolling_resistance_coeff", r.rolling_resistance_coeff},
+                                    {"rolling_resistance_per_kmh", exact_in_units(r.rolling_resistance_per_mps, per_kmh)},
+                                    {"max_brake_force_n", r.max_brake_force_n},
+                                    {"coupling_play_mm", exact_in_units(r.coupling_play_m, 1e-3)},
+                                    {"coupling_stiffness_n_per_m", r.coupling_stiffness_n_per_m},
+                                    {"coupling_damping_ns_per_m", r.coupling_damping_ns_per_m}});
+  }
+  if (g.kind != GearboxKind::kSingleReduction) t.insert("shift", shift_table(v.shifting));
+  return t;
+}
+
+toml::table bus_table(const BusOptions& bus, const MessageCatalog& catalog) {
   toml::table t;
-  for (std::size_t i = 0; i < kMessageCount; ++i) {
+  for (std::size_t i = 0; i < bus.messages.size(); ++i) {
     const MessageTiming& m = bus.messages[i];
-    t.insert(std::string(j1939_message(static_cast<MessageIndex>(i)).key),
-             toml::table{{"period_s", m.period_s}, {"phase_s", m.phase_s}, {"jitter_s", m.jitter_s},
-                         {"drop_probability", m.drop_probability}});
+    t.insert(catalog.messages()[i].key, toml::table{{"period_s", m.period_s}, {"phase_s", m.phase_s}, {"jitter_s", m.jitter_s},
+                                                    {"drop_probability", m.drop_probability}});
   }
   return t;
 }
@@ -127,9 +229,7 @@ void write_toml(std::ostream& out, const toml::table& table, const std::string& 
 }  // namespace
 
 void write_resolved_scenario(std::ostream& out, const ScenarioSpec& s) {
-  const double rpm = kRpmToRadPerS;
   const double kmh = kKmhToMps;
-  const double pct = kPercent;
   toml::array grade_pct;
   for (const double g : s.road_grade_rad) grade_pct.push_back(exact_file_value(g, grade_rad_to_pct, grade_pct_to_rad));
   toml::array estimators;
@@ -139,34 +239,44 @@ void write_resolved_scenario(std::ostream& out, const ScenarioSpec& s) {
     estimators.push_back(std::move(t));
   }
   const SpeedProfileDriverParams& d = s.driver;
+  const TruthDeviation& t = s.truth;
+  toml::table truth{{"payload_kg", t.payload_kg},
+                    {"rolling_resistance_scale", t.rolling_resistance_scale},
+                    {"drag_area_scale", t.drag_area_scale},
+                    {"driveline_efficiency_scale", t.driveline_efficiency_scale},
+                    {"gearbox_efficiency_scale", t.gearbox_efficiency_scale},
+                    {"wheel_radius_scale", t.wheel_radius_scale},
+                    {"accessory_torque_nm", t.accessory_torque_nm},
+                    {"accessory_scale", t.accessory_scale}};
+  if (t.rolling_resistance_per_mps) truth.insert("rolling_resistance_per_kmh", exact_in_units(*t.rolling_resistance_per_mps, 1.0 / kKmhToMps));
+  if (std::holds_alternative<ElectricMotorParams>(s.vehicle.params.driveline.prime_mover)) {
+    truth.insert("motor_efficiency_scale", t.motor_efficiency_scale);
+  }
+  if (t.coupling_play_m) truth.insert("coupling_play_mm", exact_in_units(*t.coupling_play_m, 1e-3));
+  toml::table driver{{"cycle", s.cycle_path},
+                     {"speed_gain_per_s", d.speed_gain_per_s},
+                     {"integral_gain_per_s2", d.integral_gain_per_s2},
+                     {"accel_window_s", d.accel_window_s},
+                     {"stop_speed_kmh", exact_in_units(d.stop_speed_mps, kmh)},
+                     {"hold_brake_demand", d.hold_brake_demand}};
+  if (d.transmission != Transmission::kSingleSpeed) {
+    for (auto&& [key, value] : shift_table(d.shifting)) driver.insert(key, value);
+  }
+  toml::table sensors;
+  for (const SensorOptionField& f : sensor_option_fields()) sensors.insert(f.key, sensor_option_file_value(s.sensors, f));
   const toml::table doc{
       {"scenario", toml::table{{"name", s.name},
                                {"tick_s", s.tick_s},
                                {"duration_s", s.duration_s},
-                               {"seed", static_cast<std::int64_t>(s.seed)}}},
+                               {"seed", static_cast<std::int64_t>(s.seed)},
+                               {"driveline", s.driveline == DrivelineModel::kFull ? "full" : "rigid"}}},
       {"vehicle", vehicle_table(s.vehicle)},
-      {"truth", toml::table{{"payload_kg", s.truth.payload_kg},
-                            {"rolling_resistance_scale", s.truth.rolling_resistance_scale},
-                            {"drag_area_scale", s.truth.drag_area_scale},
-                            {"driveline_efficiency_scale", s.truth.driveline_efficiency_scale},
-                            {"accessory_torque_nm", s.truth.accessory_torque_nm}}},
-      {"road", toml::table{{"distance_m", to_array(s.road_distance_m)}, {"grade_pct", std::move(grade_pct)}}},
-      {"driver", toml::table{{"cycle", s.cycle_path},
-                             {"speed_gain_per_s", d.speed_gain_per_s},
-                             {"integral_gain_per_s2", d.integral_gain_per_s2},
-                             {"accel_window_s", d.accel_window_s},
-                             {"upshift_rpm", exact_in_units(d.upshift_speed_radps, rpm)},
-                             {"downshift_rpm", exact_in_units(d.downshift_speed_radps, rpm)},
-                             {"min_shift_interval_s", d.min_shift_interval_s},
-                             {"stop_speed_kmh", exact_in_units(d.stop_speed_mps, kmh)},
-                             {"hold_brake_demand", d.hold_brake_demand}}},
-      {"sensors", toml::table{{"wheel_speed_sigma_kmh", exact_in_units(s.sensors.wheel_speed_sigma_mps, kmh)},
-                              {"wheel_speed_bias_kmh", exact_in_units(s.sensors.wheel_speed_bias_mps, kmh)},
-                              {"engine_speed_sigma_rpm", exact_in_units(s.sensors.engine_speed_sigma_radps, rpm)},
-                              {"actual_torque_sigma_pct", exact_in_units(s.sensors.actual_torque_sigma, pct)},
-                              {"actual_torque_bias_pct", exact_in_units(s.sensors.actual_torque_bias, pct)},
-                              {"accelerator_pedal_sigma_pct", exact_in_units(s.sensors.accelerator_pedal_sigma, pct)}}},
-      {"bus", bus_table(s.bus)},
+      {"truth", std::move(truth)},
+      {"road", toml::table{{"distance_m", to_array(s.road_distance_m)}, {"grade_pct", std::move(grade_pct)},
+                           {"surface", s.road_surface}}},
+      {"driver", std::move(driver)},
+      {"sensors", std::move(sensors)},
+      {"bus", bus_table(s.bus, message_catalog(s.vehicle.catalog))},
       {"estimator", std::move(estimators)},
       {"metrics", toml::table{{"score_after_s", s.metrics.score_after_s}}},
       {"output", toml::table{{"trace_period_s", s.trace_period_s}}},

@@ -124,7 +124,7 @@ CASES = [
     ("vehicle downshift below idle", vehicle(r"^downshift_rpm = 1100", "downshift_rpm = 400"), RUN, V + r"key 'vehicle\.shift\.downshift_rpm': 400 rpm is below the engine's idle speed"),
     ("engine speeds not increasing", vehicle(r"^speed_rpm           = \[600, 800", "speed_rpm           = [600, 500"), RUN, V + r"key 'vehicle\.engine\.speed_rpm': values must increase strictly \(entry 1\)"),
     ("idle outside the map", vehicle(r"^idle_speed_rpm = 600", "idle_speed_rpm = 500"), RUN, V + r"key 'vehicle\.engine\.idle_speed_rpm': 500 is outside \[600, 2600\] rpm"),
-    ("wheel radius of zero", vehicle(r"^wheel_radius_m = 0.50", "wheel_radius_m = 0"), RUN, V + r"key 'vehicle\.body\.wheel_radius_m': 0 is outside \[0\.1, 2\] m"),
+    ("wheel radius of zero", vehicle(r"^radius_m = 0.50", "radius_m = 0"), RUN, V + r"key 'vehicle\.wheels\.radius_m': 0 is outside \[0\.1, 2\] m"),
     ("no body", vehicle(r"^\[vehicle\.body\]", "[vehicle.bodywork]"), RUN, V + r"key 'vehicle': missing key 'vehicle\.body'"),
     ("GVW below the unladen mass", vehicle(r"^max_mass_kg = 19000", "max_mass_kg = 5000"), RUN, V + r"key 'vehicle\.max_mass_kg': 5000 is outside \[7500, 200000\] kg"),
     ("unknown engine key", vehicle(r"^inertia_kgm2 = 1.35", "inertia_kgm2 = 1.35\ninertia = 1"), RUN, V + r"key 'vehicle\.engine\.inertia': unknown key"),

@@ -1,9 +1,9 @@
 add_executable(wb_can_tests
-  j1939_catalog_test.cpp
+  message_catalog_test.cpp
   j1939_codec_test.cpp
   sensors_test.cpp
-  j1939_bus_test.cpp
-  j1939_decoder_test.cpp
+  can_bus_test.cpp
+  can_decoder_test.cpp
   candump_log_test.cpp
   dbc_writer_test.cpp)
 target_link_libraries(wb_can_tests PRIVATE wb_can Catch2::Catch2WithMain)

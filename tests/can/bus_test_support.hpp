@@ -4,10 +4,26 @@
 #include <functional>
 #include <vector>
 
-#include "can/j1939_bus.hpp"
+#include "can/can_bus.hpp"
 #include "core/truth_sample.hpp"
 
 namespace wb::test {
+
+/// The diesel vehicles' catalog the bus tests run.
+inline const MessageCatalog& truck_catalog() { return message_catalog("j1939_truck"); }
+/// Radius the tests' ECUs compute the wheel-based speed with [m].
+inline constexpr double kWheelRadiusM = 0.5;
+/// The truck catalog's default timing.
+inline BusOptions truck_bus_options() { return BusOptions::defaults(truck_catalog()); }
+/// Position of the truck catalog's message with option key `key`.
+inline std::size_t message_index(const std::string& key) { return truck_catalog().find_key(key); }
+/// Position of the truck catalog's message a frame belongs to.
+inline std::size_t message_of(const CanFrame& frame) { return truck_catalog().find(frame.id, frame.extended); }
+/// A bus of the truck catalog with the tests' calibration.
+inline CanBus truck_bus(const BusOptions& options, const SensorOptions& sensors, double reference_torque_nm,
+                        std::uint64_t seed) {
+  return CanBus(truck_catalog(), options, sensors, SensorCalibration{reference_torque_nm, kWheelRadiusM, 0.0}, seed);
+}
 
 /// A truck accelerating gently: every continuous quantity linear in time, so interpolation is exact.
 /// Sensor options with every noise off (biases stay 0): values are exact up to quantisation.
@@ -17,6 +33,8 @@ inline SensorOptions noise_free() {
   options.engine_speed_sigma_radps = 0.0;
   options.actual_torque_sigma = 0.0;
   options.accelerator_pedal_sigma = 0.0;
+  options.motor_torque_sigma_nm = 0.0;
+  options.longitudinal_accel_sigma_mps2 = 0.0;
   return options;
 }
 
@@ -24,6 +42,7 @@ inline TruthSample ramp_truth(double t_s) {
   TruthSample truth;
   truth.t_s = t_s;
   truth.speed_mps = 5.0 + 0.5 * t_s;
+  truth.wheel_speed_radps = truth.speed_mps / kWheelRadiusM;
   truth.engine_speed_radps = 100.0 + 2.0 * t_s;
   truth.engine_torque_nm = 800.0 + 10.0 * t_s;
   truth.engine_friction_torque_nm = 90.0 + 0.5 * t_s;
@@ -36,7 +55,7 @@ inline TruthSample ramp_truth(double t_s) {
 
 /// Runs bus over [0, duration_s] in ticks of tick_s; on_tick sees each tick's interval and frames.
 inline std::vector<CanFrame> run_bus(
-    J1939Bus& bus, double duration_s, double tick_s,
+    CanBus& bus, double duration_s, double tick_s,
     const std::function<void(double, double, const std::vector<CanFrame>&)>& on_tick = {}) {
   std::vector<CanFrame> all;
   std::vector<CanFrame> tick_frames;

@@ -1,4 +1,4 @@
-// wb_can_log_fixture DIR: runs a J1939Bus over a few seconds of a truth ramp (no sensor noise, with
+// wb_can_log_fixture DIR: runs the truck catalog's CanBus over a few seconds of a truth ramp (no sensor noise, with
 // jitter) and writes DIR/bus.log (candump -L), DIR/bus.dbc and DIR/expected.csv
 // (t_s,id_hex,data_hex,wheel_speed_kmh; the speed only on CCVS1 rows), for
 // check_log_with_python_can.py to compare against python-can and canmatrix.
@@ -12,7 +12,7 @@
 #include "bus_test_support.hpp"
 #include "can/candump_log.hpp"
 #include "can/dbc_writer.hpp"
-#include "can/j1939_bus.hpp"
+#include "can/can_bus.hpp"
 #include "core/units.hpp"
 
 namespace {
@@ -43,9 +43,9 @@ int main(int argc, char** argv) {
     sensors.engine_speed_sigma_radps = 0.0;
     sensors.actual_torque_sigma = 0.0;
     sensors.accelerator_pedal_sigma = 0.0;
-    wb::BusOptions options;
+    wb::BusOptions options = wb::test::truck_bus_options();
     for (wb::MessageTiming& t : options.messages) t.jitter_s = kJitterFraction * t.period_s;
-    wb::J1939Bus bus(options, sensors, kReferenceTorqueNm, kSeed);
+    wb::CanBus bus = wb::test::truck_bus(options, sensors, kReferenceTorqueNm, kSeed);
     const auto frames = wb::test::run_bus(bus, kDurationS, kTickS);
 
     std::ofstream log = open(dir + "/bus.log");
@@ -53,11 +53,11 @@ int main(int argc, char** argv) {
     for (const wb::CanFrame& f : frames) writer.write(f);
 
     std::ofstream dbc = open(dir + "/bus.dbc");
-    wb::write_dbc(dbc);
+    wb::write_dbc(dbc, wb::test::truck_catalog());
 
     std::ofstream csv = open(dir + "/expected.csv");
     csv << "t_s,id_hex,data_hex,wheel_speed_kmh\n";
-    const std::uint32_t ccvs1 = wb::j1939_can_id(wb::j1939_message(wb::MessageIndex::kCcvs1));
+    const std::uint32_t ccvs1 = wb::test::truck_catalog().messages()[wb::test::message_index("ccvs1")].can_id;
     char row[128];
     for (const wb::CanFrame& f : frames) {
       std::snprintf(row, sizeof row, "%.9f,%08X,", f.t_s, f.id);

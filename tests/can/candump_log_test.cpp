@@ -33,7 +33,7 @@ TEST_CASE("candump -L line format", "[can][candump]") {
 }
 
 TEST_CASE("candump write then read round-trips exactly", "[can][candump]") {
-  J1939Bus bus(BusOptions{}, SensorOptions{}, /* reference_torque_nm = */ 2000.0, /* run_seed = */ 3);
+  CanBus bus = test::truck_bus(test::truck_bus_options(), SensorOptions{}, /* reference_torque_nm = */ 2000.0, /* seed = */ 3);
   const auto frames = test::run_bus(bus, /* duration_s = */ 5.0, /* tick_s = */ 0.01);
   std::stringstream log;
   CandumpWriter writer(log);

@@ -4,12 +4,14 @@
 
 #include <sstream>
 
+#include "can/message_catalog.hpp"
+
 namespace wb {
 namespace {
 
 TEST_CASE("DBC carries the catalog with extended ids and J1939 attributes", "[can][dbc]") {
   std::ostringstream out;
-  write_dbc(out);
+  write_dbc(out, message_catalog("j1939_truck"));
   const std::string dbc = out.str();
   const auto has = [&dbc](const std::string& line) {
     INFO(line);
@@ -27,6 +29,24 @@ TEST_CASE("DBC carries the catalog with extended ids and J1939 attributes", "[ca
   has("BA_ \"GenMsgCycleTime\" BO_ 2364539904 20;\n");
   has("BA_ \"VFrameFormat\" BO_ 2566844672 3;\n");
   has("VAL_ 2566844672 BrakeSwitch 0 \"Released\" 1 \"Depressed\" 2 \"Error\" 3 \"NotAvailable\" ;\n");
+}
+
+TEST_CASE("the shuttle's DBC has standard ids, signed fields and no J1939 attributes", "[can][dbc]") {
+  std::ostringstream out;
+  write_dbc(out, message_catalog("shuttle_ev"));
+  const std::string dbc = out.str();
+  const auto has = [&dbc](const std::string& line) {
+    INFO(line);
+    CHECK(dbc.find(line) != std::string::npos);
+  };
+  has("BO_ 272 INV1: 8 Inverter\n");  // 0x110, no extended flag
+  has(" SG_ MotorTorque : 0|16@1- (0.1,0) [-3276.8|3276.7] \"Nm\" Vector__XXX\n");
+  has(" SG_ WheelBasedSpeed : 0|16@1+ (0.01,0) [0|655.35] \"km/h\" Vector__XXX\n");
+  has("BA_ \"GenMsgCycleTime\" BO_ 272 10;\n");
+  has("BA_ \"VFrameFormat\" BO_ 272 0;\n");
+  has("VAL_ 544 BrakePedalSwitch 0 \"Released\" 1 \"Depressed\" ;\n");
+  CHECK(dbc.find("CM_ SG_") == std::string::npos);  // no SPN comments or attributes: not J1939
+  CHECK(dbc.find("BA_ \"SPN\"") == std::string::npos);
 }
 
 }  // namespace

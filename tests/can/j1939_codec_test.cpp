@@ -4,17 +4,27 @@
 
 #include <cmath>
 
-#include "can/j1939_catalog.hpp"
+#include "can/message_catalog.hpp"
 
 namespace wb {
 namespace {
 
+// Every signal of every catalog, or of one coding.
 template <typename F>
-void for_each_signal(F f) {
-  for (const MessageSpec& message : j1939_messages()) {
-    for (std::size_t i = 0; i < message.signal_count; ++i) f(message, message.signals[i]);
+void for_each_signal(F f, const SignalCoding* only = nullptr) {
+  for (const std::string& name : catalog_names()) {
+    for (const MessageSpec& message : message_catalog(name).messages()) {
+      for (const SignalSpec& s : message.signals) {
+        if (!only || s.coding == *only) f(message, s);
+      }
+    }
   }
 }
+
+constexpr SignalCoding kJ1939 = SignalCoding::kJ1939;
+constexpr SignalCoding kPlain = SignalCoding::kPlain;
+
+const SignalSpec& engine_speed() { return *message_catalog("j1939_truck").signal(SignalId::kEngineSpeed); }
 
 TEST_CASE("J1939-71 raw codes by field length", "[can][codec]") {
   CHECK(raw_valid_max(/* bit_length = */ 8) == 0xFAu);
@@ -33,10 +43,21 @@ TEST_CASE("every signal round-trips within half its resolution", "[can][codec]")
     for (const double physical : {s.min, s.max, s.min + 0.5 * span, s.min + 0.37 * span}) {
       INFO(message.name << "." << s.name << " at " << physical);  // 0.37 of 100 % is a half step
       const std::uint64_t raw = encode_raw(s, physical);
-      CHECK(raw <= raw_valid_max(s.bit_length));
+      if (s.coding == kJ1939) CHECK(raw <= raw_valid_max(s.bit_length));
       CHECK(std::abs(decode_raw(s, raw) - physical) <= 0.5 * s.factor * (1.0 + 1e-9));
     }
   });
+}
+
+TEST_CASE("plain signed fields are two's complement", "[can][codec]") {
+  const SignalSpec& torque = *message_catalog("shuttle_ev").signal(SignalId::kMotorTorque);  // 16 bits, 0.1 N·m
+  CHECK(encode_raw(torque, -0.1) == 0xFFFFu);
+  CHECK(encode_raw(torque, -3276.8) == 0x8000u);
+  CHECK(encode_raw(torque, 3276.7) == 0x7FFFu);
+  CHECK(decode_raw(torque, 0xFFFFu) == Approx(-0.1));
+  CHECK(decode_raw(torque, 0x8000u) == Approx(-3276.8));
+  CHECK(decode_raw(torque, 0x0001u) == Approx(0.1));
+  CHECK(decode_raw(torque, encode_raw(torque, -123.44)) == Approx(-123.4));
 }
 
 TEST_CASE("values out of range saturate to the limits", "[can][codec]") {
@@ -45,9 +66,11 @@ TEST_CASE("values out of range saturate to the limits", "[can][codec]") {
     const double span = s.max - s.min;
     CHECK(decode_raw(s, encode_raw(s, s.max + 0.1 * span)) == Approx(s.max));
     CHECK(decode_raw(s, encode_raw(s, s.min - 0.1 * span)) == Approx(s.min));
-    CHECK(encode_raw(s, HUGE_VAL) == raw_valid_max(s.bit_length));
-    CHECK(encode_raw(s, -HUGE_VAL) == 0u);
+    CHECK(decode_raw(s, encode_raw(s, HUGE_VAL)) == Approx(s.max));
+    CHECK(decode_raw(s, encode_raw(s, -HUGE_VAL)) == Approx(s.min));
   });
+  for_each_signal([](const MessageSpec&, const SignalSpec& s) { CHECK(encode_raw(s, HUGE_VAL) == raw_valid_max(s.bit_length)); }, &kJ1939);
+  (void)kPlain;
 }
 
 TEST_CASE("NaN encodes as not available, error and not-available codes decode as NaN",
@@ -58,15 +81,14 @@ TEST_CASE("NaN encodes as not available, error and not-available codes decode as
     CHECK(std::isnan(decode_raw(s, raw_not_available(s.bit_length))));
     CHECK(std::isnan(decode_raw(s, raw_error(s.bit_length))));
     CHECK(std::isnan(decode_raw(s, raw_valid_max(s.bit_length) + 1)));  // reserved
-  });
-  const SignalSpec& speed = j1939_message(MessageIndex::kEec1).signals[1];
-  REQUIRE(speed.name == "EngineSpeed");
+  }, &kJ1939);
+  const SignalSpec& speed = engine_speed();
   CHECK(std::isnan(decode_raw(speed, 0xFE12u)));  // any 0xFExx is an error
   CHECK(std::isnan(decode_raw(speed, 0xFF00u)));  // any 0xFFxx is not available
 }
 
 TEST_CASE("golden frame: EEC1 engine speed 2.5 rpm is bytes 4-5 = 14 00", "[can][codec]") {
-  const SignalSpec& speed = j1939_message(MessageIndex::kEec1).signals[1];
+  const SignalSpec& speed = engine_speed();
   REQUIRE(speed.name == "EngineSpeed");
   std::array<std::uint8_t, 8> data{};
   pack_bits(data, speed.start_bit, speed.bit_length, encode_raw(speed, 2.5));

@@ -13,11 +13,15 @@ namespace {
 
 constexpr double kReferenceTorqueNm = 2000.0;
 constexpr std::uint64_t kSeed = 42;
+// The ECUs' constants: wheel-based speed from a 0.5 m radius, vehicle speed from a 10:1 motor drive.
+const SensorCalibration kCalibration{kReferenceTorqueNm, 0.5, 0.05};
 
 TruthSample cruising_truth() {
   TruthSample truth;
   truth.t_s = 3.0;
   truth.speed_mps = 20.0;
+  truth.wheel_speed_radps = 40.0;
+  truth.specific_force_mps2 = 0.3;
   truth.engine_speed_radps = 150.0;
   truth.engine_torque_nm = 600.0;
   truth.engine_friction_torque_nm = 100.0;
@@ -41,7 +45,7 @@ TEST_CASE("sensor defaults", "[can][sensors]") {
 }
 
 TEST_CASE("zero noise measures the truth exactly", "[can][sensors]") {
-  Sensors sensors(test::noise_free(), kReferenceTorqueNm, kSeed);
+  Sensors sensors(test::noise_free(), kCalibration, kSeed);
   const TruthSample truth = cruising_truth();
   CHECK(sensors.measure(SignalId::kWheelSpeed, truth) == 20.0);
   CHECK(sensors.measure(SignalId::kEngineSpeed, truth) == 150.0);
@@ -52,13 +56,25 @@ TEST_CASE("zero noise measures the truth exactly", "[can][sensors]") {
   CHECK(sensors.measure(SignalId::kBrakeSwitch, truth) == 1.0);
   CHECK(sensors.measure(SignalId::kClutchSwitch, truth) == 0.0);
   CHECK(sensors.measure(SignalId::kCurrentGear, truth) == 9.0);
+  CHECK(sensors.measure(SignalId::kMotorTorque, truth) == 700.0);  // the inverter's electromagnetic torque
+  CHECK(sensors.measure(SignalId::kLongitudinalAccel, truth) == 0.3);
+  CHECK(sensors.measure(SignalId::kVehicleSpeed, truth) == Approx(150.0 * 0.05));
+}
+
+TEST_CASE("the wheel-based speed is what the wheels turn times the calibrated radius", "[can][sensors]") {
+  // Slip or a true radius off the calibrated one shows: the vehicle moves at 20 m/s, the wheels
+  // turn at 42 rad/s (2 % slip on 0.5 m, or a 0.476 m tyre), the ECU reports 21 m/s.
+  Sensors sensors(test::noise_free(), kCalibration, kSeed);
+  TruthSample truth = cruising_truth();
+  truth.wheel_speed_radps = 42.0;
+  CHECK(sensors.measure(SignalId::kWheelSpeed, truth) == Approx(21.0));
 }
 
 TEST_CASE("biases add to the truth", "[can][sensors]") {
   SensorOptions options = test::noise_free();
   options.wheel_speed_bias_mps = 0.1;
   options.actual_torque_bias = -0.02;
-  Sensors sensors(options, kReferenceTorqueNm, kSeed);
+  Sensors sensors(options, kCalibration, kSeed);
   CHECK(sensors.measure(SignalId::kWheelSpeed, cruising_truth()) == Approx(20.1));
   CHECK(sensors.measure(SignalId::kActualEngineTorque, cruising_truth()) == Approx(0.33));
 }
@@ -73,7 +89,7 @@ TEST_CASE("noise has the configured standard deviation", "[can][sensors]") {
   options.engine_speed_sigma_radps = 2.0;
   options.actual_torque_sigma = 0.01;
   options.accelerator_pedal_sigma = 0.004;
-  Sensors sensors(options, kReferenceTorqueNm, kSeed);
+  Sensors sensors(options, kCalibration, kSeed);
   const TruthSample truth = cruising_truth();
   const struct {
     SignalId id;
@@ -101,9 +117,9 @@ TEST_CASE("noise has the configured standard deviation", "[can][sensors]") {
 }
 
 TEST_CASE("sensor noise is deterministic per seed and stream", "[can][sensors]") {
-  Sensors a(SensorOptions{}, kReferenceTorqueNm, kSeed);
-  Sensors b(SensorOptions{}, kReferenceTorqueNm, kSeed);
-  Sensors c(SensorOptions{}, kReferenceTorqueNm, kSeed + 1);
+  Sensors a(SensorOptions{}, kCalibration, kSeed);
+  Sensors b(SensorOptions{}, kCalibration, kSeed);
+  Sensors c(SensorOptions{}, kCalibration, kSeed + 1);
   const TruthSample truth = cruising_truth();
   const double first = a.measure(SignalId::kWheelSpeed, truth);
   CHECK(first == b.measure(SignalId::kWheelSpeed, truth));
@@ -124,8 +140,8 @@ TEST_CASE("invalid sensor options throw naming the option, value and range", "[c
   options = SensorOptions{};
   options.actual_torque_bias = std::nan("");
   CHECK_THROWS_AS(options.validate(), InputError);
-  CHECK_THROWS_WITH(Sensors(SensorOptions{}, /* reference_torque_nm = */ 0.0, kSeed),
-                    "reference_torque_nm = 0 is outside (0, 100000]");
+  CHECK_THROWS_WITH(Sensors(SensorOptions{}, SensorCalibration{2000.0, 0.0, 0.0}, kSeed),
+                    "calibration.wheel_radius_m = 0 is outside (0, 10]");
 }
 
 TEST_CASE("every sensor option's file range holds its default and its ends pass validate()", "[can][sensors]") {

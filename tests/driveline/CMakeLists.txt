@@ -1,3 +1,3 @@
-add_executable(wb_driveline_tests engine_test.cpp gearbox_test.cpp driveline_test.cpp)
+add_executable(wb_driveline_tests diesel_engine_test.cpp electric_motor_test.cpp accessory_load_test.cpp gearbox_test.cpp driveline_test.cpp)
 target_link_libraries(wb_driveline_tests PRIVATE wb_driveline Catch2::Catch2WithMain)
 catch_discover_tests(wb_driveline_tests)

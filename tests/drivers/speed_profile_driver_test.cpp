@@ -21,15 +21,16 @@ using Catch::Contains;
 /// A driver who knows the truck exactly, shifting as truck_4x2_19t.toml says (up 1900, down 1100 rpm).
 SpeedProfileDriverParams truck_driver(const VehicleParams& v) {
   SpeedProfileDriverParams d;
-  d.upshift_speed_radps = 1900.0 * kRpmToRadPerS;
-  d.downshift_speed_radps = 1100.0 * kRpmToRadPerS;
+  d.shifting.upshift_speed_radps = d.shifting.upshift_full_load_speed_radps = 1900.0 * kRpmToRadPerS;
+  d.shifting.downshift_speed_radps = d.shifting.downshift_full_load_speed_radps = 1100.0 * kRpmToRadPerS;
+  d.declutch_speed_radps = 1.15 * 600.0 * kRpmToRadPerS;
   d.mass_kg = v.body.mass_kg;
-  d.rolling_resistance_coeff = v.body.rolling_resistance_coeff;
+  d.rolling_resistance_coeff = test::wheels_of(v).rolling_resistance_coeff;
   d.drag_area_m2 = v.body.drag_area_m2;
   d.air_density_kgpm3 = v.body.air_density_kgpm3;
   d.max_brake_force_n = v.body.max_brake_force_n;
   for (const double ratio : v.driveline.gearbox.ratios) {
-    d.engine_speed_per_speed.push_back(ratio * v.driveline.final_drive_ratio / v.body.wheel_radius_m);
+    d.engine_speed_per_speed.push_back(ratio * v.driveline.final_drive_ratio / test::wheels_of(v).radius_m);
   }
   return d;
 }
@@ -49,7 +50,7 @@ TEST_CASE("driver parameters validate", "[speed_profile_driver]") {
     CHECK_THROWS_AS(SpeedProfileDriver(SpeedProfileDriverParams{}, cycle), InputError);
   }
   SECTION("upshift below downshift") {
-    p.upshift_speed_radps = p.downshift_speed_radps - 1.0;
+    p.shifting.upshift_speed_radps = p.shifting.downshift_speed_radps - 1.0;
     CHECK_THROWS_WITH(SpeedProfileDriver(p, cycle), Contains("driver.upshift_speed_radps"));
   }
   SECTION("NaN gain") {

@@ -8,13 +8,13 @@
 #include <string>
 
 #include "can/candump_log.hpp"
-#include "can/j1939_decoder.hpp"
+#include "can/can_decoder.hpp"
 #include "core/error.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));
   try {
-    wb::J1939Decoder decoder;
+    wb::CanDecoder decoder(wb::message_catalog("j1939_truck"));
     wb::SignalSnapshot snapshot;
     for (const wb::CanFrame& frame : wb::read_candump(in, "fuzz.log")) decoder.decode(frame, snapshot);
   } catch (const wb::InputError&) {

@@ -34,8 +34,8 @@ TEST_CASE("coast-down in neutral on a flat road follows m·dv/dt = -(F0 + c·v²
   const double v0 = 25.0;
   plant.reset(0.0, 0.0, v0);
   // In neutral the engine and gearbox are disconnected: only the wheels' inertia adds to the mass.
-  const double m = p.body.mass_kg + p.body.wheel_inertia_kgm2 / (p.body.wheel_radius_m * p.body.wheel_radius_m);
-  const double f0 = p.body.rolling_resistance_coeff * p.body.mass_kg * kGravity;
+  const double m = p.body.mass_kg + test::wheels_of(p).inertia_kgm2 / (test::wheels_of(p).radius_m * test::wheels_of(p).radius_m);
+  const double f0 = test::wheels_of(p).rolling_resistance_coeff * p.body.mass_kg * kGravity;
   const double c = 0.5 * p.body.air_density_kgpm3 * p.body.drag_area_m2;
   const double k = std::sqrt(f0 * c) / m;
   const double phase0 = std::atan(v0 * std::sqrt(c / f0));
@@ -54,7 +54,7 @@ TEST_CASE("constant tractive force on a constant grade: acceleration from the fo
           "[plant]") {
   VehicleParams p = test::truck_params();
   p.body.drag_area_m2 = 0.0;  // no speed-dependent force: the acceleration is constant
-  EngineParams& e = p.driveline.engine;
+  DieselEngineParams& e = test::engine_of(p);
   e.full_load_torque_nm.assign(e.full_load_torque_nm.size(), 650.0);
   e.friction_torque_nm.assign(e.friction_torque_nm.size(), 50.0);
   p.driveline.gearbox.shift_time_s = 0.0;
@@ -64,14 +64,14 @@ TEST_CASE("constant tractive force on a constant grade: acceleration from the fo
   const int gear = 3;
   const double ratio = p.driveline.gearbox.ratios[gear - 1] * p.driveline.final_drive_ratio;
   const double eta = p.driveline.gearbox.efficiencies[gear - 1] * p.driveline.final_drive_efficiency;
-  const double r = p.body.wheel_radius_m;
+  const double r = test::wheels_of(p).radius_m;
   // Start where the engine turns at 1500 rpm so the clutch is locked.
   const double v0 = 1500.0 * kRpmToRadPerS / ratio * r;
   plant.reset(0.0, 0.0, v0);
 
   const double traction = 650.0 * ratio * eta / r;
-  const double resistance = p.body.mass_kg * kGravity * (p.body.rolling_resistance_coeff * std::cos(grade) + std::sin(grade));
-  const double reflected = ((e.inertia_kgm2 + p.driveline.gearbox.inertia_kgm2) * ratio * ratio + p.body.wheel_inertia_kgm2) / (r * r);
+  const double resistance = p.body.mass_kg * kGravity * (test::wheels_of(p).rolling_resistance_coeff * std::cos(grade) + std::sin(grade));
+  const double reflected = ((e.inertia_kgm2 + p.driveline.gearbox.inertia_kgm2) * ratio * ratio + test::wheels_of(p).inertia_kgm2) / (r * r);
   const double expected = (traction - resistance) / (p.body.mass_kg + reflected);
   REQUIRE(expected > 0.1);
 
@@ -86,12 +86,12 @@ TEST_CASE("a locked driveline's reflected inertia is ((J_e + J_gb)·R² + J_w)/r
           "[plant]") {
   VehicleParams p = test::truck_params();
   p.body.drag_area_m2 = 0.0;
-  p.body.rolling_resistance_coeff = 0.0;
+  test::wheels_of(p).rolling_resistance_coeff = 0.0;
   p.driveline.gearbox.shift_time_s = 0.0;
   // With no resistance, only the grade decelerates: a = -m·g·sin θ / M_eff, so M_eff is measured directly.
   const double grade = std::atan(0.02);
   const Road road = Road::constant_grade(grade);
-  const double r = p.body.wheel_radius_m;
+  const double r = test::wheels_of(p).radius_m;
   const int gear = 1;
   const double ratio = p.driveline.gearbox.ratios[0] * p.driveline.final_drive_ratio;
   for (const bool locked : {true, false}) {
@@ -105,9 +105,9 @@ TEST_CASE("a locked driveline's reflected inertia is ((J_e + J_gb)·R² + J_w)/r
     const double eta = p.driveline.gearbox.efficiencies[0] * p.driveline.final_drive_efficiency;
     const double drag = locked ? s.engine_friction_torque_nm * ratio / eta / r : 0.0;
     const double m_eff = (-p.body.mass_kg * kGravity * std::sin(grade) - drag) / s.accel_mps2;
-    const double rotating = locked ? (p.driveline.engine.inertia_kgm2 + p.driveline.gearbox.inertia_kgm2) * ratio * ratio : 0.0;
+    const double rotating = locked ? (test::engine_of(p).inertia_kgm2 + p.driveline.gearbox.inertia_kgm2) * ratio * ratio : 0.0;
     CAPTURE(locked);
-    CHECK(m_eff == Approx(p.body.mass_kg + (rotating + p.body.wheel_inertia_kgm2) / (r * r)).epsilon(1e-9));
+    CHECK(m_eff == Approx(p.body.mass_kg + (rotating + test::wheels_of(p).inertia_kgm2) / (r * r)).epsilon(1e-9));
   }
 }
 
@@ -136,12 +136,12 @@ TEST_CASE("a launch slips the clutch at launch speed and then locks", "[plant]")
   c.accelerator_pedal = 0.5;
   plant.advance(c, 0.5);
   REQUIRE(plant.clutch_state() == ClutchState::kSlipping);
-  CHECK(plant.truth().engine_speed_radps == Approx(p.driveline.engine.launch_speed_radps));
+  CHECK(plant.truth().engine_speed_radps == Approx(p.driveline.clutch->launch_speed_radps));
   CHECK(plant.truth().clutch_depressed);
   plant.advance(c, 20.0);
   CHECK(plant.clutch_state() == ClutchState::kLocked);
   CHECK_FALSE(plant.truth().clutch_depressed);
-  CHECK(plant.truth().engine_speed_radps > p.driveline.engine.launch_speed_radps);
+  CHECK(plant.truth().engine_speed_radps > p.driveline.clutch->launch_speed_radps);
 }
 
 TEST_CASE("a shift interrupts the torque for the shift time", "[plant]") {
@@ -149,7 +149,7 @@ TEST_CASE("a shift interrupts the torque for the shift time", "[plant]") {
   const Road road = Road::constant_grade(0.0);
   LongitudinalPlant plant(p, road);
   const double ratio2 = p.driveline.gearbox.ratios[1] * p.driveline.final_drive_ratio;
-  plant.reset(0.0, 0.0, 1500.0 * kRpmToRadPerS / ratio2 * p.body.wheel_radius_m);
+  plant.reset(0.0, 0.0, 1500.0 * kRpmToRadPerS / ratio2 * test::wheels_of(p).radius_m);
   plant.advance(full_pedal_in(2), 0.5);
   CHECK(plant.truth().gear == 0);
   CHECK(plant.truth().accel_mps2 < 0.0);  // rolling and drag only
@@ -168,7 +168,7 @@ TEST_CASE("a pedal that jumps at every tick is integrated as accurately as a ste
   PlantOptions fine;
   fine.max_step_s = 1e-4;
   LongitudinalPlant coarse_plant(p, road), fine_plant(p, road, fine);
-  const double v0 = 1400.0 * kRpmToRadPerS / (p.driveline.gearbox.ratios[3] * p.driveline.final_drive_ratio) * p.body.wheel_radius_m;
+  const double v0 = 1400.0 * kRpmToRadPerS / (p.driveline.gearbox.ratios[3] * p.driveline.final_drive_ratio) * test::wheels_of(p).radius_m;
   coarse_plant.reset(0.0, 0.0, v0);
   fine_plant.reset(0.0, 0.0, v0);
   Controls c = full_pedal_in(4);
@@ -187,9 +187,9 @@ TEST_CASE("a pedal that jumps at every tick is integrated as accurately as a ste
 
 TEST_CASE("invalid vehicle parameters are rejected with the parameter's name", "[plant]") {
   VehicleParams p = test::truck_params();
-  p.body.wheel_radius_m = std::nan("");
+  test::wheels_of(p).radius_m = std::nan("");
   const Road road = Road::constant_grade(0.0);
-  CHECK_THROWS_WITH(LongitudinalPlant(p, road), Catch::Contains("body.wheel_radius_m"));
+  CHECK_THROWS_WITH(LongitudinalPlant(p, road), Catch::Contains("wheels.radius_m"));
   p = test::truck_params();
   p.driveline.gearbox.efficiencies.pop_back();
   CHECK_THROWS_AS(LongitudinalPlant(p, road), InputError);

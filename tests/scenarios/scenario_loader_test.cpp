@@ -49,7 +49,9 @@ TEST_CASE("a valid scenario loads with its defaults filled in", "[scenarios]") {
   REQUIRE(s.estimators.size() == 1);
   CHECK(s.estimators.front().name == "rls_mff");
   CHECK(s.estimators.front().options.size() == find_estimator("rls_mff")->options.size());
-  CHECK(s.driver.upshift_speed_radps == Approx(1900.0 * kRpmToRadPerS));
+  CHECK(s.driver.shifting.upshift_speed_radps == Approx(1900.0 * kRpmToRadPerS));
+  CHECK(s.driveline == DrivelineModel::kFull);
+  CHECK(s.road_surface == "asphalt");
 }
 
 TEST_CASE("an unknown key is reported with file, line and dotted key", "[scenarios]") {
@@ -115,7 +117,8 @@ TEST_CASE("the resolved scenario reads back to the same scenario", "[scenarios]"
   std::ostringstream again;
   write_resolved_scenario(again, b);
   CHECK(again.str() == text.str());  // a fixed point: nothing lost or changed on the way
-  CHECK(b.vehicle.driveline.engine.speed_radps == a.vehicle.driveline.engine.speed_radps);
+  CHECK(std::get<DieselEngineParams>(b.vehicle.params.driveline.prime_mover).speed_radps ==
+        std::get<DieselEngineParams>(a.vehicle.params.driveline.prime_mover).speed_radps);
   CHECK(b.estimators.front().options == a.estimators.front().options);
   CHECK(b.truth.payload_kg == a.truth.payload_kg);
 }
@@ -146,8 +149,9 @@ TEST_CASE("a message's default phase follows the period the file gives", "[scena
   // CCVS1 is catalog message 3 of 5: its phase is 4/6 of its period, also below the catalog's 0.1 s.
   test::TempDir dir;
   const ScenarioSpec s = load_scenario(dir.write("bus.toml", scenario_text("grade_pct = 1", "[bus.ccvs1]\nperiod_s = 0.05\n")));
-  CHECK(s.bus.timing(MessageIndex::kCcvs1).period_s == 0.05);
-  CHECK(s.bus.timing(MessageIndex::kCcvs1).phase_s == Approx(0.05 * 4.0 / 6.0));
+  const std::size_t ccvs1 = message_catalog("j1939_truck").find_key("ccvs1");
+  CHECK(s.bus.messages[ccvs1].period_s == 0.05);
+  CHECK(s.bus.messages[ccvs1].phase_s == Approx(0.05 * 4.0 / 6.0));
 }
 
 TEST_CASE("a directory where a file belongs is named as such", "[scenarios]") {

@@ -18,13 +18,14 @@ TEST_CASE("the unit tests' truck is the shipped vehicle file at rated payload", 
   const VehicleParams file = true_vehicle(demo_base());  // payload 11000 kg, no deviation
   const VehicleParams code = test::truck_params();
   CHECK(file.body.mass_kg == code.body.mass_kg);
-  CHECK(file.body.rolling_resistance_coeff == code.body.rolling_resistance_coeff);
+  CHECK(test::wheels_of(file).rolling_resistance_coeff == test::wheels_of(code).rolling_resistance_coeff);
   CHECK(file.body.drag_area_m2 == code.body.drag_area_m2);
-  CHECK(file.body.wheel_radius_m == code.body.wheel_radius_m);
-  CHECK(file.body.wheel_inertia_kgm2 == code.body.wheel_inertia_kgm2);
+  CHECK(test::wheels_of(file).radius_m == test::wheels_of(code).radius_m);
+  CHECK(test::wheels_of(file).inertia_kgm2 == test::wheels_of(code).inertia_kgm2);
   CHECK(file.body.max_brake_force_n == code.body.max_brake_force_n);
-  const EngineParams& fe = file.driveline.engine;
-  const EngineParams& ce = code.driveline.engine;
+  CHECK(file.driveline.clutch->launch_speed_radps == Approx(code.driveline.clutch->launch_speed_radps));
+  const DieselEngineParams& fe = test::engine_of(file);
+  const DieselEngineParams& ce = test::engine_of(code);
   REQUIRE(fe.speed_radps.size() == ce.speed_radps.size());
   for (std::size_t i = 0; i < fe.speed_radps.size(); ++i) CHECK(fe.speed_radps[i] == Approx(ce.speed_radps[i]));
   CHECK(fe.full_load_torque_nm == ce.full_load_torque_nm);
@@ -46,22 +47,31 @@ TEST_CASE("the truth departs from the nominal as the scenario says, the estimato
   s.truth.rolling_resistance_scale = 1.3;
   s.truth.drag_area_scale = 0.9;
   s.truth.driveline_efficiency_scale = 1.02;
+  s.truth.gearbox_efficiency_scale = 0.99;
+  s.truth.wheel_radius_scale = 1.03;
+  s.truth.rolling_resistance_per_mps = 2e-4;
   s.truth.accessory_torque_nm = 30.0;
   const VehicleParams truth = true_vehicle(s);
   const VehicleModel& v = s.vehicle;
+  const VehicleParams& n = v.params;
   CHECK(truth.body.mass_kg == v.unladen_mass_kg + 4000.0);
-  CHECK(truth.body.rolling_resistance_coeff == Approx(1.3 * v.body.rolling_resistance_coeff));
-  CHECK(truth.body.drag_area_m2 == Approx(0.9 * v.body.drag_area_m2));
-  CHECK(truth.driveline.final_drive_efficiency == Approx(1.02 * v.driveline.final_drive_efficiency));
-  CHECK(truth.driveline.accessory_torque_nm == Approx(v.driveline.accessory_torque_nm + 30.0));
+  CHECK(test::wheels_of(truth).rolling_resistance_coeff == Approx(1.3 * test::wheels_of(n).rolling_resistance_coeff));
+  CHECK(test::wheels_of(truth).rolling_resistance_per_mps == 2e-4);  // a speed term the nominal lacks
+  CHECK(test::wheels_of(truth).radius_m == Approx(1.03 * test::wheels_of(n).radius_m));
+  CHECK(truth.body.drag_area_m2 == Approx(0.9 * n.body.drag_area_m2));
+  CHECK(truth.driveline.final_drive_efficiency == Approx(1.02 * n.driveline.final_drive_efficiency));
+  CHECK(truth.driveline.gearbox.efficiencies[2] == Approx(0.99 * n.driveline.gearbox.efficiencies[2]));
+  CHECK(truth.driveline.accessories.base_torque_nm == Approx(n.driveline.accessories.base_torque_nm + 30.0));
 
   const NominalVehicle nominal = nominal_vehicle(v);  // what every estimator is built from
-  CHECK(nominal.rolling_resistance_coeff == v.body.rolling_resistance_coeff);
-  CHECK(nominal.drag_area_m2 == v.body.drag_area_m2);
-  CHECK(nominal.final_drive_efficiency == v.driveline.final_drive_efficiency);
+  CHECK(nominal.rolling_resistance_coeff == test::wheels_of(n).rolling_resistance_coeff);
+  CHECK(nominal.wheel_radius_m == test::wheels_of(n).radius_m);
+  CHECK(nominal.drag_area_m2 == n.body.drag_area_m2);
+  CHECK(nominal.final_drive_efficiency == n.driveline.final_drive_efficiency);
   CHECK(nominal.unladen_mass_kg == v.unladen_mass_kg);
-  CHECK(nominal.reference_torque_nm == v.driveline.engine.reference_torque_nm);
-  CHECK(nominal.gear_ratios == v.driveline.gearbox.ratios);
+  CHECK(nominal.reference_torque_nm == test::engine_of(n).reference_torque_nm);
+  CHECK(nominal.gear_ratios == n.driveline.gearbox.ratios);
+  CHECK(nominal.gear_efficiencies == n.driveline.gearbox.efficiencies);
 }
 
 TEST_CASE("an unmodelled accessory load reaches the estimator as a grade error", "[scenarios]") {

@@ -1,12 +1,12 @@
-#include "can/j1939_decoder.hpp"
+#include "can/can_decoder.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
 
 #include "bus_test_support.hpp"
-#include "can/j1939_bus.hpp"
-#include "can/j1939_catalog.hpp"
+#include "can/can_bus.hpp"
+#include "can/message_catalog.hpp"
 #include "core/units.hpp"
 
 namespace wb {
@@ -18,17 +18,14 @@ constexpr std::uint64_t kSeed = 11;
 
 // Half of each signal's resolution, in SI.
 double half_step_si(SignalId id) {
-  for (const MessageSpec& m : j1939_messages()) {
-    for (std::size_t i = 0; i < m.signal_count; ++i) {
-      if (m.signals[i].id == id) return 0.5 * m.signals[i].factor * m.signals[i].to_si;
-    }
-  }
-  return 0.0;
+  const SignalSpec* s = test::truck_catalog().signal(id);
+  return s ? 0.5 * s->factor * s->to_si : 0.0;
 }
 
 TEST_CASE("bus then decoder gives back the truth within quantisation", "[can][decoder]") {
   TruthSample truth;
   truth.speed_mps = 15.3;
+  truth.wheel_speed_radps = 15.3 / test::kWheelRadiusM;
   truth.engine_speed_radps = 1234.0 * kRpmToRadPerS;
   truth.engine_torque_nm = 523.0;
   truth.engine_friction_torque_nm = 81.0;
@@ -39,10 +36,10 @@ TEST_CASE("bus then decoder gives back the truth within quantisation", "[can][de
   TruthSample later = truth;
   later.t_s = 1.0;
 
-  J1939Bus bus(BusOptions{}, test::noise_free(), kReferenceTorqueNm, kSeed);
+  CanBus bus = test::truck_bus(test::truck_bus_options(), test::noise_free(), kReferenceTorqueNm, kSeed);
   std::vector<CanFrame> frames;
   bus.emit(truth, later, frames);
-  J1939Decoder decoder;
+  CanDecoder decoder(test::truck_catalog());
   SignalSnapshot snapshot;
   for (const CanFrame& f : frames) decoder.decode(f, snapshot);
   CHECK(decoder.unknown_frames() == 0);
@@ -71,8 +68,26 @@ TEST_CASE("bus then decoder gives back the truth within quantisation", "[can][de
   CHECK(snapshot.get(SignalId::kEngineSpeed).count == 50);  // 20 ms over 1 s
 }
 
+TEST_CASE("the shuttle's 11-bit frames decode with their signed fields", "[can][decoder]") {
+  const MessageCatalog& shuttle = message_catalog("shuttle_ev");
+  CanDecoder decoder(shuttle);
+  SignalSnapshot snapshot;
+  CanFrame inv;
+  inv.t_s = 1.25;
+  inv.id = 0x110;
+  inv.extended = false;
+  inv.data = {0x18, 0xFC, 0x10, 0x27, 0, 0, 0, 0};  // torque 0xFC18 = −1000 → −100 N·m, speed 0x2710 = 10000 rpm
+  decoder.decode(inv, snapshot);
+  CHECK(snapshot.value(SignalId::kMotorTorque) == Approx(-100.0));
+  CHECK(snapshot.value(SignalId::kEngineSpeed) == Approx(10000.0 * kRpmToRadPerS));
+  CHECK(decoder.unknown_frames() == 0);
+  inv.extended = true;  // the same id as a 29-bit frame is another frame
+  decoder.decode(inv, snapshot);
+  CHECK(decoder.unknown_frames() == 1);
+}
+
 TEST_CASE("decoder ignores the source address and counts unknown frames", "[can][decoder]") {
-  J1939Decoder decoder;
+  CanDecoder decoder(test::truck_catalog());
   SignalSnapshot snapshot;
   CanFrame ccvs;
   ccvs.t_s = 2.5;
@@ -96,7 +111,7 @@ TEST_CASE("decoder ignores the source address and counts unknown frames", "[can]
 }
 
 TEST_CASE("error codes decode as NaN, short frames leave missing signals", "[can][decoder]") {
-  J1939Decoder decoder;
+  CanDecoder decoder(test::truck_catalog());
   SignalSnapshot snapshot;
   CanFrame eec1;
   eec1.id = 0x0CF00400;

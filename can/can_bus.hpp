@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// The simulated J1939 bus: every catalog message sent at its own period, phase, jitter and drop
-/// rate, its signals sampled from the truth at the frame's own time and encoded per the catalog.
+/// The simulated bus: every message of the vehicle's catalog sent at its own period, phase, jitter
+/// and drop rate, its signals sampled from the truth at the frame's own time and encoded per the
+/// catalog.
 ///
 /// Input per tick: the truth at the tick's start and end. Output: the frames on the bus in
 /// (before.t_s, after.t_s], in time order, each stamped with its exact time (not the tick's).
@@ -11,12 +12,11 @@
 /// 0xFF (not available). Frames are generated in global time order (ties: catalog order), so the
 /// random draws, and the frame times, do not depend on the tick length.
 
-#include <array>
 #include <cstdint>
 #include <vector>
 
 #include "can/can_frame.hpp"
-#include "can/j1939_catalog.hpp"
+#include "can/message_catalog.hpp"
 #include "can/sensors.hpp"
 #include "core/random_stream.hpp"
 #include "core/truth_sample.hpp"
@@ -31,36 +31,26 @@ struct MessageTiming {
   double drop_probability = 0.0;  ///< probability a frame is lost, in [0, 1]
 };
 
-/// The default timing of catalog message i sent every `period_s`: phase (i + 1)/(kMessageCount + 1)
-/// of the period (so the messages do not all start together), no jitter, no drops.
-MessageTiming default_message_timing(MessageIndex index, double period_s);
-/// default_message_timing() at the message's catalog period.
-MessageTiming default_message_timing(MessageIndex index);
-
-/// The timing of every catalog message.
+/// The timing of every message of a catalog, in catalog order.
 struct BusOptions {
-  /// Timing per catalog message, in MessageIndex order; defaults from default_message_timing().
-  std::array<MessageTiming, kMessageCount> messages = default_timings();
+  std::vector<MessageTiming> messages;  ///< one per catalog message
 
-  /// The timing of one message.
-  MessageTiming& timing(MessageIndex index) { return messages[static_cast<std::size_t>(index)]; }
-  /// The timing of one message.
-  const MessageTiming& timing(MessageIndex index) const {
-    return messages[static_cast<std::size_t>(index)];
-  }
+  /// The default timing of a catalog: each message at its period, phase (i + 1)/(n + 1) of its
+  /// period (so the messages do not all start together), no jitter, no drops.
+  static BusOptions defaults(const MessageCatalog& catalog);
+  /// The default timing of catalog message i sent every `period_s`.
+  static MessageTiming default_timing(const MessageCatalog& catalog, std::size_t i, double period_s);
   /// Throws InputError naming the first value outside its range, e.g.
   /// "bus.ccvs1.period_s = -1 is outside (0, 10]".
-  void validate() const;
-  /// default_message_timing() of every message.
-  static std::array<MessageTiming, kMessageCount> default_timings();
+  void validate(const MessageCatalog& catalog) const;
 };
 
-/// Generates the frames of the catalog messages from the truth.
-class J1939Bus {
+/// Generates the frames of a catalog's messages from the truth.
+class CanBus {
  public:
-  /// Validates both option sets; every random stream derives from run_seed.
-  J1939Bus(const BusOptions& bus, const SensorOptions& sensors, double reference_torque_nm,
-           std::uint64_t run_seed);
+  /// Validates both option sets; every random stream derives from run_seed. `catalog` must outlive it.
+  CanBus(const MessageCatalog& catalog, const BusOptions& bus, const SensorOptions& sensors,
+         const SensorCalibration& calibration, std::uint64_t run_seed);
 
   /// Appends, in time order, the frames whose time falls in (before.t_s, after.t_s] — the first call
   /// also takes a frame at before.t_s itself (a phase of 0). Calls must cover consecutive intervals;
@@ -79,10 +69,10 @@ class J1939Bus {
   void schedule(std::size_t m);  // sets next_t_s of message m from its next_k
   void encode(std::size_t m, const TruthSample& truth, CanFrame& frame);
 
+  const MessageCatalog& catalog_;
   BusOptions options_;
   Sensors sensors_;
-  std::array<std::uint32_t, kMessageCount> can_ids_{};
-  std::array<Schedule, kMessageCount> schedule_{};
+  std::vector<Schedule> schedule_;
   RandomStream jitter_;
   RandomStream drop_;
   std::uint64_t dropped_frames_ = 0;

@@ -1,8 +1,8 @@
-#include "driveline/engine.hpp"
+#include "driveline/diesel_engine.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
-#include <utility>
 
 #include "core/error.hpp"
 #include "core/parameter_check.hpp"
@@ -10,22 +10,21 @@
 
 namespace wb {
 
-void EngineParams::validate() const {
+void DieselEngineParams::validate() const {
   check_table("engine.speed_radps", speed_radps, speed_radps.size(), /* min = */ 0.0);
   check_size("engine.full_load_torque_nm", full_load_torque_nm.size(), speed_radps.size());
   check_values("engine.full_load_torque_nm", full_load_torque_nm, 0.0, 1e5);
   check_values("engine.friction_torque_nm", friction_torque_nm, 0.0, 1e4);
   check_size("engine.friction_torque_nm", friction_torque_nm.size(), speed_radps.size());
   check_range("engine.idle_speed_radps", idle_speed_radps, speed_radps.front(), speed_radps.back());
-  check_range("engine.launch_speed_radps", launch_speed_radps, idle_speed_radps, speed_radps.back());
+  check_range("engine.governor_band_radps", governor_band_radps, 0.0, speed_radps.back());
+  check_range("engine.torque_lag_s", torque_lag_s, 0.0, 5.0);
   check_range("engine.inertia_kgm2", inertia_kgm2, 0.0, 100.0);
   check_range("engine.reference_torque_nm", reference_torque_nm, 1.0, 64255.0);
   const LinearTable full_load(speed_radps, full_load_torque_nm);
-  for (const auto& [speed, what] : {std::pair{idle_speed_radps, "idle"}, std::pair{launch_speed_radps, "launch"}}) {
-    if (!(full_load(speed) > 0.0)) {
-      throw InputError(std::string("engine.full_load_torque_nm is 0 at the ") + what + " speed (" +
-                       format_number(speed / kRpmToRadPerS) + " rpm): the engine could not run there");
-    }
+  if (!(full_load(idle_speed_radps) > 0.0)) {
+    throw InputError("engine.full_load_torque_nm is 0 at the idle speed (" +
+                     format_number(exact_in_units(idle_speed_radps, kRpmToRadPerS)) + " rpm): the engine could not run there");
   }
   // SPN 513 reports indicated torque (net + friction) in % of the reference torque, up to 125 %: a
   // reference below the map's peak / 1.25 would clip the signal every estimator reads.
@@ -41,14 +40,22 @@ void EngineParams::validate() const {
   }
 }
 
-Engine::Engine(EngineParams params)
+DieselEngine::DieselEngine(DieselEngineParams params)
     : params_((params.validate(), std::move(params))),
       full_load_(params_.speed_radps, params_.full_load_torque_nm),
       friction_(params_.speed_radps, params_.friction_torque_nm) {}
 
-double Engine::net_torque(double speed_radps, double pedal) const {
-  const double friction = friction_(speed_radps);
-  return pedal * (full_load_(speed_radps) + friction) - friction;
+double DieselEngine::shaft_torque_nm(double speed_radps, double demand) const {
+  const double band = params_.governor_band_radps;
+  const double governor = band > 0.0 ? std::clamp((params_.idle_speed_radps + band - speed_radps) / band, 0.0, 1.0) : 0.0;
+  if (std::isnan(speed_radps)) return speed_radps;
+  const LinearTable::Position at = full_load_.locate(speed_radps);  // both maps share their breakpoints
+  const double friction = friction_.at(at);
+  return std::max(demand, governor) * (full_load_.at(at) + friction) - friction;
+}
+
+double DieselEngine::internal_loss_torque_nm(double speed_radps, double /*shaft_torque_nm*/) const {
+  return friction_(speed_radps);
 }
 
 }  // namespace wb

@@ -1,0 +1,232 @@
+#include "can/message_catalog.hpp"
+
+#include <cctype>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <utility>
+
+#include "core/error.hpp"
+#include "core/units.hpp"
+
+namespace wb {
+namespace {
+
+// J1939-71 valid ranges: a 1-byte field 0..250 (0xFA), a 2-byte field 0..64255 (0xFAFF).
+constexpr double kByteValidMax = 250.0;
+constexpr double kWordValidMax = 64255.0;
+constexpr double kPercentOffset = -125.0;  // SPN 513, 514: 1 %/bit, −125 % offset
+constexpr double kGearOffset = -125.0;     // SPN 523: 1 gear/bit, −125 offset
+constexpr double kEngineSpeedFactor = 0.125;         // SPN 190 [rpm/bit]
+constexpr double kWheelSpeedFactor = 1.0 / 256.0;    // SPN 84 [km/h per bit]
+constexpr double kPedalFactor = 0.4;                 // SPN 91 [%/bit]
+// A function, not a namespace-scope std::string: catalogs may be built during another file's static
+// initialisation.
+std::array<std::string, 2> pedal_states() { return {"Released", "Depressed"}; }
+constexpr std::uint32_t kPgnMask = 0x3FFFF;      // EDP, DP, PF, PS
+constexpr std::uint32_t kPdu1PgnMask = 0x3FF00;  // PDU1: PS is a destination address
+constexpr std::uint32_t kPdu2FirstPf = 240;
+
+SignalSpec j1939_signal(std::string name, int spn, int start_bit, int bit_length, double factor, double offset,
+                        double max, std::string unit, SignalId id, double to_si) {
+  SignalSpec s;
+  s.name = std::move(name);
+  s.spn = spn;
+  s.start_bit = start_bit;
+  s.bit_length = bit_length;
+  s.factor = factor;
+  s.offset = offset;
+  s.min = offset;
+  s.max = max;
+  s.unit = std::move(unit);
+  s.id = id;
+  s.to_si = to_si;
+  return s;
+}
+
+SignalSpec j1939_switch(std::string name, int spn, int start_bit, SignalId id) {
+  SignalSpec s = j1939_signal(std::move(name), spn, start_bit, 2, 1.0, 0.0, 1.0, "", id, 1.0);
+  s.state_names = pedal_states();
+  return s;
+}
+
+MessageSpec j1939_message(std::string name, std::string description, std::uint32_t pgn, std::uint8_t priority,
+                          std::uint8_t source_address, std::string transmitter, double period_s,
+                          std::vector<SignalSpec> signals) {
+  MessageSpec m;
+  m.key = name;
+  for (char& c : m.key) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  m.name = std::move(name);
+  m.description = std::move(description);
+  m.pgn = pgn;
+  m.can_id = j1939_can_id(priority, pgn, source_address);
+  m.extended = true;
+  m.transmitter = std::move(transmitter);
+  m.period_s = period_s;
+  m.signals = std::move(signals);
+  return m;
+}
+
+// The diesel vehicles' J1939 bus ([J1939-71]; bytes there are 1-based).
+MessageCatalog make_j1939_truck() {
+  return MessageCatalog(
+      "j1939_truck", true,
+      {j1939_message("EEC1", "Electronic Engine Controller 1", 61444, 3, 0x00, "Engine", 0.020,
+                     {j1939_signal("ActualEnginePercentTorque", 513, 16, 8, 1.0, kPercentOffset,
+                                   kPercentOffset + kByteValidMax, "%", SignalId::kActualEngineTorque, kPercent),
+                      j1939_signal("EngineSpeed", 190, 24, 16, kEngineSpeedFactor, 0.0, kEngineSpeedFactor * kWordValidMax,
+                                   "rpm", SignalId::kEngineSpeed, kRpmToRadPerS)}),
+       j1939_message("EEC2", "Electronic Engine Controller 2", 61443, 3, 0x00, "Engine", 0.050,
+                     {j1939_signal("AccelPedalPos1", 91, 8, 8, kPedalFactor, 0.0, kPedalFactor * kByteValidMax, "%",
+                                   SignalId::kAcceleratorPedal, kPercent)}),
+       j1939_message("EEC3", "Electronic Engine Controller 3", 65247, 6, 0x00, "Engine", 0.250,
+                     {j1939_signal("NominalFrictionPercentTorque", 514, 0, 8, 1.0, kPercentOffset,
+                                   kPercentOffset + kByteValidMax, "%", SignalId::kNominalFrictionTorque, kPercent)}),
+       j1939_message("CCVS1", "Cruise Control/Vehicle Speed 1", 65265, 6, 0x00, "Engine", 0.100,
+                     {j1939_signal("WheelBasedVehicleSpeed", 84, 8, 16, kWheelSpeedFactor, 0.0,
+                                   kWheelSpeedFactor * kWordValidMax, "km/h", SignalId::kWheelSpeed, kKmhToMps),
+                      j1939_switch("BrakeSwitch", 597, 28, SignalId::kBrakeSwitch),
+                      j1939_switch("ClutchSwitch", 598, 30, SignalId::kClutchSwitch)}),
+       j1939_message("ETC2", "Electronic Transmission Controller 2", 61445, 6, 0x03, "Transmission", 0.100,
+                     {j1939_signal("TransCurrentGear", 523, 24, 8, 1.0, kGearOffset, kGearOffset + kByteValidMax, "",
+                                   SignalId::kCurrentGear, 1.0)})});
+}
+
+SignalSpec plain_signal(std::string name, int start_bit, int bit_length, bool is_signed, double factor, std::string unit,
+                        SignalId id, double to_si) {
+  SignalSpec s;
+  s.name = std::move(name);
+  s.start_bit = start_bit;
+  s.bit_length = bit_length;
+  s.coding = SignalCoding::kPlain;
+  s.is_signed = is_signed;
+  s.factor = factor;
+  // The whole field in steps of the factor, as the decimals a DBC shows (32768·0.1 is 3276.8, not
+  // the 3276.8000000000002 of the product).
+  const auto decimal = [](double x) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.10g", x);
+    return std::strtod(text, nullptr);
+  };
+  const double top = static_cast<double>((std::uint64_t{1} << (is_signed ? bit_length - 1 : bit_length)) - 1);
+  s.min = is_signed ? decimal(-(top + 1.0) * factor) : 0.0;
+  s.max = decimal(top * factor);
+  s.unit = std::move(unit);
+  s.id = id;
+  s.to_si = to_si;
+  return s;
+}
+
+MessageSpec plain_message(std::string name, std::string description, std::uint32_t can_id, std::string transmitter,
+                          double period_s, std::vector<SignalSpec> signals) {
+  MessageSpec m;
+  m.key = name;
+  for (char& c : m.key) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  m.name = std::move(name);
+  m.description = std::move(description);
+  m.can_id = can_id;
+  m.extended = false;
+  m.transmitter = std::move(transmitter);
+  m.period_s = period_s;
+  m.signals = std::move(signals);
+  return m;
+}
+
+// The electric shuttle's own bus: the signals and cycle times of [Shuttle 2024] Table 2.4 (motor
+// torque 10 ms, wheel-based speed 20 ms, vehicle speed and longitudinal acceleration 100 ms) and
+// the brake pedal its estimators gate on. Identifiers, layout and scaling are this project's (the
+// thesis does not give them): 11-bit ids, Intel fields, resolutions finer than the signals' noise.
+MessageCatalog make_shuttle_ev() {
+  SignalSpec brake = plain_signal("BrakePedalSwitch", 16, 1, false, 1.0, "", SignalId::kBrakeSwitch, 1.0);
+  brake.state_names = pedal_states();
+  return MessageCatalog(
+      "shuttle_ev", false,
+      {plain_message("INV1", "Inverter: motor torque and speed", 0x110, "Inverter", 0.010,
+                     {plain_signal("MotorTorque", 0, 16, true, 0.1, "Nm", SignalId::kMotorTorque, 1.0),
+                      plain_signal("MotorSpeed", 16, 16, true, 1.0, "rpm", SignalId::kEngineSpeed, kRpmToRadPerS)}),
+       plain_message("BCU1", "Brake controller: wheel-based speed and brake pedal", 0x220, "BrakeECU", 0.020,
+                     {plain_signal("WheelBasedSpeed", 0, 16, false, 0.01, "km/h", SignalId::kWheelSpeed, kKmhToMps), brake}),
+       plain_message("VCU1", "Vehicle controller: speed from the motor, accelerator pedal", 0x330, "EVCU", 0.100,
+                     {plain_signal("VehicleSpeed", 0, 16, false, 0.01, "km/h", SignalId::kVehicleSpeed, kKmhToMps),
+                      plain_signal("AccelPedal", 16, 8, false, 0.4, "%", SignalId::kAcceleratorPedal, kPercent)}),
+       plain_message("BCU2", "Brake controller: longitudinal acceleration", 0x340, "BrakeECU", 0.100,
+                     {plain_signal("LongitudinalAccel", 0, 16, true, 0.001, "m/s2", SignalId::kLongitudinalAccel, 1.0)})});
+}
+
+}  // namespace
+
+MessageCatalog::MessageCatalog(std::string name, bool j1939, std::vector<MessageSpec> messages)
+    : name_(std::move(name)), j1939_(j1939), messages_(std::move(messages)) {
+  for (const MessageSpec& m : messages_) {
+    WB_CHECK(m.extended ? m.can_id <= 0x1FFFFFFFu : m.can_id <= 0x7FFu, "message '" + m.name + "': identifier out of range");
+    WB_CHECK(!j1939_ || (m.pgn >> 8 & 0xFF) >= kPdu2FirstPf, "message '" + m.name + "': J1939 catalog PGNs are PDU2");
+    for (const SignalSpec& s : m.signals) {
+      WB_CHECK(s.start_bit >= 0 && s.bit_length > 0 && s.start_bit + s.bit_length <= 64, "signal '" + s.name + "' outside the payload");
+    }
+  }
+}
+
+std::size_t MessageCatalog::find(std::uint32_t can_id, bool extended) const {
+  for (std::size_t i = 0; i < messages_.size(); ++i) {
+    const MessageSpec& m = messages_[i];
+    if (m.extended != extended) continue;
+    // J1939: the same PGN from any source address (and any destination, for PDU1).
+    if (j1939_ ? pgn_of_can_id(can_id) == m.pgn : can_id == m.can_id) return i;
+  }
+  return kNone;
+}
+
+std::size_t MessageCatalog::find_key(const std::string& key) const {
+  for (std::size_t i = 0; i < messages_.size(); ++i) {
+    if (messages_[i].key == key) return i;
+  }
+  return kNone;
+}
+
+const SignalSpec* MessageCatalog::signal(SignalId id) const {
+  for (const MessageSpec& m : messages_) {
+    for (const SignalSpec& s : m.signals) {
+      if (s.id == id) return &s;
+    }
+  }
+  return nullptr;
+}
+
+namespace {
+
+const std::map<std::string, MessageCatalog>& all_catalogs() {
+  static const std::map<std::string, MessageCatalog> catalogs = [] {
+    std::map<std::string, MessageCatalog> all;
+    for (MessageCatalog c : {make_j1939_truck(), make_shuttle_ev()}) all.emplace(c.name(), std::move(c));
+    return all;
+  }();
+  return catalogs;
+}
+
+}  // namespace
+
+const MessageCatalog& message_catalog(const std::string& name) {
+  const auto it = all_catalogs().find(name);
+  if (it != all_catalogs().end()) return it->second;
+  std::string known;
+  for (const std::string& n : catalog_names()) known += (known.empty() ? "" : ", ") + n;
+  throw InputError("unknown message catalog '" + name + "'; known catalogs: " + known);
+}
+
+std::vector<std::string> catalog_names() {
+  std::vector<std::string> names;
+  for (const auto& entry : all_catalogs()) names.push_back(entry.first);
+  return names;
+}
+
+std::uint32_t j1939_can_id(std::uint8_t priority, std::uint32_t pgn, std::uint8_t source_address) {
+  return std::uint32_t{priority} << 26 | pgn << 8 | source_address;
+}
+
+std::uint32_t pgn_of_can_id(std::uint32_t can_id) {
+  const std::uint32_t pgn = can_id >> 8 & kPgnMask;
+  const std::uint32_t pf = pgn >> 8 & 0xFF;
+  return pf < kPdu2FirstPf ? pgn & kPdu1PgnMask : pgn;
+}
+
+}  // namespace wb
