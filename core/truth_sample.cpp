@@ -21,6 +21,8 @@ TruthSample interpolate_truth(const TruthSample& a, const TruthSample& b, double
   out.shaft_torque_nm = lerp(a.shaft_torque_nm, b.shaft_torque_nm);
   out.accessory_torque_nm = lerp(a.accessory_torque_nm, b.accessory_torque_nm);
   out.retarder_force_n = lerp(a.retarder_force_n, b.retarder_force_n);
+  out.regen_force_n = lerp(a.regen_force_n, b.regen_force_n);
+  out.friction_brake_force_n = lerp(a.friction_brake_force_n, b.friction_brake_force_n);
   out.coupling_force_n = lerp(a.coupling_force_n, b.coupling_force_n);
   out.accelerator_pedal = lerp(a.accelerator_pedal, b.accelerator_pedal);
   out.brake_demand = lerp(a.brake_demand, b.brake_demand);

@@ -27,6 +27,8 @@ struct TruthSample {
   double shaft_torque_nm = 0.0;         ///< torque the driveline puts on the driven wheels [N·m]
   double accessory_torque_nm = 0.0;     ///< torque the accessories take at the crank [N·m]
   double retarder_force_n = 0.0;        ///< braking force of the retarder [N]
+  double regen_force_n = 0.0;           ///< braking force the motor regenerates for the brake pedal [N] (coast regeneration is in the torque)
+  double friction_brake_force_n = 0.0;  ///< braking force of the friction brakes, trailer's included [N]
   double coupling_force_n = 0.0;        ///< force in the trailer coupling, positive pulling [N]
   double accelerator_pedal = 0.0;       ///< pedal position [0, 1]
   double brake_demand = 0.0;            ///< service brake demand [0, 1]

@@ -34,8 +34,8 @@ void DrivelineParams::validate() const {
     }
   }
   if (idle > 0.0 && accessories.peak_torque_nm() >= mover->max_torque_nm(idle)) {
-    throw InputError("accessory_torque_nm = " + format_number(accessories.peak_torque_nm()) + " N·m is not below the full-load " +
-                     "torque at idle (" + format_number(mover->max_torque_nm(idle)) + " N·m): the engine could not idle with its accessories");
+    throw InputError("the accessories take up to " + format_number(accessories.peak_torque_nm()) + " N·m at once, not below the " +
+                     "full-load torque at idle (" + format_number(mover->max_torque_nm(idle)) + " N·m): the engine could not idle with them");
   }
   if (retarder) {
     check_range("retarder.max_torque_nm", retarder->max_torque_nm, 0.0, 1e5);

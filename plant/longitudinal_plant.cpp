@@ -18,28 +18,38 @@ constexpr std::uint32_t kRootClutchLock = 1;     // a slipping clutch reaches la
 constexpr std::uint32_t kRootEngineIdle = 2;     // a locked clutch would drag the engine below idle (ω_in − idle)
 constexpr std::uint32_t kRootCouplingEnter = 3;  // the trailer takes up the play (p/2 − |x| falls to 0)
 constexpr std::uint32_t kRootCouplingLeave = 4;  // the coupling enters its play again (|x| − p/2)
-constexpr std::size_t kRootCount = 5;
+constexpr std::uint32_t kRootBreakaway = 5;      // at rest, the drive beats what holds the vehicle
+constexpr std::size_t kRootCount = 6;
 // Relative margin so a state reached exactly at a root is taken as past it.
 constexpr double kRootMargin = 1e-6;
+// A lagged demand this close to the pedal has settled.
+constexpr double kSettledLag = 1e-9;
 // A span shorter than this (a shift ending a hair before the tick) is stepped over [s].
 constexpr double kNegligibleSpan_s = 1e-9;
 // Largest |λ·h| of a step: about 12 steps per period of the fastest mode, RK4's error per period
 // below 1e-4 of its amplitude.
 constexpr double kMaxStepPhase = 0.5;
 
+// Largest |λ| of λ² + c·λ + k = 0 (a spring k and damper c per unit of the two bodies' inverse
+// inertias): √k for an underdamped pair, the faster real root of an overdamped one.
+double fastest_mode_rate(double k, double c) {
+  const double discriminant = 0.25 * c * c - k;
+  return discriminant <= 0.0 ? std::sqrt(k) : 0.5 * c + std::sqrt(discriminant);
+}
+
 bool fired(const AdvanceOutcome& outcome, std::uint32_t root) { return (outcome.events >> root & 1u) != 0; }
 
 // The ledger as integrated states, in one fixed order; discrete_j last (it changes only at events).
-constexpr std::size_t kEnergyTerms = 13;
+constexpr std::size_t kEnergyTerms = 14;
 using EnergyArray = std::array<double, kEnergyTerms>;
 
 EnergyArray to_array(const EnergyLedger& e) {
-  return {e.prime_mover_j, e.accessories_j, e.clutch_slip_j, e.gears_j, e.shaft_damping_j, e.tyre_slip_j, e.rolling_j,
-          e.aero_j, e.friction_brakes_j, e.retarder_j, e.coupling_damping_j, e.potential_j, e.discrete_j};
+  return {e.prime_mover_j, e.regenerated_j, e.accessories_j, e.clutch_slip_j, e.gears_j, e.shaft_damping_j, e.tyre_slip_j,
+          e.rolling_j, e.aero_j, e.friction_brakes_j, e.retarder_j, e.coupling_damping_j, e.potential_j, e.discrete_j};
 }
 
 EnergyLedger from_array(const double* a) {
-  return {a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8], a[9], a[10], a[11], a[12]};
+  return {a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8], a[9], a[10], a[11], a[12], a[13]};
 }
 
 }  // namespace
@@ -100,7 +110,7 @@ struct LongitudinalPlant::Evaluation {
   double input_accel = 0.0;        // ω̇_in
   double slip_rate = 0.0;          // κ̇
   double lag_rate = 0.0;           // ḋ
-  double rolling_n = 0.0, aero_n = 0.0, grade_n = 0.0, brake_n = 0.0, retarder_n = 0.0;
+  double rolling_n = 0.0, aero_n = 0.0, grade_n = 0.0, brake_n = 0.0, retarder_n = 0.0, regen_n = 0.0;
   double coupling_n = 0.0;         // F_c, positive pulling the trailer
   double trailer_rolling_n = 0.0, trailer_grade_n = 0.0, trailer_brake_n = 0.0;
   double mass_kg = 0.0;            // the body the driveline pushes (with a rigid trailer)
@@ -207,16 +217,15 @@ LongitudinalPlant::Evaluation LongitudinalPlant::evaluate(const double* y, Energ
 
   // Brakes: the endurance brake (regeneration or retarder) first, the friction brakes the rest.
   const double demanded_n = controls_.brake_demand * params_.total_brake_force_n();
-  double regen_n = 0.0;  // braking force the motor takes at the wheels
+  double& regen_n = e.regen_n;  // braking force the motor takes at the wheels
   double coast_nm = 0.0; // the motor's coast regeneration at its shaft
   const double regen_share = is_connected ? driveline_.regen_share(v) : 0.0;
   if (regen_share > 0.0) {
+    // Released pedal: the coast torque; the brake pedal's share comes from what capacity is left.
     const double capacity_nm = mover.regen_capacity_nm(e.input_speed) * regen_share;
-    const double capacity_n = -driveline_.wheel_torque_nm(-capacity_nm, gear) / r;  // at the wheels, losses taken
-    regen_n = std::min(demanded_n, capacity_n);
-    if (controls_.accelerator_pedal <= 0.0 && controls_.brake_demand <= 0.0) {
-      coast_nm = std::min(params_.driveline.regen->coast_torque_nm * regen_share, capacity_nm);
-    }
+    if (controls_.accelerator_pedal <= 0.0) coast_nm = std::min(params_.driveline.regen->coast_torque_nm * regen_share, capacity_nm);
+    const double left_n = -driveline_.wheel_torque_nm(-(capacity_nm - coast_nm), gear) / r;  // at the wheels, losses taken
+    regen_n = std::min(demanded_n, left_n);
   }
   e.retarder_n = std::min(demanded_n - regen_n, driveline_.retarder_capacity_nm(e.wheel_speed) / r);
   const double friction_n = demanded_n - regen_n - e.retarder_n;
@@ -298,6 +307,7 @@ LongitudinalPlant::Evaluation LongitudinalPlant::evaluate(const double* y, Energ
     EnergyLedger& p = *power;
     if (is_connected) {
       p.prime_mover_j = (mode_.clutch == ClutchState::kSlipping ? e.clutch_torque + accessory : e.pm_torque) * e.pm_speed;
+      p.regenerated_j = std::max(0.0, -p.prime_mover_j);
       p.accessories_j = accessory * e.pm_speed;
       p.clutch_slip_j = e.clutch_torque * (e.pm_speed - e.input_speed);
       p.gears_j = is_compliant ? (driveline_.input_torque_nm(e.wheel_torque, gear) - e.wheel_torque / ratio) * e.input_speed
@@ -324,18 +334,21 @@ void LongitudinalPlant::calc_derivatives(double /*t*/, const double* y, double* 
   const bool with_energy = L.energy >= 0;
   EnergyLedger power;
   const Evaluation e = evaluate(y, with_energy ? &power : nullptr);
+  // At rest the brakes and the rolling resistance hold the body (and the trailer) still; the
+  // driveline behind it moves: the lag follows the pedal, the input winds the shafts up.
+  const bool moving = !at_rest_;
   ydot[Layout::kS] = y[Layout::kV];
-  ydot[Layout::kV] = e.accel;
+  ydot[Layout::kV] = moving ? e.accel : 0.0;
   if (L.lag >= 0) ydot[L.lag] = e.lag_rate;
   if (L.input >= 0) {
     const bool active = compliant(mode_);
     ydot[L.input] = active ? e.input_accel : 0.0;
     ydot[L.twist] = active ? e.twist_rate : 0.0;
   }
-  if (L.slip >= 0) ydot[L.slip] = e.slip_rate;
+  if (L.slip >= 0) ydot[L.slip] = moving ? e.slip_rate : 0.0;
   if (L.trailer_dynamic()) {
     ydot[L.offset] = y[Layout::kV] - y[L.trailer_v];
-    ydot[L.trailer_v] = e.trailer_accel;
+    ydot[L.trailer_v] = moving ? e.trailer_accel : 0.0;
   }
   if (with_energy) {
     EnergyArray rates = to_array(power);
@@ -346,7 +359,8 @@ void LongitudinalPlant::calc_derivatives(double /*t*/, const double* y, double* 
 
 void LongitudinalPlant::calc_roots(double /*t*/, const double* y, double* g) const {
   const double input = input_speed_radps(y, mode_);
-  g[kRootStandstill] = y[Layout::kV];
+  g[kRootStandstill] = at_rest_ ? 1.0 : y[Layout::kV];
+  g[kRootBreakaway] = at_rest_ ? hold_margin_n(y) : 1.0;
   g[kRootClutchLock] = mode_.clutch == ClutchState::kSlipping ? params_.driveline.clutch->launch_speed_radps - input : 1.0;
   const double idle = driveline_.prime_mover().idle_speed_radps();
   g[kRootEngineIdle] = mode_.clutch == ClutchState::kLocked && params_.driveline.clutch && idle > 0.0 ? input - idle : 1.0;
@@ -425,12 +439,22 @@ void LongitudinalPlant::set_rest() {
   book_discrete(before);
 }
 
-bool LongitudinalPlant::stays_at_rest() const {
-  std::array<double, kMaxStates> y = y_;
-  y[Layout::kV] = 0.0;
-  const Evaluation e = evaluate(y.data(), nullptr);
+double LongitudinalPlant::hold_margin_n(const double* y) const {
+  std::array<double, kMaxStates> at_rest;
+  std::copy(y, y + layout_->count, at_rest.begin());
+  at_rest[Layout::kV] = 0.0;
+  const Evaluation e = evaluate(at_rest.data(), nullptr);
   const double hold = e.rolling_n + e.trailer_rolling_n + e.brake_n + e.trailer_brake_n + e.retarder_n;
-  return e.wheel_torque / running_gear_->radius_m() - e.grade_n - e.trailer_grade_n <= hold;
+  return hold - (e.wheel_torque / running_gear_->radius_m() - e.grade_n - e.trailer_grade_n);
+}
+
+bool LongitudinalPlant::rest_is_steady() {
+  if (compliant(mode_) || (options_.track_energy && mode_.connected())) return false;
+  if (layout_->lag < 0) return true;
+  double& lag = y_[static_cast<std::size_t>(layout_->lag)];
+  if (std::abs(lag - controls_.accelerator_pedal) > kSettledLag) return false;
+  lag = controls_.accelerator_pedal;  // settled: nothing left to integrate
+  return true;
 }
 
 double LongitudinalPlant::step_limit_s() const {
@@ -447,12 +471,12 @@ double LongitudinalPlant::step_limit_s() const {
     const double j2 = m * r * r + running_gear_->inertia_kgm2();
     const double inverse = 1.0 / j1 + 1.0 / j2;
     const ShaftParams& shaft = params_.driveline.shafts;
-    rate = std::max(rate, std::sqrt(shaft.stiffness_nm_per_rad * inverse) + shaft.damping_nms_per_rad * inverse);
+    rate = std::max(rate, fastest_mode_rate(shaft.stiffness_nm_per_rad * inverse, shaft.damping_nms_per_rad * inverse));
   }
   if (layout_->trailer_dynamic()) {
     const TrailerParams& t = *params_.trailer;
     const double inverse = 1.0 / m + 1.0 / t.mass_kg;
-    rate = std::max(rate, std::sqrt(t.coupling_stiffness_n_per_m * inverse) + t.coupling_damping_ns_per_m * inverse);
+    rate = std::max(rate, fastest_mode_rate(t.coupling_stiffness_n_per_m * inverse, t.coupling_damping_ns_per_m * inverse));
   }
   if (layout_->lag >= 0) rate = std::max(rate, 1.0 / driveline_.prime_mover().torque_lag_s());
   if (layout_->slip >= 0) rate = std::max(rate, std::max(y_[Layout::kV], 0.0) / running_gear_->relaxation_length_m());
@@ -472,11 +496,12 @@ void LongitudinalPlant::advance(const Controls& controls, double t_end_s) {
     double t_stop = std::min(t_end_s, driveline_.accessories().next_change_s(t_));
     if (gearbox.shifting()) t_stop = std::min(t_stop, gearbox.shift_end_s());
     if (at_rest_) {
-      if (stays_at_rest()) {
+      if (hold_margin_n(y_.data()) < 0.0) {
+        at_rest_ = false;
+      } else if (rest_is_steady()) {
         t_ = t_stop;
         continue;
       }
-      at_rest_ = false;
     }
     if (t_stop - t_ <= kNegligibleSpan_s) {  // a shift ending a hair before the tick: nothing moves in it
       t_ = t_stop;
@@ -490,6 +515,7 @@ void LongitudinalPlant::advance(const Controls& controls, double t_end_s) {
     if (outcome.events == 0) continue;
     ++events_;
     if (fired(outcome, kRootStandstill)) set_rest();
+    if (fired(outcome, kRootBreakaway)) at_rest_ = false;
     if (fired(outcome, kRootClutchLock)) change_mode(Mode{mode_.gear, ClutchState::kLocked});
     if (fired(outcome, kRootEngineIdle)) {
       change_mode(Mode{mode_.gear, controls_.accelerator_pedal > 0.0 ? ClutchState::kSlipping : ClutchState::kOpen});
@@ -517,6 +543,8 @@ TruthSample LongitudinalPlant::truth() const {
   s.shaft_torque_nm = e.wheel_torque;
   s.accessory_torque_nm = accessory_nm_;
   s.retarder_force_n = e.retarder_n;
+  s.regen_force_n = e.regen_n;
+  s.friction_brake_force_n = e.brake_n + e.trailer_brake_n;
   s.coupling_force_n = e.coupling_n;
   s.accelerator_pedal = controls_.accelerator_pedal;
   s.brake_demand = controls_.brake_demand;

@@ -33,7 +33,8 @@
 /// The rigid model (DrivelineModel::kRigid) is the estimators' textbook equation: rigid shafts, no
 /// torque lag, no slip, the trailer a rigid part of the body.
 /// The vehicle does not roll backwards: at standstill, rolling resistance and brake hold it until
-/// the driving force beats them.
+/// the driving force beats them (a root). While it stands, the driveline behind the wheels still
+/// moves: the lag follows the pedal and a slipping clutch winds the shafts up against the held wheels.
 
 #include <array>
 #include <memory>
@@ -65,7 +66,8 @@ enum class ClutchState { kOpen, kSlipping, kLocked };
 
 /// Where the energy went, integrated over the run [J] (PlantOptions::track_energy).
 struct EnergyLedger {
-  double prime_mover_j = 0.0;      ///< work of the engine or motor at its shaft (negative when regenerating)
+  double prime_mover_j = 0.0;      ///< work of the engine or motor at its shaft (net: less when regenerating)
+  double regenerated_j = 0.0;      ///< of that, what flowed back into it: a motor's regeneration, an engine motored (≥ 0)
   double accessories_j = 0.0;      ///< taken by the accessories
   double clutch_slip_j = 0.0;      ///< dissipated in the slipping clutch
   double gears_j = 0.0;            ///< lost in gearbox and final drive (their efficiencies)
@@ -143,7 +145,8 @@ class LongitudinalPlant final : public Plant, private OdeSystem {
   bool compliant(const Mode& mode) const;
   ClutchState select_clutch_state(const double* y, int gear) const;
   double input_speed_radps(const double* y, const Mode& mode) const;
-  bool stays_at_rest() const;
+  double hold_margin_n(const double* y) const;
+  bool rest_is_steady();
   double step_limit_s() const;
   void change_mode(const Mode& mode);
   void set_rest();

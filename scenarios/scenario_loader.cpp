@@ -127,9 +127,19 @@ void read_gearbox(TomlTable& t, GearboxParams& g) {
   g.shift_time_s = t.number_or("shift_time_s", 0.0, 0.0, 10.0, "s");
 }
 
-ClutchParams read_clutch(TomlTable& t) {
+ClutchParams read_clutch(TomlTable& t, const PrimeMover& mover) {
   ClutchParams c;
-  c.launch_speed_radps = t.number("launch_speed_rpm", 1.0, 20000.0, "rpm") * kRpmToRadPerS;
+  // The range in rpm from the idle speed as the file wrote it, so the message reads as the file does.
+  const double idle_rpm = exact_in_units(mover.idle_speed_radps(), kRpmToRadPerS);
+  const double launch_rpm = t.number("launch_speed_rpm", 1.0, 20000.0, "rpm");
+  if (launch_rpm <= idle_rpm) {
+    throw InputError(t.where("launch_speed_rpm"), format_number(launch_rpm) + " rpm is not above the idle speed (" +
+                                                      format_number(idle_rpm) + " rpm): the clutch could not slip at launch");
+  }
+  c.launch_speed_radps = launch_rpm * kRpmToRadPerS;
+  if (!(mover.max_torque_nm(c.launch_speed_radps) > 0.0)) {
+    throw InputError(t.where("launch_speed_rpm"), format_number(launch_rpm) + " rpm is where the engine gives no full-load torque: it could not launch");
+  }
   const std::string actuation = t.string_or("actuation", "pedal");
   if (actuation != "pedal" && actuation != "automated") {
     throw InputError(t.where("actuation"), "'" + actuation + "' is not a clutch actuation; expected pedal or automated");
@@ -406,7 +416,8 @@ VehicleModel read_vehicle(TomlTable& v) {
     d.prime_mover = mover == "engine" ? PrimeMoverParams(read_engine(t)) : PrimeMoverParams(read_motor(t));
     revalidate(t.where(""), [&] { make_prime_mover(d.prime_mover); });
   });
-  read_optional_table(v, "clutch", [&](TomlTable& t) { d.clutch = read_clutch(t); });
+  const std::unique_ptr<PrimeMover> prime_mover = make_prime_mover(d.prime_mover);
+  read_optional_table(v, "clutch", [&](TomlTable& t) { d.clutch = read_clutch(t, *prime_mover); });
   read_optional_table(v, "gearbox", [&](TomlTable& t) {
     read_gearbox(t, d.gearbox);
     revalidate(t.where(""), [&] { d.gearbox.validate(); });
@@ -424,17 +435,25 @@ VehicleModel read_vehicle(TomlTable& v) {
                                 t.number("full_torque_speed_rpm", 1.0, 20000.0, "rpm") * kRpmToRadPerS};
   });
   read_optional_table(v, "regen", [&](TomlTable& t) {
+    if (!std::holds_alternative<ElectricMotorParams>(d.prime_mover)) {
+      throw InputError(t.where(""), "regenerative braking needs an electric motor; this vehicle has an engine ([" + v.path_of("engine") + "])");
+    }
     RegenParams r;
     r.coast_torque_nm = t.number("coast_torque_nm", 0.0, 1e5, "N·m");
-    r.cutoff_speed_mps = t.number("cutoff_speed_kmh", 0.0, 100.0, "km/h") * kKmhToMps;
-    r.full_speed_mps = t.number("full_speed_kmh", r.cutoff_speed_mps / kKmhToMps, 200.0, "km/h") * kKmhToMps;
+    const double cutoff_kmh = t.number("cutoff_speed_kmh", 0.0, 100.0, "km/h");
+    const double full_kmh = t.number("full_speed_kmh", cutoff_kmh, 200.0, "km/h");
+    if (full_kmh <= cutoff_kmh) {
+      throw InputError(t.where("full_speed_kmh"), format_number(full_kmh) + " km/h is not above cutoff_speed_kmh (" +
+                                                     format_number(cutoff_kmh) + " km/h): regeneration needs a speed to fade in over");
+    }
+    r.cutoff_speed_mps = cutoff_kmh * kKmhToMps;
+    r.full_speed_mps = full_kmh * kKmhToMps;
     d.regen = r;
   });
   read_optional_table(v, "accessories", [&](TomlTable& t) {
     d.accessories = read_accessories(t);
     revalidate(t.where(t.has("torque_nm") ? "torque_nm" : ""), [&] { d.validate(); });
   });
-  const std::unique_ptr<PrimeMover> prime_mover = make_prime_mover(d.prime_mover);
   if (d.gearbox.kind == GearboxKind::kSingleReduction) {
     if (v.has("shift")) throw InputError(v.where("shift"), "a vehicle with a single reduction does not shift; remove [" + v.path_of("shift") + "]");
   } else {

@@ -49,6 +49,12 @@ def vehicle(pattern, replacement):
     return {"vehicle.toml": sub(VEHICLE, pattern, replacement)}
 
 
+def shipped_vehicle(name, pattern, replacement):
+    """Another shipped vehicle, broken, in place of the truck (its errors come before the scenario's)."""
+    text = open(os.path.join(LIB, "vehicles", name + ".toml")).read()
+    return {"vehicle.toml": sub(text, pattern, replacement)}
+
+
 def cycle(text):
     return {"cycle.csv": text}
 
@@ -103,7 +109,7 @@ CASES = [
     ("unknown message", add_to_scenario("[bus.ccvs9]\nperiod_s = 0.1\n"), RUN, S + r"key 'bus\.ccvs9': unknown key; accepted keys: eec1"),
     ("rolling resistance scale", scenario(r"^payload_kg = 11000", "payload_kg = 11000\nrolling_resistance_scale = 10"), RUN, S + r"key 'truth\.rolling_resistance_scale': 10 is outside \[0\.2, 5\]"),
     ("efficiency scale above 1/efficiency", scenario(r"^payload_kg = 11000", "payload_kg = 11000\ndriveline_efficiency_scale = 1.1"), RUN, S + r"key 'truth\.driveline_efficiency_scale': 1\.1 is outside \[0\.5, 1\.05"),
-    ("true accessories the engine cannot carry", scenario(r"^payload_kg = 11000", "payload_kg = 11000\naccessory_torque_nm = 400"), RUN, S + r"key 'truth\.accessory_torque_nm': .*accessory_torque_nm = 400 N·m is not below the full-load torque at idle \(350 N·m\)"),
+    ("true accessories the engine cannot carry", scenario(r"^payload_kg = 11000", "payload_kg = 11000\naccessory_torque_nm = 400"), RUN, S + r"key 'truth\.accessory_torque_nm': the accessories take up to 495 N·m at once, not below the full-load torque at idle \(350 N·m\)"),
     ("upshift where the engine gives nothing", scenario(r"^\[driver\]", "[driver]\nupshift_rpm = 2700"), RUN, S + r"key 'driver\.upshift_rpm': 2700 rpm is where the engine gives no full-load torque"),
     ("downshift below idle", scenario(r"^\[driver\]", "[driver]\ndownshift_rpm = 500"), RUN, S + r"key 'driver\.downshift_rpm': 500 rpm is below the engine's idle speed \(600 rpm\)"),
     ("upshift below downshift", scenario(r"^\[driver\]", "[driver]\nupshift_rpm = 1000"), RUN, S + r"key 'driver\.upshift_rpm': 1000 is outside \[1100, 20000\] rpm"),
@@ -119,7 +125,7 @@ CASES = [
     ("efficiencies not one per gear", vehicle(r"^efficiencies = \[.*\](.*)$", r"efficiencies = [0.96, 0.96]\1"), RUN, V + r"key 'vehicle\.gearbox\.efficiencies': has 2 entries; expected as many as 'vehicle\.gearbox\.ratios' \(6\)"),
     ("no full-load torque", vehicle(r"^full_load_torque_nm = \[.*\]", "full_load_torque_nm = [0, 0, 0, 0, 0, 0, 0, 0]"), RUN, V + r"key 'vehicle\.engine': engine\.full_load_torque_nm is 0 at the idle speed \(600 rpm\): the engine could not run there"),
     ("reference torque clipping SPN 513", vehicle(r"^reference_torque_nm = 700", "reference_torque_nm = 500"), RUN, V + r"key 'vehicle\.engine': engine\.reference_torque_nm = 500 N·m: .*125 %.*give at least 613\.6 N·m"),
-    ("accessories above idle torque", vehicle(r"^torque_nm = 0.0", "torque_nm = 400"), RUN, V + r"key 'vehicle\.accessories\.torque_nm': accessory_torque_nm = 400 N·m is not below the full-load torque at idle"),
+    ("accessories above idle torque", vehicle(r"^torque_nm = 20.0", "torque_nm = 400"), RUN, V + r"key 'vehicle\.accessories\.torque_nm': the accessories take up to 475 N·m at once, not below the full-load torque at idle"),
     ("vehicle upshift past the map", vehicle(r"^upshift_rpm = 1900", "upshift_rpm = 2650"), RUN, V + r"key 'vehicle\.shift\.upshift_rpm': 2650 rpm is where the engine gives no full-load torque"),
     ("vehicle downshift below idle", vehicle(r"^downshift_rpm = 1100", "downshift_rpm = 400"), RUN, V + r"key 'vehicle\.shift\.downshift_rpm': 400 rpm is below the engine's idle speed"),
     ("engine speeds not increasing", vehicle(r"^speed_rpm           = \[600, 800", "speed_rpm           = [600, 500"), RUN, V + r"key 'vehicle\.engine\.speed_rpm': values must increase strictly \(entry 1\)"),
@@ -129,6 +135,32 @@ CASES = [
     ("GVW below the unladen mass", vehicle(r"^max_mass_kg = 19000", "max_mass_kg = 5000"), RUN, V + r"key 'vehicle\.max_mass_kg': 5000 is outside \[7500, 200000\] kg"),
     ("unknown engine key", vehicle(r"^inertia_kgm2 = 1.35", "inertia_kgm2 = 1.35\ninertia = 1"), RUN, V + r"key 'vehicle\.engine\.inertia': unknown key"),
     ("shift time beyond 10 s", vehicle(r"^shift_time_s = 1.0", "shift_time_s = 11"), RUN, V + r"key 'vehicle\.gearbox\.shift_time_s': 11 is outside \[0, 10\] s"),
+    # --- vehicle files: the parts of the other vehicles
+    ("motor with no envelope", shipped_vehicle("shuttle_ev", r"^peak_torque_nm = 250\n", ""), RUN, V + r"key 'vehicle\.motor': missing key 'vehicle\.motor\.peak_torque_nm'"),
+    ("motor with no power", shipped_vehicle("shuttle_ev", r"^peak_power_kw = 125", "peak_power_kw = 0"), RUN, V + r"key 'vehicle\.motor\.peak_power_kw': 0 is outside \[0\.001, 10000\] kW"),
+    ("motor efficiency map short", shipped_vehicle("shuttle_ev", r"^efficiency = \[.*\]", "efficiency = [0.9]"), RUN, V + r"key 'vehicle\.motor\.efficiency': has 1 entries; expected as many as 'vehicle\.motor\.efficiency_speed_rpm' \(6\)"),
+    ("gearbox with no ratios", vehicle(r"^ratios       = \[.*\]\n", ""), RUN, V + r"key 'vehicle\.gearbox': missing key 'vehicle\.gearbox\.ratios'"),
+    ("gearbox with an empty ratio list", vehicle(r"^ratios       = \[.*\]", "ratios       = []"), RUN, V + r"key 'vehicle\.gearbox\.ratios': expected at least 1 numbers, found 0"),
+    ("unknown gearbox kind", vehicle(r'^kind = "manual"', 'kind = "cvt"'), RUN, V + r"key 'vehicle\.gearbox\.kind': 'cvt' is not a gearbox kind; expected manual, automated or single_reduction"),
+    ("negative coupling play", shipped_vehicle("tractor_6x2_trailer", r"^coupling_play_mm = 4.0", "coupling_play_mm = -1"), RUN, V + r"key 'vehicle\.trailer\.coupling_play_mm': -1 is outside \[0, 200\] mm"),
+    ("trailer heavier than the combination", shipped_vehicle("tractor_6x2_trailer", r"^unladen_mass_kg = 7500 ", "unladen_mass_kg = 17000 "), RUN, V + r"key 'vehicle\.trailer\.unladen_mass_kg': 17000 kg is not below the vehicle's unladen mass \(16000 kg\)"),
+    ("engine and motor both", vehicle(r"^\[vehicle\.clutch\]", '[vehicle.motor]\npeak_torque_nm = 100\n\n[vehicle.clutch]'), RUN, V + r"key 'vehicle': give exactly one of \[vehicle\.engine\] and \[vehicle\.motor\], not both"),
+    ("neither engine nor motor", vehicle(r"^\[vehicle\.engine\]", "[vehicle.motors]"), RUN, V + r"key 'vehicle': give exactly one of \[vehicle\.engine\] and \[vehicle\.motor\]"),
+    ("wheels and tracks both", shipped_vehicle("tracked_31t", r"^\[vehicle\.body\]", "[vehicle.wheels]\nradius_m = 0.5\n\n[vehicle.body]"), RUN, V + r"key 'vehicle': give exactly one of \[vehicle\.wheels\] and \[vehicle\.tracks\], not both"),
+    ("a single reduction that shifts", shipped_vehicle("shuttle_ev", r"^\[vehicle\.final_drive\]", "[vehicle.shift]\nupshift_rpm = 2000\n\n[vehicle.final_drive]"), RUN, V + r"key 'vehicle\.shift': a vehicle with a single reduction does not shift; remove \[vehicle\.shift\]"),
+    ("a motor on the J1939 catalog", shipped_vehicle("shuttle_ev", r'^catalog = "shuttle_ev"', 'catalog = "j1939_truck"'), RUN, V + r"key 'vehicle\.catalog': the J1939 catalog reports an engine's torque in % of its reference torque"),
+    ("unknown message catalog", vehicle(r'^catalog = "j1939_truck"', 'catalog = "j1708"'), RUN, V + r"key 'vehicle\.catalog': unknown message catalog 'j1708'; known catalogs: j1939_truck, shuttle_ev"),
+    ("regeneration with an engine", vehicle(r"^\[vehicle\.final_drive\]", "[vehicle.regen]\ncoast_torque_nm = 10\ncutoff_speed_kmh = 5\nfull_speed_kmh = 10\n\n[vehicle.final_drive]"), RUN, V + r"key 'vehicle\.regen': regenerative braking needs an electric motor; this vehicle has an engine"),
+    ("regeneration fading in over nothing", shipped_vehicle("shuttle_ev", r"^full_speed_kmh = 10", "full_speed_kmh = 5"), RUN, V + r"key 'vehicle\.regen\.full_speed_kmh': 5 km/h is not above cutoff_speed_kmh \(5 km/h\)"),
+    ("launch below idle", vehicle(r"^launch_speed_rpm = 1000", "launch_speed_rpm = 500"), RUN, V + r"key 'vehicle\.clutch\.launch_speed_rpm': 500 rpm is not above the idle speed \(600 rpm\)"),
+    ("unknown clutch actuation", vehicle(r'^actuation = "pedal"', 'actuation = "foot"'), RUN, V + r"key 'vehicle\.clutch\.actuation': 'foot' is not a clutch actuation; expected pedal or automated"),
+    ("negative shaft stiffness", vehicle(r"^stiffness_nm_per_rad = 400000", "stiffness_nm_per_rad = -5"), RUN, V + r"key 'vehicle\.shafts\.stiffness_nm_per_rad': -5 is outside \[1, 1000000000\] N·m/rad"),
+    ("compressor on longer than its period", vehicle(r"^on_s = 20.0", "on_s = 200.0"), RUN, V + r"key 'vehicle\.accessories\.compressor\.on_s': 200 is outside \[0, 120\] s"),
+    ("tyre without its load", vehicle(r"^nominal_load_n = 111800.*\n", ""), RUN, V + r"key 'vehicle\.wheels\.tyre': missing key 'vehicle\.wheels\.tyre\.nominal_load_n'"),
+    ("tyre shape out of range", vehicle(r"^shape = 1.65", "shape = 2.5"), RUN, V + r"key 'vehicle\.wheels\.tyre\.shape': 2\.5 is outside \[1\.0001, 1\.9999\]"),
+    ("tracks without a sprocket", shipped_vehicle("tracked_31t", r"^sprocket_radius_m = 0.283.*\n", ""), RUN, V + r"key 'vehicle\.tracks': missing key 'vehicle\.tracks\.sprocket_radius_m'"),
+    ("unknown road surface", scenario(r"^grade_pct = 2.0", 'grade_pct = 2.0\nsurface = "ice"'), RUN, S + r"key 'road\.surface': unknown surface 'ice'; known surfaces: asphalt, concrete, cement, gravel, unpaved, sand"),
+    ("unknown driveline model", scenario(r"^seed = 1", 'seed = 1\ndriveline = "flexible"'), RUN, S + r"key 'scenario\.driveline': 'flexible' is not a driveline model; expected full or rigid"),
     ("vehicle file without [vehicle]", {"vehicle.toml": "name = 'x'\n"}, RUN, r"vehicle\.toml:\d+:\d+: key 'vehicle': missing key 'vehicle'|missing key 'vehicle'"),
     # --- drive cycles
     ("cycle header", cycle("time,speed\n0,0\n1,1\n"), RUN, C + r"expected the header 't_s,speed_kmh', found 'time,speed'"),

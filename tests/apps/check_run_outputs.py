@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Independent readers of a `weighbridge run` directory (Debian's python3-can and python3-canmatrix):
 python-can must read every line of bus.log, and the wheel speed decoded through bus.dbc by canmatrix
-must match truth.csv within the sensor noise and the J1939 resolution.
+must match the wheel speed of truth.csv within the sensor noise and the J1939 resolution.
 
 Usage: /usr/bin/python3 check_run_outputs.py RUN_DIR
 """
@@ -9,6 +9,7 @@ import bisect
 import csv
 import math
 import sys
+import tomllib
 
 import can
 import canmatrix.formats
@@ -29,8 +30,12 @@ def main(run_dir):
     ccvs = next(f for f in matrix.frames if f.name == "CCVS1")
     speed_signal = next(s for s in ccvs.signals if "84" in (s.comment or "") or "Speed" in s.name)
 
+    # CCVS1 carries the wheel-based speed: the wheels' angular speed times the radius the ECU was
+    # calibrated with (the nominal one), so the tyre's slip is in it.
+    with open(f"{run_dir}/scenario.resolved.toml", "rb") as f:
+        radius_m = tomllib.load(f)["vehicle"]["wheels"]["radius_m"]
     with open(f"{run_dir}/truth.csv") as f:
-        truth = [(float(r["t_s"]), float(r["speed_mps"]) * 3.6) for r in csv.DictReader(f)]
+        truth = [(float(r["t_s"]), float(r["wheel_speed_radps"]) * radius_m * 3.6) for r in csv.DictReader(f)]
     times = [t for t, _ in truth]
 
     ccvs_id = ccvs.arbitration_id.id

@@ -159,7 +159,7 @@ TEST_CASE("a drop probability of 0.3 drops about 30 % of frames", "[can][bus]") 
   const double nominal = static_cast<double>(frames.size() + bus.dropped_frames());
   double expected = 0.0;
   for (const MessageSpec& m : messages()) expected += kDurationS / m.period_s;
-  CHECK(std::abs(nominal - expected) <= message_count());
+  CHECK(std::abs(nominal - expected) <= static_cast<double>(message_count()));
   const double fraction = static_cast<double>(bus.dropped_frames()) / nominal;
   CHECK(std::abs(fraction - kP) < 5.0 * std::sqrt(kP * (1.0 - kP) / nominal));
 }

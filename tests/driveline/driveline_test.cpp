@@ -80,7 +80,7 @@ TEST_CASE("invalid driveline parameters throw InputError naming the parameter", 
   SECTION("an accessory torque the engine cannot carry at idle") {
     p.accessories.base_torque_nm = 300.0;
     p.accessories.compressor = AccessoryCycle{50.0, 60.0, 20.0, 0.0};  // 350 at once: the full-load torque at 600 rpm
-    CHECK_THROWS_WITH(Driveline(p), Contains("accessory_torque_nm = 350 N·m is not below the full-load torque at idle (350 N·m)"));
+    CHECK_THROWS_WITH(Driveline(p), Contains("the accessories take up to 350 N·m at once, not below the full-load torque at idle (350 N·m)"));
     p.accessories.base_torque_nm = 299.0;
     CHECK_NOTHROW(Driveline(p));
   }

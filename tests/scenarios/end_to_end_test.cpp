@@ -1,6 +1,7 @@
 // End to end without sensor noise: plant → sensors → J1939 quantisation and timing → decoder →
-// rls_mff, on the shipped demo scenario. What remains is quantisation (1/256 km/h, 1 % torque),
-// frame timing and gating; the estimator must still recover the truth to the bounds.
+// rls_mff, on the textbook plant (the demo scenario with the rigid driveline and no accessories,
+// the estimator's own equation). What remains is quantisation (1/256 km/h, 1 % torque), frame
+// timing and gating; the estimator must still recover the truth to the foundation's bounds.
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -14,7 +15,7 @@
 namespace wb {
 
 TEST_CASE("noise-free closed loop: rls_mff recovers mass within 0.5 % and grade within 0.05 degrees", "[end_to_end]") {
-  ScenarioSpec s = load_scenario(test::library_dir() + "/truck_udds_hdv.toml");
+  ScenarioSpec s = load_scenario(test::library_dir() + "/truck_udds_hdv_textbook.toml");
   s.sensors = SensorOptions{};
   s.sensors.wheel_speed_sigma_mps = 0.0;
   s.sensors.engine_speed_sigma_radps = 0.0;

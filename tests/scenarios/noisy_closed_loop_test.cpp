@@ -196,7 +196,7 @@ TEST_CASE("rls_mff on the UDDS closed loop: the mass error spread over seeds mat
   constexpr int kSeeds = 8;
   constexpr double kChi2Low = 0.857, kChi2High = 26.12, kZ = 3.29;
 
-  ScenarioSpec scenario = load_scenario(test::library_dir() + "/truck_udds_hdv.toml");
+  ScenarioSpec scenario = load_scenario(test::library_dir() + "/truck_udds_hdv_textbook.toml");
   const NominalVehicle nominal = nominal_vehicle(scenario.vehicle);
   const SensorOptions noisy_sensors = scenario.sensors;
   REQUIRE(noisy_sensors.wheel_speed_sigma_mps == 0.02);  // the defaults the derivation is about

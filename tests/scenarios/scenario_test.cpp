@@ -77,8 +77,8 @@ TEST_CASE("the truth departs from the nominal as the scenario says, the estimato
 TEST_CASE("an unmodelled accessory load reaches the estimator as a grade error", "[scenarios]") {
   // A hidden accessory torque lowers the true tractive force by T_acc·R·η/r (about 315 N in top
   // gear for 40 N·m, i.e. 0.1° of grade for 18.5 t), which the fast grade term of rls_mff absorbs.
-  // Both runs are noise-free, so the difference is the mismatch alone.
-  ScenarioSpec s = demo_base();
+  // Both runs are noise-free on the textbook plant, so the difference is the mismatch alone.
+  ScenarioSpec s = load_scenario(test::library_dir() + "/truck_udds_hdv_textbook.toml");
   s.sensors.wheel_speed_sigma_mps = 0.0;
   s.sensors.engine_speed_sigma_radps = 0.0;
   s.sensors.actual_torque_sigma = 0.0;

@@ -1,0 +1,274 @@
+// The shipped vehicles against hand calculations and closed forms: each vehicle's reflected inertia
+// in each gear, the tracked vehicle's rotating-mass factor, the truck's first driveline mode, the
+// trailer coupling's dead band and impact, the shuttle's regeneration, and the energy balance of
+// every vehicle over a drive with shifts, braking, regeneration and grades.
+
+#include <catch2/catch.hpp>
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "core/units.hpp"
+#include "driveline/electric_motor.hpp"
+#include "plant/longitudinal_plant.hpp"
+#include "scenarios/closed_loop_runner.hpp"
+#include "scenarios/scenario_loader.hpp"
+#include "tests/support/temp_dir.hpp"
+
+namespace wb {
+namespace {
+
+// The shipped scenario of each shipped vehicle.
+const std::vector<std::string>& vehicle_scenarios() {
+  static const std::vector<std::string> names = {"truck_udds_hdv", "tractor_udds_hdv", "shuttle_ocbc", "tracked_cbd_cement"};
+  return names;
+}
+
+ScenarioSpec shipped(const std::string& name) { return load_scenario(test::library_dir() + "/" + name + ".toml"); }
+
+// Rolling hills: ±3 % over 400 m each way, so every drive climbs, descends and brakes downhill.
+Road hills(const Surface& surface) {
+  std::vector<double> s, grade;
+  for (int i = 0; i <= 60; ++i) {
+    s.push_back(200.0 * i);
+    grade.push_back(grade_pct_to_rad(i % 4 == 1 ? 3.0 : i % 4 == 3 ? -3.0 : 0.0));
+  }
+  return Road::grade_table(s, grade, surface);
+}
+
+// Drives the plant with the scenario's driver for `duration_s`, calling `each` after every tick.
+void drive(const ScenarioSpec& scenario, LongitudinalPlant& plant, double duration_s,
+           const std::function<void(const TruthSample&)>& each) {
+  SpeedProfileDriver driver(scenario.driver, *scenario.cycle);
+  TruthSample now = plant.truth();
+  const auto ticks = static_cast<long>(std::llround(duration_s / scenario.tick_s));
+  for (long k = 0; k < ticks; ++k) {
+    plant.advance(driver.calc_controls(make_driver_view(plant, now), scenario.tick_s), static_cast<double>(k + 1) * scenario.tick_s);
+    now = plant.truth();
+    each(now);
+  }
+}
+
+// Steps `plant` to time t_end in steps of dt with `controls`, calling `each` after every step.
+void hold(LongitudinalPlant& plant, const Controls& controls, double t_end, double dt,
+          const std::function<void(const TruthSample&)>& each = {}) {
+  while (plant.time() < t_end - 1e-12) {
+    plant.advance(controls, std::min(t_end, plant.time() + dt));
+    if (each) each(plant.truth());
+  }
+}
+
+// Engages `gear` at rest, then puts the plant at speed v in it, clutch up and locked, pedal 0.
+void engage(LongitudinalPlant& plant, int gear, double speed_mps) {
+  plant.reset(0.0, 0.0, 0.0);
+  Controls c;
+  c.clutch_depressed = false;
+  c.gear_request = gear;
+  hold(plant, c, plant.driveline().params().gearbox.shift_time_s + 0.02, 0.01);
+  plant.reset(plant.time(), 0.0, speed_mps);
+  REQUIRE(plant.driveline().gearbox().engaged() == gear);
+  REQUIRE(plant.clutch_state() == ClutchState::kLocked);
+}
+
+}  // namespace
+
+TEST_CASE("each vehicle's reflected inertia in each gear is ((J_pm + J_gb)·(i_g·i_0)² + J_w)/r², in the plant and in the nominal",
+          "[vehicles]") {
+  // Hand calculation from the vehicle files: J_pm + J_gb, i_0, J_w (wheels or track system), r, ratios.
+  struct Hand {
+    std::string scenario;
+    double j_input, final_drive, j_wheels, radius;
+    std::vector<double> ratios;
+  };
+  const std::vector<Hand> hands = {
+      {"truck_udds_hdv", 1.35 + 0.15, 5.43, 75.0, 0.50, {6.75, 3.60, 2.13, 1.39, 1.00, 0.78}},
+      {"tractor_udds_hdv", 3.5 + 0.35, 2.71, 110.0, 0.49, {11.32, 9.16, 7.19, 5.82, 4.63, 3.75, 3.02, 2.44, 1.92, 1.55, 1.24, 1.00}},
+      {"shuttle_ocbc", 0.05, 9.665, 6.0, 0.34, {1.0}},
+      {"tracked_cbd_cement", 1.45 + 0.30, 1.0, 200.0, 0.283, {28.35, 13.23, 9.45, 6.71, 4.3}},
+  };
+  for (const Hand& h : hands) {
+    ScenarioSpec s = shipped(h.scenario);
+    const NominalVehicle nominal = nominal_vehicle(s.vehicle);
+    VehicleParams params = true_vehicle(s);
+    const Road road = Road::constant_grade(0.0);
+    LongitudinalPlant plant(params, road, PlantOptions{0.01, DrivelineModel::kRigid, false});
+    REQUIRE(nominal.gear_count() == static_cast<int>(h.ratios.size()));
+    for (std::size_t i = 0; i < h.ratios.size(); ++i) {
+      const int gear = static_cast<int>(i) + 1;
+      const double ratio = h.ratios[i] * h.final_drive;
+      const double hand = (h.j_input * ratio * ratio + h.j_wheels) / (h.radius * h.radius);
+      CAPTURE(h.scenario, gear, hand);
+      CHECK(nominal.reflected_mass_kg(gear) == Approx(hand).epsilon(1e-12));
+      // The plant's kinetic energy in that gear, locked, at 1500 rpm of the prime mover.
+      const double v = 1500.0 * kRpmToRadPerS * h.radius / ratio;
+      engage(plant, gear, v);
+      const double speed = plant.truth().speed_mps;
+      const double moving_mass = 2.0 * plant.kinetic_energy_j() / (speed * speed);
+      CHECK(moving_mass - params.total_mass_kg() == Approx(hand).epsilon(1e-9));
+    }
+  }
+}
+
+TEST_CASE("the tracked vehicle's rotating-mass factor averaged over its gears is Table 1's 1.24", "[vehicles]") {
+  const ScenarioSpec s = shipped("tracked_cbd_cement");
+  const NominalVehicle n = nominal_vehicle(s.vehicle);
+  double sum = 0.0;
+  for (int g = 1; g <= n.gear_count(); ++g) sum += 1.0 + n.reflected_mass_kg(g) / s.vehicle.unladen_mass_kg;
+  CHECK(sum / n.gear_count() == Approx(1.24).epsilon(1e-3));
+}
+
+TEST_CASE("the truck's first driveline mode after a tip-in is the two-inertia closed form within 5 %", "[vehicles]") {
+  ScenarioSpec s = shipped("truck_udds_hdv");
+  VehicleParams p = true_vehicle(s);
+  // The mode of the shafts alone: no tyre compliance in series and a torque step without lag.
+  std::get<WheelsParams>(p.running_gear).tyre.reset();
+  std::get<DieselEngineParams>(p.driveline.prime_mover).torque_lag_s = 0.0;
+  const Road road = Road::constant_grade(0.0);
+  LongitudinalPlant plant(p, road);
+  engage(plant, 1, 1300.0 * kRpmToRadPerS * 0.5 / (6.75 * 5.43));
+  Controls c;
+  c.clutch_depressed = false;
+  c.gear_request = 1;
+  c.accelerator_pedal = 0.2;
+  hold(plant, c, 3.0, 0.001);  // settle at part load
+  c.accelerator_pedal = 0.8;
+  std::vector<double> t, torque;
+  hold(plant, c, 5.0, 0.001, [&](const TruthSample& x) {
+    t.push_back(x.t_s);
+    torque.push_back(x.shaft_torque_nm);
+  });
+  // Successive maxima of the shaft torque give the damped period.
+  std::vector<double> peaks;
+  for (std::size_t i = 1; i + 1 < torque.size(); ++i) {
+    if (torque[i] > torque[i - 1] && torque[i] >= torque[i + 1]) peaks.push_back(t[i]);
+  }
+  REQUIRE(peaks.size() >= 3);
+  const double measured_hz = static_cast<double>(peaks.size() - 1) / (peaks.back() - peaks.front());
+  // Closed form: J1 = (J_e + J_gb)·R²·η at the wheels (the gear losses scale the reflected torque),
+  // J2 = m·r² + J_w; ω_n² = k·(1/J1 + 1/J2), ζ = c·(1/J1 + 1/J2)/(2·ω_n), ω_d = ω_n·√(1 − ζ²).
+  const double ratio = 6.75 * 5.43, eta = 0.96 * 0.95;
+  const double j1 = (1.35 + 0.15) * ratio * ratio * eta;
+  const double j2 = p.body.mass_kg * 0.25 + 75.0;
+  const double inverse = 1.0 / j1 + 1.0 / j2;
+  const double wn = std::sqrt(400000.0 * inverse);
+  const double zeta = 7000.0 * inverse / (2.0 * wn);
+  const double closed_hz = wn * std::sqrt(1.0 - zeta * zeta) / (2.0 * kPi);
+  CAPTURE(measured_hz, closed_hz, peaks.size());
+  CHECK(closed_hz > 2.0);
+  CHECK(closed_hz < 5.0);
+  CHECK(measured_hz == Approx(closed_hz).epsilon(0.05));
+}
+
+TEST_CASE("the trailer coupling's play gives the dead band and the impact of the closed form", "[vehicles]") {
+  ScenarioSpec s = shipped("tractor_udds_hdv");
+  VehicleParams p = true_vehicle(s);
+  TrailerParams& trailer = *p.trailer;
+  trailer.coupling_damping_ns_per_m = 0.0;  // the undamped closed form
+  const Road road = Road::constant_grade(0.0);
+  LongitudinalPlant plant(p, road);
+  // Coasting in neutral at 20 m/s: the tractor's drag slows it more than the trailer's rolling
+  // resistance slows the trailer, which closes the play and then pushes.
+  const double v = 20.0;
+  plant.reset(0.0, 0.0, v);
+  const WheelsParams& wheels = std::get<WheelsParams>(p.running_gear);
+  const double m1 = p.body.mass_kg + wheels.inertia_kgm2 / (wheels.radius_m * wheels.radius_m);
+  const double f1 = 0.5 * p.body.air_density_kgpm3 * p.body.drag_area_m2 * v * v +
+                    (wheels.rolling_resistance_coeff + wheels.rolling_resistance_per_mps * v) * p.body.mass_kg * kGravity;
+  const double m2 = trailer.mass_kg;
+  const double f2 = (trailer.rolling_resistance_coeff + trailer.rolling_resistance_per_mps * v) * m2 * kGravity;
+  const double a_rel = f1 / m1 - f2 / m2;  // how fast the trailer gains on the tractor [m/s²]
+  REQUIRE(a_rel > 0.0);
+  // Dead band: half the play from the middle at constant relative acceleration; then the spring
+  // meets a closing speed Δv; the largest force of an undamped spring with a steady push μ·a_rel:
+  //   t_db = √(p/a_rel),  Δv = √(p·a_rel),  F_max = μ·a_rel + √((μ·a_rel)² + (μ·Δv·ω)²),  ω = √(k/μ)
+  const double play = trailer.coupling_play_m;
+  const double t_db = std::sqrt(play / a_rel), dv = std::sqrt(play * a_rel);
+  const double mu = m1 * m2 / (m1 + m2), omega = std::sqrt(trailer.coupling_stiffness_n_per_m / mu);
+  const double f_max = mu * a_rel + std::hypot(mu * a_rel, mu * dv * omega);
+  Controls coast;  // neutral, clutch down
+  double first_contact = -1.0, peak = 0.0;
+  hold(plant, coast, 0.6, 1e-4, [&](const TruthSample& x) {
+    if (first_contact < 0.0 && x.coupling_force_n != 0.0) first_contact = x.t_s;
+    peak = std::max(peak, -x.coupling_force_n);  // the trailer pushes: negative
+  });
+  CAPTURE(t_db, dv, f_max, mu * a_rel);
+  CHECK(first_contact == Approx(t_db).epsilon(0.02));
+  CHECK(peak == Approx(f_max).epsilon(0.02));
+  CHECK(peak > 3.0 * mu * a_rel);  // an impact, not a gentle take-up
+}
+
+TEST_CASE("the shuttle regenerates within its envelope, never below 5 km/h, blended to the demanded braking", "[vehicles]") {
+  const ScenarioSpec s = shipped("shuttle_ocbc");
+  const VehicleParams p = true_vehicle(s);
+  const Road road = scenario_road(s);
+  LongitudinalPlant plant(p, road);
+  const ElectricMotor motor(std::get<ElectricMotorParams>(p.driveline.prime_mover));
+  const double cutoff = 5.0 * kKmhToMps, full = 10.0 * kKmhToMps;
+  const double coast_nm = p.driveline.regen->coast_torque_nm;
+  const double lag_s = motor.torque_lag_s();
+  double released_s = 0.0;
+  long regen_braking = 0, coast_regen = 0, below_cutoff_braking = 0;
+  drive(s, plant, 900.0, [&](const TruthSample& x) {
+    const double w = x.engine_speed_radps;
+    // the envelope: driving at most T_max(ω), generating at most the regenerative limit
+    CHECK(x.engine_torque_nm <= motor.max_torque_nm(w) + 1e-9);
+    CHECK(x.engine_torque_nm >= -motor.regen_capacity_nm(w) - 1e-9);
+    if (x.speed_mps < cutoff) {
+      CHECK(x.regen_force_n == 0.0);
+      CHECK(x.engine_torque_nm >= 0.0);
+      if (x.brake_demand > 0.0 && x.speed_mps > 0.0) ++below_cutoff_braking;
+    }
+    if (x.brake_demand > 0.0) {
+      // the blend: regeneration and friction brakes together give what the brake pedal demands
+      CHECK(x.regen_force_n + x.friction_brake_force_n == Approx(x.brake_demand * p.total_brake_force_n()).epsilon(1e-12));
+      if (x.regen_force_n > 0.0) ++regen_braking;
+    }
+    released_s = x.accelerator_pedal == 0.0 ? released_s + s.tick_s : 0.0;
+    if (released_s > 20.0 * lag_s && x.speed_mps > full && w > 0.0) {
+      // pedal released (and its torque lag gone) above the fade-in: at least the coast torque, or
+      // all the capacity there is
+      CHECK(-x.engine_torque_nm >= std::min(coast_nm, motor.regen_capacity_nm(w)) * (1.0 - 1e-9));
+      ++coast_regen;
+    }
+  });
+  CAPTURE(regen_braking, coast_regen, below_cutoff_braking);
+  CHECK(regen_braking > 100);
+  CHECK(coast_regen > 100);
+  CHECK(below_cutoff_braking > 10);  // the drive did brake below the cut-off, with friction alone
+}
+
+TEST_CASE("every vehicle's energy balances within 0.5 % over a drive with shifts, braking and grades", "[vehicles]") {
+  for (const std::string& name : vehicle_scenarios()) {
+    const ScenarioSpec s = shipped(name);
+    const VehicleParams p = true_vehicle(s);
+    const Road road = hills(surface_named(s.road_surface));
+    LongitudinalPlant plant(p, road, PlantOptions{0.01, DrivelineModel::kFull, true});
+    const double start_energy = plant.kinetic_energy_j();
+    int shifts = 0, last_gear = 0;
+    double braking_s = 0.0;
+    drive(s, plant, 900.0, [&](const TruthSample& x) {
+      if (x.gear != 0 && x.gear != last_gear) {
+        ++shifts;
+        last_gear = x.gear;
+      }
+      if (x.brake_demand > 0.0 && x.speed_mps > 0.0) braking_s += s.tick_s;
+    });
+    const EnergyLedger e = plant.energy();
+    // W_pm = ΔE_kin + ΔE_pot + losses; the parts' joining and parting (clutch lock, shifts) move
+    // kinetic energy at once (discrete_j), counted as the loss or gain it is.
+    const double kinetic = plant.kinetic_energy_j() - start_energy;
+    const double balance = kinetic + e.potential_j + e.losses_j() - e.discrete_j;
+    CAPTURE(name, e.prime_mover_j, kinetic, e.potential_j, e.losses_j(), e.discrete_j, e.regenerated_j, shifts, braking_s);
+    CHECK(std::abs(e.prime_mover_j - balance) < 0.005 * std::abs(e.prime_mover_j));
+    CHECK(braking_s > 30.0);
+    CHECK(std::abs(e.potential_j) < 0.5 * e.prime_mover_j);  // the hills went up and down
+    if (s.vehicle.params.driveline.gearbox.kind != GearboxKind::kSingleReduction) CHECK(shifts > 10);
+    if (s.vehicle.params.driveline.regen) CHECK(e.regenerated_j > 0.0);
+    if (s.vehicle.params.driveline.retarder) CHECK(e.retarder_j > 0.0);
+  }
+}
+
+}  // namespace wb
