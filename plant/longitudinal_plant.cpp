@@ -290,7 +290,9 @@ LongitudinalPlant::Evaluation LongitudinalPlant::evaluate(const double* y, Energ
   if (trailer_dynamic) {
     const double x = y[L.offset], rate = v - trailer_v;
     const double gap = std::abs(x) - 0.5 * trailer->coupling_play_m;
-    if (in_contact_ && gap > 0.0) {
+    if (trailer->coupling_play_m == 0.0) {  // no play: a spring and damper through zero
+      e.coupling_n = trailer->coupling_stiffness_n_per_m * x + trailer->coupling_damping_ns_per_m * rate;
+    } else if (in_contact_ && gap > 0.0) {  // the damper cannot pull the parts into contact
       const double side = x >= 0.0 ? 1.0 : -1.0;
       e.coupling_n = side * std::max(0.0, trailer->coupling_stiffness_n_per_m * gap + trailer->coupling_damping_ns_per_m * rate * side);
     }
@@ -320,7 +322,7 @@ LongitudinalPlant::Evaluation LongitudinalPlant::evaluate(const double* y, Energ
     p.friction_brakes_j = e.brake_n * v + e.trailer_brake_n * trailer_v;
     p.retarder_j = e.retarder_n * v;
     const double gap = trailer_dynamic ? std::abs(y[L.offset]) - 0.5 * trailer->coupling_play_m : 0.0;
-    if (in_contact_ && gap > 0.0) {  // what the coupling takes less what its spring stores
+    if (e.coupling_n != 0.0 && gap > 0.0) {  // what the coupling takes less what its spring stores
       const double spring_n = (y[L.offset] >= 0.0 ? 1.0 : -1.0) * trailer->coupling_stiffness_n_per_m * gap;
       p.coupling_damping_j = (e.coupling_n - spring_n) * (v - trailer_v);
     }
@@ -365,7 +367,7 @@ void LongitudinalPlant::calc_roots(double /*t*/, const double* y, double* g) con
   const double idle = driveline_.prime_mover().idle_speed_radps();
   g[kRootEngineIdle] = mode_.clutch == ClutchState::kLocked && params_.driveline.clutch && idle > 0.0 ? input - idle : 1.0;
   g[kRootCouplingEnter] = g[kRootCouplingLeave] = 1.0;
-  if (layout_->trailer_dynamic()) {
+  if (layout_->trailer_dynamic() && params_.trailer->coupling_play_m > 0.0) {
     const double gap = std::abs(y[layout_->offset]) - 0.5 * params_.trailer->coupling_play_m;
     if (in_contact_) g[kRootCouplingLeave] = gap; else g[kRootCouplingEnter] = -gap;
   }

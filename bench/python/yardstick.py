@@ -160,10 +160,13 @@ class Table:
         for key in ignored:  # parts the rigid model does not simulate
             self.data.pop(key, None)
 
+    def path(self, key):
+        return f"{self.where}.{key}" if self.where else key
+
     def get(self, key, default=None):
         if key not in self.data:
             if default is None:
-                raise Unsupported(f"{self.where}.{key} is missing")
+                raise Unsupported(f"{self.path(key)} is missing")
             return default
         return self.data.pop(key)
 
@@ -174,11 +177,11 @@ class Table:
         return [float(v) for v in self.get(key)]
 
     def sub(self, key, ignored=()):
-        return Table(self.get(key, {}), f"{self.where}.{key}", ignored)
+        return Table(self.get(key, {}), self.path(key), ignored)
 
     def finish(self):
         if self.data:
-            keys = ", ".join(f"{self.where}.{k}" for k in self.data)
+            keys = ", ".join(self.path(k) for k in self.data)
             raise Unsupported(f"{keys}: not simulated by the yardstick")
 
 
@@ -206,6 +209,8 @@ def load_scenario(path):
     """The scenario as plain dictionaries of SI values: truth, nominal, driver, bus, estimator."""
     with open(path, "rb") as f:
         root = Table(tomllib.load(f), "")
+    if "scenario" not in root.data:
+        raise Unsupported("no [scenario] table: not a scenario file (a study is run by `weighbridge sweep`)")
     sc = root.sub("scenario")
     spec = {"name": sc.get("name"), "tick_s": sc.number("tick_s", 0.01), "seed": int(sc.get("seed", 1))}
     duration_s = sc.number("duration_s", 0.0)
@@ -215,7 +220,7 @@ def load_scenario(path):
     sc.finish()
 
     with open(vehicle_path, "rb") as f:
-        vfile = Table(tomllib.load(f), vehicle_path)
+        vfile = Table(tomllib.load(f), "")
     # The rigid model has no shaft compliance, torque lag or tyre slip: those parts are read past.
     v = vfile.sub("vehicle", ignored=("name", "description", "shafts"))
     for part in ("trailer", "tracks", "motor", "retarder", "regen"):
@@ -336,13 +341,17 @@ def load_scenario(path):
 
     # [sensors]: noise in the file's units (can/sensors.cpp sensor_option_fields()).
     se = root.sub("sensors")
+
+    def sensor(key, si_default, si_per_unit):  # a key given converts to SI; else the SI default as it is
+        return se.number(key) * si_per_unit if key in se.data else si_default
+
     sensors = {
-        "wheel_speed_sigma_mps": se.number("wheel_speed_sigma_kmh", 0.02 / KMH) * KMH,
-        "wheel_speed_bias_mps": se.number("wheel_speed_bias_kmh", 0.0) * KMH,
-        "engine_speed_sigma_radps": se.number("engine_speed_sigma_rpm", 1.0) * RPM,
-        "actual_torque_sigma": se.number("actual_torque_sigma_pct", 1.0) * PERCENT,
-        "actual_torque_bias": se.number("actual_torque_bias_pct", 0.0) * PERCENT,
-        "accelerator_pedal_sigma": se.number("accelerator_pedal_sigma_pct", 0.0) * PERCENT,
+        "wheel_speed_sigma_mps": sensor("wheel_speed_sigma_kmh", 0.02, KMH),
+        "wheel_speed_bias_mps": sensor("wheel_speed_bias_kmh", 0.0, KMH),
+        "engine_speed_sigma_radps": sensor("engine_speed_sigma_rpm", 1.0 * RPM, RPM),
+        "actual_torque_sigma": sensor("actual_torque_sigma_pct", 0.01, PERCENT),
+        "actual_torque_bias": sensor("actual_torque_bias_pct", 0.0, PERCENT),
+        "accelerator_pedal_sigma": sensor("accelerator_pedal_sigma_pct", 0.0, PERCENT),
     }
     for key in ("motor_torque_sigma_nm", "longitudinal_accel_sigma_mps2"):  # signals J1939 does not carry
         se.data.pop(key, None)
@@ -827,7 +836,8 @@ class Sensors:
     def measure(self, sid, x):
         o = self.o
         if sid == WHEEL_SPEED:
-            return x.wheel_speed * self.radius + o["wheel_speed_bias_mps"] + self.wheel_noise.normal_sigma(o["wheel_speed_sigma_mps"])
+            return (x.wheel_speed * self.radius + o["wheel_speed_bias_mps"] +
+                    self.wheel_noise.normal_sigma(o["wheel_speed_sigma_mps"]))
         if sid == ENGINE_SPEED:
             return x.engine_speed + self.engine_noise.normal_sigma(o["engine_speed_sigma_radps"])
         if sid == ACTUAL_TORQUE:  # SPN 513 is indicated torque: net plus friction
@@ -1322,8 +1332,9 @@ def run(spec, trace=None):
         target = cycle(t_end)
         sum_sq_speed += (after.v - target) * (after.v - target)
         metrics.add(t_end, estimator)
-        if trace is not None:
-            trace.append((t_end, after.v, estimator.mass, list(frames)) if (k + 1) % trace_every == 0 else (None, None, None, list(frames)))
+        if trace is not None:  # every frame, and speed and estimate at the trace period
+            traced = (k + 1) % trace_every == 0
+            trace.append((t_end if traced else None, after.v, estimator.mass, list(frames)))
         before = after
     return {"simulated_s": ticks * dt, "frames": n_frames, "steps": plant.steps, "events": plant.events,
             "rhs": plant.rhs, "mass_kg": estimator.mass, "valid": estimator.valid,
@@ -1351,9 +1362,9 @@ def compare(result, trace, run_dir):
     print(f"  CAN frames          C++ {ref['frames']:>10}   Python {result['frames']:>10}")
     print(f"  integration steps   C++ {ref['integrator_steps']:>10}   Python {result['steps']:>10}")
     print(f"  plant events        C++ {ref['plant_events']:>10}   Python {result['events']:>10}")
-    print(f"  final mass error    C++ {est['final_mass_error_pct']:+10.4f} % Python {result['final_error_pct']:+10.4f} %")
-    print(f"  RMS mass error      C++ {est['rms_mass_error_pct']:10.4f} % Python {result['rms_error_pct']:10.4f} %")
-    print(f"  distance            C++ {ref['distance_m']:10.3f} m Python {result['distance_m']:10.3f} m")
+    print(f"  final mass error    C++ {est['final_mass_error_pct']:+.12f} %   Python {result['final_error_pct']:+.12f} %")
+    print(f"  RMS mass error      C++ {est['rms_mass_error_pct']:.12f} %   Python {result['rms_error_pct']:.12f} %")
+    print(f"  distance            C++ {ref['distance_m']:.9f} m   Python {result['distance_m']:.9f} m")
     rows = [r for r in trace if r[0] is not None]
     with open(os.path.join(run_dir, "truth.csv")) as f:
         speeds = [float(r["speed_mps"]) for r in csv.DictReader(f)]

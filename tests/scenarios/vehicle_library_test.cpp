@@ -8,10 +8,12 @@
 #include <cmath>
 #include <functional>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/units.hpp"
+#include "estimators/rls_mff.hpp"
 #include "driveline/electric_motor.hpp"
 #include "plant/longitudinal_plant.hpp"
 #include "scenarios/closed_loop_runner.hpp"
@@ -200,6 +202,28 @@ TEST_CASE("the trailer coupling's play gives the dead band and the impact of the
   CHECK(peak > 3.0 * mu * a_rel);  // an impact, not a gentle take-up
 }
 
+TEST_CASE("a coupling without play pushes from the first instant and holds the trailer at its static deflection", "[vehicles]") {
+  ScenarioSpec s = shipped("tractor_udds_hdv");
+  s.truth.coupling_play_m = 0.0;
+  const VehicleParams p = true_vehicle(s);
+  const Road road = Road::constant_grade(0.0);
+  LongitudinalPlant plant(p, road);
+  plant.reset(0.0, 0.0, 20.0);
+  hold(plant, Controls{}, 1e-3, 1e-3);
+  CHECK(plant.truth().coupling_force_n < 0.0);  // the trailer pushes at once: no dead band
+  double last = 0.0;
+  hold(plant, Controls{}, 3.0, 1e-2, [&](const TruthSample& x) { last = x.coupling_force_n; });
+  // After the transient, the push is what keeps both decelerating alike:
+  //   F = (m2·F1 − m1·F2)/(m1 + m2) with F1, F2 the resistances of tractor (with its wheels) and trailer.
+  const WheelsParams& w = std::get<WheelsParams>(p.running_gear);
+  const double v = plant.truth().speed_mps;
+  const double m1 = p.body.mass_kg + w.inertia_kgm2 / (w.radius_m * w.radius_m), m2 = p.trailer->mass_kg;
+  const double f1 = 0.5 * p.body.air_density_kgpm3 * p.body.drag_area_m2 * v * v +
+                    (w.rolling_resistance_coeff + w.rolling_resistance_per_mps * v) * p.body.mass_kg * kGravity;
+  const double f2 = (p.trailer->rolling_resistance_coeff + p.trailer->rolling_resistance_per_mps * v) * m2 * kGravity;
+  CHECK(-last == Approx((m2 * f1 - m1 * f2) / (m1 + m2)).epsilon(0.02));
+}
+
 TEST_CASE("the shuttle regenerates within its envelope, never below 5 km/h, blended to the demanded braking", "[vehicles]") {
   const ScenarioSpec s = shipped("shuttle_ocbc");
   const VehicleParams p = true_vehicle(s);
@@ -268,6 +292,93 @@ TEST_CASE("every vehicle's energy balances within 0.5 % over a drive with shifts
     if (s.vehicle.params.driveline.gearbox.kind != GearboxKind::kSingleReduction) CHECK(shifts > 10);
     if (s.vehicle.params.driveline.regen) CHECK(e.regenerated_j > 0.0);
     if (s.vehicle.params.driveline.retarder) CHECK(e.retarder_j > 0.0);
+  }
+}
+
+}  // namespace wb
+
+namespace wb {
+namespace {
+
+// What rls_mff's unmodelled physics does to its mass, from its own accepted regression samples.
+// The mass channel of the joint multiple-forgetting RLS behaves like a least-squares fit with
+// forgetting λ_mass of HP[y] on HP[φ1], HP(z) = (1 − z⁻¹)/(1 − λ_grade·z⁻¹) (estimators/rls_mff.hpp).
+// The equation error at the true mass, e = y − φ1/m (the grade term is constant on these roads and
+// HP removes it), is what the estimator's model leaves out: compliance, slip, lag, accessories,
+// speed-dependent rolling resistance, the trailer's play, quantisation. Its projection gives the
+// error first order, Cauchy–Schwarz bounds it:
+//   δθ1 = Σw·HP[φ1]·HP[e] / Σw·HP[φ1]²,   m̂/m − 1 = −m·δθ1/(1 + m·δθ1),   |m·δθ1| ≤ m·√(Σw·HP[e]² / Σw·HP[φ1]²)
+struct MassBias {
+  double predicted_pct = 0.0;  // the projection
+  double bound_pct = 0.0;      // Cauchy–Schwarz
+};
+
+class MassBiasFromSamples {
+ public:
+  MassBiasFromSamples(double true_mass_kg, const RlsMffOptions& o) : m_(true_mass_kg), lm_(o.lambda_mass), lg_(o.lambda_grade) {}
+  void add(double phi_n, double y_mps2) {
+    const double e = y_mps2 - phi_n / m_;
+    if (n_++ > 0) {
+      hp_phi_ = phi_n - last_phi_ + lg_ * hp_phi_;
+      hp_e_ = e - last_e_ + lg_ * hp_e_;
+      s_pp_ = lm_ * s_pp_ + hp_phi_ * hp_phi_;
+      s_pe_ = lm_ * s_pe_ + hp_phi_ * hp_e_;
+      s_ee_ = lm_ * s_ee_ + hp_e_ * hp_e_;
+    }
+    last_phi_ = phi_n;
+    last_e_ = e;
+  }
+  MassBias result() const {
+    const double d = m_ * s_pe_ / s_pp_;
+    return {-100.0 * d / (1.0 + d), 100.0 * m_ * std::sqrt(s_ee_ / s_pp_)};
+  }
+  long samples() const { return n_; }
+
+ private:
+  double m_, lm_, lg_;
+  long n_ = 0;
+  double last_phi_ = 0.0, last_e_ = 0.0, hp_phi_ = 0.0, hp_e_ = 0.0, s_pp_ = 0.0, s_pe_ = 0.0, s_ee_ = 0.0;
+};
+
+SensorOptions without_noise() {
+  SensorOptions o;
+  o.wheel_speed_sigma_mps = 0.0;
+  o.engine_speed_sigma_radps = 0.0;
+  o.actual_torque_sigma = 0.0;
+  o.motor_torque_sigma_nm = 0.0;
+  o.longitudinal_accel_sigma_mps2 = 0.0;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("each vehicle's shipped scenario without noise: rls_mff's mass error is what its unmodelled physics predicts",
+          "[vehicles][end_to_end]") {
+  for (const std::string& name : vehicle_scenarios()) {
+    ScenarioSpec s = shipped(name);
+    s.sensors = without_noise();
+    std::optional<MassBiasFromSamples> bias;
+    std::uint64_t accepted = 0;
+    RunSinks sinks;
+    sinks.after_update = [&](std::size_t, const Estimator& estimator, const SignalSnapshot&) {
+      const auto& mff = dynamic_cast<const RlsMff&>(estimator);
+      if (!bias) bias.emplace(true_vehicle(s).total_mass_kg(), mff.options());
+      const RlsMffDiagnostics& d = mff.diagnostics();
+      if (d.accepted_updates == accepted) return;
+      accepted = d.accepted_updates;
+      bias->add(d.phi_inv_mass, d.accel_mps2);
+    };
+    const RunResult r = run_closed_loop(s, sinks);
+    REQUIRE(r.ok);
+    REQUIRE(bias);
+    const EstimatorMetrics& m = r.metrics.front();
+    const MassBias b = bias->result();
+    CAPTURE(name, m.final_mass_error_pct, b.predicted_pct, b.bound_pct, bias->samples());
+    CHECK(bias->samples() > 500);
+    CHECK(std::abs(m.final_mass_error_pct) <= b.bound_pct);
+    // The projection is the mass channel to first order (the joint RLS, its prior and clamps
+    // aside): within one point of the run's final error.
+    CHECK(std::abs(m.final_mass_error_pct - b.predicted_pct) <= 1.0);
   }
 }
 
