@@ -46,7 +46,11 @@ VehicleParams true_vehicle(const ScenarioSpec& scenario) {
   p.body.drag_area_m2 *= d.drag_area_scale;
   DrivelineParams& dl = p.driveline;
   dl.final_drive_efficiency *= d.driveline_efficiency_scale;  // the loader bounds the scales so efficiencies stay ≤ 1
-  for (double& eta : dl.gearbox.efficiencies) eta *= d.gearbox_efficiency_scale;
+  if (d.gearbox_efficiencies.empty()) {
+    for (double& eta : dl.gearbox.efficiencies) eta *= d.gearbox_efficiency_scale;
+  } else {
+    dl.gearbox.efficiencies = d.gearbox_efficiencies;
+  }
   if (auto* motor = std::get_if<ElectricMotorParams>(&dl.prime_mover)) {
     for (double& eta : motor->efficiency) eta *= d.motor_efficiency_scale;
   }

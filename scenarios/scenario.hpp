@@ -39,6 +39,7 @@ struct TruthDeviation {
   double drag_area_scale = 1.0;             ///< true C_dA / nominal C_dA
   double driveline_efficiency_scale = 1.0;  ///< true / nominal efficiency of the final drive
   double gearbox_efficiency_scale = 1.0;    ///< true / nominal efficiency of every gear
+  std::vector<double> gearbox_efficiencies; ///< the true efficiency of each gear, first gear first (empty: nominal × scale)
   double motor_efficiency_scale = 1.0;      ///< true / nominal efficiency map of an electric motor
   double wheel_radius_scale = 1.0;          ///< true / nominal rolling (or sprocket) radius
   double accessory_torque_nm = 0.0;         ///< steady accessory torque the calibration does not know [N·m]

@@ -242,6 +242,17 @@ void read_truth(TomlTable& t, ScenarioSpec& s) {
                                              1.0 / nominal.driveline.final_drive_efficiency, "");
   d.gearbox_efficiency_scale = t.number_or("gearbox_efficiency_scale", d.gearbox_efficiency_scale, 0.5,
                                            max_scale(nominal.driveline.gearbox.efficiencies), "");
+  if (t.has("gearbox_efficiencies")) {
+    if (t.has("gearbox_efficiency_scale")) {
+      throw InputError(t.where("gearbox_efficiencies"), "give gearbox_efficiency_scale or gearbox_efficiencies, not both");
+    }
+    d.gearbox_efficiencies = t.numbers("gearbox_efficiencies", 0.5, 1.0, "");
+    if (d.gearbox_efficiencies.size() != nominal.driveline.gearbox.ratios.size()) {
+      throw InputError(t.where("gearbox_efficiencies"), "has " + std::to_string(d.gearbox_efficiencies.size()) +
+                                                            " entries; expected one per gear of the vehicle (" +
+                                                            std::to_string(nominal.driveline.gearbox.ratios.size()) + ")");
+    }
+  }
   if (const auto* motor = std::get_if<ElectricMotorParams>(&nominal.driveline.prime_mover)) {
     d.motor_efficiency_scale = t.number_or("motor_efficiency_scale", d.motor_efficiency_scale, 0.5, max_scale(motor->efficiency), "");
   }

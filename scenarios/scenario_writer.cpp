@@ -244,10 +244,14 @@ void write_resolved_scenario(std::ostream& out, const ScenarioSpec& s) {
                     {"rolling_resistance_scale", t.rolling_resistance_scale},
                     {"drag_area_scale", t.drag_area_scale},
                     {"driveline_efficiency_scale", t.driveline_efficiency_scale},
-                    {"gearbox_efficiency_scale", t.gearbox_efficiency_scale},
                     {"wheel_radius_scale", t.wheel_radius_scale},
                     {"accessory_torque_nm", t.accessory_torque_nm},
                     {"accessory_scale", t.accessory_scale}};
+  if (t.gearbox_efficiencies.empty()) {
+    truth.insert("gearbox_efficiency_scale", t.gearbox_efficiency_scale);
+  } else {
+    truth.insert("gearbox_efficiencies", to_array(t.gearbox_efficiencies));
+  }
   if (t.rolling_resistance_per_mps) truth.insert("rolling_resistance_per_kmh", exact_in_units(*t.rolling_resistance_per_mps, 1.0 / kKmhToMps));
   if (std::holds_alternative<ElectricMotorParams>(s.vehicle.params.driveline.prime_mover)) {
     truth.insert("motor_efficiency_scale", t.motor_efficiency_scale);

@@ -1353,6 +1353,8 @@ def candump_line(frame):
 
 
 def compare(result, trace, run_dir):
+    """Prints the two runs side by side; True when they are the same run (every count equal, the
+    traces equal at their printed resolution, bus.log byte for byte)."""
     import csv
     import json
     with open(os.path.join(run_dir, "metrics.json")) as f:
@@ -1375,6 +1377,9 @@ def compare(result, trace, run_dir):
     dm = max(abs(float(f"{r[2]:.2f}") - m) for r, m in zip(rows, masses))
     print(f"  speed trace         max |Δv| = {dv:.5f} m/s over {min(len(rows), len(speeds))} rows (0.1 s)")
     print(f"  mass estimate trace max |Δm| = {dm:.2f} kg")
+    same = (ref["frames"] == result["frames"] and ref["integrator_steps"] == result["steps"] and
+            ref["plant_events"] == result["events"] and
+            abs(est["final_mass_error_pct"] - result["final_error_pct"]) <= 1e-9 and dv <= 1e-5 and dm <= 0.01)
     log = os.path.join(run_dir, "bus.log")
     if os.path.exists(log):
         ours = (candump_line(f) for r in trace for f in r[3])
@@ -1386,6 +1391,9 @@ def compare(result, trace, run_dir):
                     first = first or n + 1
         print(f"  bus.log             {differ} of {ref['frames']} frames differ" + (f" (first: line {first})" if differ else
                                                                                    " (byte for byte the same)"))
+        same = same and differ == 0
+    print("  the same run" if same else "  NOT the same run")
+    return same
 
 
 def main():
@@ -1401,10 +1409,12 @@ def main():
         print(f"yardstick: {args.scenario}: {e}", file=sys.stderr)
         return 2
     if args.against:
+        if not os.path.isfile(os.path.join(args.against, "metrics.json")):
+            print(f"yardstick: {args.against}: not the output directory of `weighbridge run` (no metrics.json)", file=sys.stderr)
+            return 2
         trace = []
         result = run(spec, trace)
-        compare(result, trace, args.against)
-        return 0
+        return 0 if compare(result, trace, args.against) else 1
     walls = []
     for _ in range(max(1, args.repeat)):
         start = time.perf_counter()

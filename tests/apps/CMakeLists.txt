@@ -10,3 +10,9 @@ add_test(NAME run_outputs_read_by_python_can_and_canmatrix
 add_test(NAME bad_inputs_catalogue
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.py $<TARGET_FILE:weighbridge>
                  ${PROJECT_SOURCE_DIR}/scenarios/library ${CMAKE_CURRENT_BINARY_DIR}/bad_inputs_work)
+# The speed yardstick (bench/python/yardstick.py) must simulate the very model it is compared with:
+# the same frames, steps, events and estimates, bit for bit, on a stop-and-go drive.
+add_test(NAME python_yardstick_is_the_same_model
+         COMMAND sh -c "\"$1\" run \"$2\" -o \"$3\" && /usr/bin/python3 \"$4\" \"$2\" --against \"$3\"" check
+                 $<TARGET_FILE:weighbridge> ${PROJECT_SOURCE_DIR}/scenarios/library/truck_udds_hdv_textbook.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/yardstick_run ${PROJECT_SOURCE_DIR}/bench/python/yardstick.py)

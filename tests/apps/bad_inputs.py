@@ -159,6 +159,8 @@ CASES = [
     ("tyre without its load", vehicle(r"^nominal_load_n = 111800.*\n", ""), RUN, V + r"key 'vehicle\.wheels\.tyre': missing key 'vehicle\.wheels\.tyre\.nominal_load_n'"),
     ("tyre shape out of range", vehicle(r"^shape = 1.65", "shape = 2.5"), RUN, V + r"key 'vehicle\.wheels\.tyre\.shape': 2\.5 is outside \[1\.0001, 1\.9999\]"),
     ("tracks without a sprocket", shipped_vehicle("tracked_31t", r"^sprocket_radius_m = 0.283.*\n", ""), RUN, V + r"key 'vehicle\.tracks': missing key 'vehicle\.tracks\.sprocket_radius_m'"),
+    ("true gear efficiencies not one per gear", scenario(r"^payload_kg = 11000", "payload_kg = 11000\ngearbox_efficiencies = [0.9, 0.9]"), RUN, S + r"key 'truth\.gearbox_efficiencies': has 2 entries; expected one per gear of the vehicle \(6\)"),
+    ("true gear efficiencies and their scale", scenario(r"^payload_kg = 11000", "payload_kg = 11000\ngearbox_efficiency_scale = 0.99\ngearbox_efficiencies = [0.9, 0.9, 0.9, 0.9, 0.9, 0.9]"), RUN, S + r"key 'truth\.gearbox_efficiencies': give gearbox_efficiency_scale or gearbox_efficiencies, not both"),
     ("unknown road surface", scenario(r"^grade_pct = 2.0", 'grade_pct = 2.0\nsurface = "ice"'), RUN, S + r"key 'road\.surface': unknown surface 'ice'; known surfaces: asphalt, concrete, cement, gravel, unpaved, sand"),
     ("unknown driveline model", scenario(r"^seed = 1", 'seed = 1\ndriveline = "flexible"'), RUN, S + r"key 'scenario\.driveline': 'flexible' is not a driveline model; expected full or rigid"),
     ("vehicle file without [vehicle]", {"vehicle.toml": "name = 'x'\n"}, RUN, r"vehicle\.toml:\d+:\d+: key 'vehicle': missing key 'vehicle'|missing key 'vehicle'"),

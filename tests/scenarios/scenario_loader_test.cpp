@@ -123,6 +123,32 @@ TEST_CASE("the resolved scenario reads back to the same scenario", "[scenarios]"
   CHECK(b.truth.payload_kg == a.truth.payload_kg);
 }
 
+TEST_CASE("every vehicle's resolved scenario, with its own truth deviations, reads back to itself", "[scenarios]") {
+  test::TempDir dir;
+  for (const char* name : {"tractor_udds_hdv", "shuttle_ocbc", "tracked_cbd_cement"}) {
+    ScenarioSpec a = load_scenario(test::library_dir() + "/" + name + ".toml");
+    a.truth.wheel_radius_scale = 1.02;
+    a.truth.accessory_scale = 1.5;
+    if (a.vehicle.params.trailer) a.truth.coupling_play_m = 0.007;
+    if (a.vehicle.params.driveline.regen) a.truth.motor_efficiency_scale = 0.97;
+    if (a.vehicle.params.driveline.gearbox.ratios.size() > 1) {
+      a.truth.gearbox_efficiencies = a.vehicle.params.driveline.gearbox.efficiencies;
+      a.truth.gearbox_efficiencies.front() -= 0.05;
+    }
+    std::ostringstream text;
+    write_resolved_scenario(text, a);
+    const ScenarioSpec b = load_scenario(dir.write(std::string(name) + ".resolved.toml", text.str()));
+    std::ostringstream again;
+    write_resolved_scenario(again, b);
+    CAPTURE(name);
+    CHECK(again.str() == text.str());
+    CHECK(b.truth.gearbox_efficiencies == a.truth.gearbox_efficiencies);
+    CHECK(b.truth.coupling_play_m == a.truth.coupling_play_m);
+    CHECK(b.truth.motor_efficiency_scale == a.truth.motor_efficiency_scale);
+    CHECK(true_vehicle(b).driveline.gearbox.efficiencies == true_vehicle(a).driveline.gearbox.efficiencies);
+  }
+}
+
 TEST_CASE("the resolved scenario writes numbers as a person would", "[scenarios]") {
   // Shortest decimals that read back exactly: 1.8 km/h, not 1.7999999999999998.
   const ScenarioSpec a = load_scenario(test::library_dir() + "/truck_udds_hdv.toml");

@@ -63,6 +63,9 @@ TEST_CASE("the truth departs from the nominal as the scenario says, the estimato
   CHECK(truth.driveline.gearbox.efficiencies[2] == Approx(0.99 * n.driveline.gearbox.efficiencies[2]));
   CHECK(truth.driveline.accessories.base_torque_nm == Approx(n.driveline.accessories.base_torque_nm + 30.0));
 
+  s.truth.gearbox_efficiencies = {0.9, 0.9, 0.91, 0.92, 0.95, 0.93};  // gear by gear, in place of the scale
+  CHECK(true_vehicle(s).driveline.gearbox.efficiencies == s.truth.gearbox_efficiencies);
+
   const NominalVehicle nominal = nominal_vehicle(v);  // what every estimator is built from
   CHECK(nominal.rolling_resistance_coeff == test::wheels_of(n).rolling_resistance_coeff);
   CHECK(nominal.wheel_radius_m == test::wheels_of(n).radius_m);

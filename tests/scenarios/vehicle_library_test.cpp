@@ -264,6 +264,32 @@ TEST_CASE("the shuttle regenerates within its envelope, never below 5 km/h, blen
   CHECK(below_cutoff_braking > 10);  // the drive did brake below the cut-off, with friction alone
 }
 
+TEST_CASE("the clutch never slips with the pedal up, and the clutch switch is the driver's pedal, not the driveline",
+          "[vehicles]") {
+  // The foundation's plant held the engine at launch speed with the pedal up for about 8 s per
+  // heavy-duty UDDS: braking to a stop, the downshift into first put the clutch into its launch slip.
+  for (const char* name : {"truck_udds_hdv", "tractor_udds_hdv"}) {
+    const ScenarioSpec s = shipped(name);
+    const VehicleParams p = true_vehicle(s);
+    const Road road = scenario_road(s);
+    LongitudinalPlant plant(p, road);
+    double slipping_unpressed_s = 0.0, pedal_s = 0.0, open_moving_s = 0.0;
+    drive(s, plant, s.duration_s, [&](const TruthSample& x) {
+      if (plant.clutch_state() == ClutchState::kSlipping && x.accelerator_pedal == 0.0) slipping_unpressed_s += s.tick_s;
+      if (x.clutch_depressed && x.speed_mps > 1.0) pedal_s += s.tick_s;
+      if (!x.driveline_engaged && x.speed_mps > 1.0) open_moving_s += s.tick_s;
+    });
+    CAPTURE(name, slipping_unpressed_s, pedal_s, open_moving_s);
+    CHECK(slipping_unpressed_s == 0.0);
+    CHECK(open_moving_s > 10.0);  // shifts and coasting to a stop open the driveline on both
+    if (p.driveline.clutch->pedal_operated) {
+      CHECK(pedal_s > 10.0);  // the driver's foot on the pedal for his shifts
+    } else {
+      CHECK(pedal_s == 0.0);  // an automated clutch has no pedal to report
+    }
+  }
+}
+
 TEST_CASE("every vehicle's energy balances within 0.5 % over a drive with shifts, braking and grades", "[vehicles]") {
   for (const std::string& name : vehicle_scenarios()) {
     const ScenarioSpec s = shipped(name);
