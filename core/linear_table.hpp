@@ -21,7 +21,9 @@ class LinearTable {
     std::size_t index = 0;  ///< first breakpoint of the segment
     double weight = 0.0;    ///< 0 at x[index], 1 at x[index + 1] (clamped to the ends)
   };
-  /// y at x, NaN for a NaN x (binary search: no cached state, so one table may be shared between threads).
+  /// y at x, NaN for a NaN x (no cached state, so one table may be shared between threads; breakpoints
+  /// at equal spacing, as a 1 Hz cycle's or a resampled curve's, are found by arithmetic, others by
+  /// binary search).
   double operator()(double x) const;
   /// The position of x (x must not be NaN).
   Position locate(double x) const;
@@ -37,6 +39,7 @@ class LinearTable {
  private:
   std::vector<double> x_;
   std::vector<double> y_;
+  double uniform_step_ = 0.0;  // the spacing when every segment has the same length, else 0
 };
 
 }  // namespace wb

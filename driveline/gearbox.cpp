@@ -54,14 +54,8 @@ void Gearbox::update(double t_s) {
   if (shifting() && t_s >= shift_end_s_) engaged_ = target_;
 }
 
-double Gearbox::ratio(int gear) const {
+void Gearbox::check_gear(int gear) const {
   WB_CHECK(gear >= 1 && gear <= gear_count(), "gear " + std::to_string(gear) + " does not exist");
-  return params_.ratios[static_cast<std::size_t>(gear - 1)];
-}
-
-double Gearbox::efficiency(int gear) const {
-  WB_CHECK(gear >= 1 && gear <= gear_count(), "gear " + std::to_string(gear) + " does not exist");
-  return params_.efficiencies[static_cast<std::size_t>(gear - 1)];
 }
 
 }  // namespace wb

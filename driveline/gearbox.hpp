@@ -57,14 +57,21 @@ class Gearbox {
   double shift_end_s() const { return shift_end_s_; }
   /// Number of forward gears.
   int gear_count() const { return static_cast<int>(params_.ratios.size()); }
-  /// i_g of forward gear g (1-based).
-  double ratio(int gear) const;
+  /// i_g of forward gear g (1-based; inline: the plant's right-hand side reads it four times a step).
+  double ratio(int gear) const {
+    check_gear(gear);
+    return params_.ratios[static_cast<std::size_t>(gear - 1)];
+  }
   /// η_g of forward gear g (1-based).
-  double efficiency(int gear) const;
+  double efficiency(int gear) const {
+    check_gear(gear);
+    return params_.efficiencies[static_cast<std::size_t>(gear - 1)];
+  }
   /// The parameters.
   const GearboxParams& params() const { return params_; }
 
  private:
+  void check_gear(int gear) const;  // throws InternalError for a gear that does not exist
   GearboxParams params_;
   int engaged_ = 0;
   int target_ = 0;

@@ -30,11 +30,13 @@ constexpr double kNegligibleSpan_s = 1e-9;
 // below 1e-4 of its amplitude.
 constexpr double kMaxStepPhase = 0.5;
 
-// Largest |λ| of λ² + c·λ + k = 0 (a spring k and damper c per unit of the two bodies' inverse
-// inertias): √k for an underdamped pair, the faster real root of an overdamped one.
-double fastest_mode_rate(double k, double c) {
+// The rate of the mode λ² + c·λ + k = 0 (a spring k and damper c per unit of the two bodies'
+// inverse inertias) that sets the step through kMaxStepPhase: |λ| = √k for an oscillating pair;
+// half the faster real root of an overdamped one, because RK4 follows a decaying real mode to 2 %
+// per step at |λ·h| = 1 (R(−1) = 0.375 against e⁻¹ = 0.368) where an oscillation needs 0.5.
+double mode_step_rate(double k, double c) {
   const double discriminant = 0.25 * c * c - k;
-  return discriminant <= 0.0 ? std::sqrt(k) : 0.5 * c + std::sqrt(discriminant);
+  return discriminant <= 0.0 ? std::sqrt(k) : 0.5 * (0.5 * c + std::sqrt(discriminant));
 }
 
 bool fired(const AdvanceOutcome& outcome, std::uint32_t root) { return (outcome.events >> root & 1u) != 0; }
@@ -124,6 +126,8 @@ LongitudinalPlant::LongitudinalPlant(const VehicleParams& params, const Road& ro
       road_(road),
       driveline_(params_.driveline),
       running_gear_(make_running_gear(params_.running_gear)),
+      radius_m_(running_gear_->radius_m()),
+      wheel_inertia_kgm2_(running_gear_->inertia_kgm2()),
       options_(options),
       layout_(std::make_unique<const Layout>(params_, driveline_, *running_gear_, options_)),
       integrator_(*this) {
@@ -142,7 +146,7 @@ double LongitudinalPlant::input_speed_radps(const double* y, const Mode& mode) c
   if (compliant(mode)) return y[layout_->input];
   if (mode.gear == 0) return 0.0;
   const double slip = layout_->slip >= 0 ? y[layout_->slip] : 0.0;
-  return driveline_.overall_ratio(mode.gear) * y[Layout::kV] * (1.0 + slip) / running_gear_->radius_m();
+  return driveline_.overall_ratio(mode.gear) * y[Layout::kV] * (1.0 + slip) / radius_m_;
 }
 
 void LongitudinalPlant::reset(double t_s, double distance_m, double speed_mps) {
@@ -156,7 +160,7 @@ void LongitudinalPlant::reset(double t_s, double distance_m, double speed_mps) {
   in_contact_ = false;
   mode_.gear = driveline_.gearbox().engaged();
   mode_.clutch = select_clutch_state(y_.data(), mode_.gear);
-  if (compliant(mode_)) y_[layout_->input] = driveline_.overall_ratio(mode_.gear) * speed_mps / running_gear_->radius_m();
+  if (compliant(mode_)) y_[layout_->input] = driveline_.overall_ratio(mode_.gear) * speed_mps / radius_m_;
 }
 
 ClutchState LongitudinalPlant::select_clutch_state(const double* y, int gear) const {
@@ -179,11 +183,12 @@ LongitudinalPlant::Evaluation LongitudinalPlant::evaluate(const double* y, Energ
   const PrimeMover& mover = driveline_.prime_mover();
   const double s = y[Layout::kS];
   const double v = y[Layout::kV];
-  const double r = running_gear_->radius_m();
+  const double r = radius_m_;
   Evaluation e;
   e.grade_rad = road_.grade_rad(s);
   const Surface& surface = road_.surface(s);
-  const double cos_g = std::cos(e.grade_rad), sin_g = std::sin(e.grade_rad);
+  if (e.grade_rad != slope_.grade_rad) slope_ = {e.grade_rad, std::sin(e.grade_rad), std::cos(e.grade_rad)};
+  const double cos_g = slope_.cos, sin_g = slope_.sin;
   e.slip = L.slip >= 0 ? y[L.slip] : 0.0;
   const double q = (1.0 + e.slip) / r;
   e.wheel_speed = q * v;
@@ -269,12 +274,12 @@ LongitudinalPlant::Evaluation LongitudinalPlant::evaluate(const double* y, Energ
     e.twist_rate = e.input_speed / ratio - e.wheel_speed;
     e.wheel_torque = shaft.stiffness_nm_per_rad * y[L.twist] + shaft.damping_nms_per_rad * e.twist_rate;
     e.input_accel = (e.input_torque - driveline_.input_torque_nm(e.wheel_torque, gear)) / j_input;
-    e.rot_inertia = running_gear_->inertia_kgm2();
+    e.rot_inertia = wheel_inertia_kgm2_;
   } else if (is_connected) {
     e.wheel_torque = driveline_.wheel_torque_nm(e.input_torque, gear);
-    e.rot_inertia = running_gear_->inertia_kgm2() + j_input * ratio * ratio;
+    e.rot_inertia = wheel_inertia_kgm2_ + j_input * ratio * ratio;
   } else {
-    e.rot_inertia = running_gear_->inertia_kgm2() + (gear > 0 ? gb * ratio * ratio : 0.0);
+    e.rot_inertia = wheel_inertia_kgm2_ + (gear > 0 ? gb * ratio * ratio : 0.0);
   }
 
   // Tyre slip follows its steady value for the driving force at the load on the driven wheels.
@@ -376,10 +381,10 @@ void LongitudinalPlant::calc_roots(double /*t*/, const double* y, double* g) con
 double LongitudinalPlant::kinetic_energy_j(const double* y, const Mode& mode) const {
   const Layout& L = *layout_;
   const double v = y[Layout::kV];
-  const double r = running_gear_->radius_m();
+  const double r = radius_m_;
   const double slip = L.slip >= 0 ? y[L.slip] : 0.0;
   const double wheel = v * (1.0 + slip) / r;
-  double energy = 0.5 * params_.body.mass_kg * v * v + 0.5 * running_gear_->inertia_kgm2() * wheel * wheel;
+  double energy = 0.5 * params_.body.mass_kg * v * v + 0.5 * wheel_inertia_kgm2_ * wheel * wheel;
   const double gb = params_.driveline.gearbox.inertia_kgm2;
   const double j_input = (mode.clutch == ClutchState::kLocked ? driveline_.prime_mover().inertia_kgm2() : 0.0) + gb;
   if (compliant(mode)) {
@@ -447,7 +452,7 @@ double LongitudinalPlant::hold_margin_n(const double* y) const {
   at_rest[Layout::kV] = 0.0;
   const Evaluation e = evaluate(at_rest.data(), nullptr);
   const double hold = e.rolling_n + e.trailer_rolling_n + e.brake_n + e.trailer_brake_n + e.retarder_n;
-  return hold - (e.wheel_torque / running_gear_->radius_m() - e.grade_n - e.trailer_grade_n);
+  return hold - (e.wheel_torque / radius_m_ - e.grade_n - e.trailer_grade_n);
 }
 
 bool LongitudinalPlant::rest_is_steady() {
@@ -463,22 +468,22 @@ double LongitudinalPlant::step_limit_s() const {
   // The fastest eigenvalue of the mode decides the step: the shaft mode of the two inertias, the
   // trailer on its coupling, the torque lag and the slip relaxation.
   double rate = 0.0;
-  const double r = running_gear_->radius_m();
+  const double r = radius_m_;
   const double m = params_.body.mass_kg;
   if (compliant(mode_)) {
     const int gear = mode_.gear;
     const double ratio = driveline_.overall_ratio(gear);
     const double j1 = ((mode_.clutch == ClutchState::kLocked ? driveline_.prime_mover().inertia_kgm2() : 0.0) +
                        params_.driveline.gearbox.inertia_kgm2) * ratio * ratio * driveline_.efficiency(gear);
-    const double j2 = m * r * r + running_gear_->inertia_kgm2();
+    const double j2 = m * r * r + wheel_inertia_kgm2_;
     const double inverse = 1.0 / j1 + 1.0 / j2;
     const ShaftParams& shaft = params_.driveline.shafts;
-    rate = std::max(rate, fastest_mode_rate(shaft.stiffness_nm_per_rad * inverse, shaft.damping_nms_per_rad * inverse));
+    rate = std::max(rate, mode_step_rate(shaft.stiffness_nm_per_rad * inverse, shaft.damping_nms_per_rad * inverse));
   }
   if (layout_->trailer_dynamic()) {
     const TrailerParams& t = *params_.trailer;
     const double inverse = 1.0 / m + 1.0 / t.mass_kg;
-    rate = std::max(rate, fastest_mode_rate(t.coupling_stiffness_n_per_m * inverse, t.coupling_damping_ns_per_m * inverse));
+    rate = std::max(rate, mode_step_rate(t.coupling_stiffness_n_per_m * inverse, t.coupling_damping_ns_per_m * inverse));
   }
   if (layout_->lag >= 0) rate = std::max(rate, 1.0 / driveline_.prime_mover().torque_lag_s());
   if (layout_->slip >= 0) rate = std::max(rate, std::max(y_[Layout::kV], 0.0) / running_gear_->relaxation_length_m());
@@ -564,7 +569,7 @@ WheelForceRange LongitudinalPlant::wheel_force_range() const {
   const int gear = mode_.gear;
   if (!mode_.connected() && !(gear > 0 && params_.driveline.clutch && !controls_.clutch_depressed)) return {};
   const PrimeMover& mover = driveline_.prime_mover();
-  const double r = running_gear_->radius_m();
+  const double r = radius_m_;
   const double input = input_speed_radps(y_.data(), mode_.connected() ? mode_ : Mode{gear, ClutchState::kOpen});
   const double speed = mode_.clutch == ClutchState::kSlipping || (params_.driveline.clutch && mode_.clutch == ClutchState::kOpen)
                            ? std::max(input, params_.driveline.clutch ? params_.driveline.clutch->launch_speed_radps : 0.0)

@@ -37,6 +37,7 @@
 /// moves: the lag follows the pedal and a slipping clutch winds the shafts up against the held wheels.
 
 #include <array>
+#include <limits>
 #include <memory>
 
 #include "driveline/driveline.hpp"
@@ -156,6 +157,8 @@ class LongitudinalPlant final : public Plant, private OdeSystem {
   const Road& road_;
   Driveline driveline_;
   std::unique_ptr<RunningGear> running_gear_;
+  double radius_m_;            // the running gear's radius and inertia, read once (the right-hand side's hottest reads)
+  double wheel_inertia_kgm2_;
   PlantOptions options_;
   std::unique_ptr<const Layout> layout_;
   Rk4Integrator integrator_;
@@ -164,6 +167,13 @@ class LongitudinalPlant final : public Plant, private OdeSystem {
   bool in_contact_ = false;     // trailer coupling beyond its play
   double accessory_nm_ = 0.0;   // T_acc over the current integration span
   double last_accel_mps2_ = 0.0;  // for the load transfer of the slip's normal load
+  // sin and cos of the last grade evaluated: most roads hold a grade for long stretches. A cache
+  // in the const right-hand side, which is safe because a plant belongs to one run and one thread.
+  struct Slope {
+    double grade_rad = std::numeric_limits<double>::quiet_NaN();
+    double sin = 0.0, cos = 1.0;
+  };
+  mutable Slope slope_;
   long events_ = 0;
   bool at_rest_ = true;
   double t_ = 0.0;

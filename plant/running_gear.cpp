@@ -13,7 +13,10 @@ namespace {
 // Share of the peak force up to which the steady slip is tabulated; above it the slip is held at
 // the table's end (the longitudinal plant has no wheel spin: the multibody plant has).
 constexpr double kMaxForceShare = 0.995;
-constexpr int kInverseSamples = 400;
+// The forward curve is sampled densely and inverted onto equal steps of the force share, so a
+// lookup is arithmetic (core/linear_table.hpp).
+constexpr int kCurveSamples = 4000;
+constexpr int kInverseSamples = 1000;
 
 // The normalised curve F/D = sin(C·atan(u − E·(u − atan u))) of u = B·κ.
 double normalised_force(double u, double shape, double curvature) {
@@ -60,14 +63,20 @@ Wheels::Wheels(WheelsParams params) : params_((params.validate(), std::move(para
   }
   u_peak = 0.5 * (lo + hi);
   std::vector<double> force, u;
-  for (int i = 0; i <= kInverseSamples; ++i) {
-    const double ui = u_peak * static_cast<double>(i) / kInverseSamples;
+  for (int i = 0; i <= kCurveSamples; ++i) {
+    const double ui = u_peak * static_cast<double>(i) / kCurveSamples;
     const double fi = normalised_force(ui, t.shape, t.curvature) / normalised_force(u_peak, t.shape, t.curvature);
     if (!force.empty() && !(fi > force.back())) continue;
     force.push_back(fi);
     u.push_back(ui);
   }
-  inverse_.emplace(std::move(force), std::move(u));
+  const LinearTable u_of_force(std::move(force), std::move(u));
+  std::vector<double> share(kInverseSamples + 1), u_uniform(kInverseSamples + 1);
+  for (int j = 0; j <= kInverseSamples; ++j) {
+    share[static_cast<std::size_t>(j)] = static_cast<double>(j) / kInverseSamples;
+    u_uniform[static_cast<std::size_t>(j)] = u_of_force(share[static_cast<std::size_t>(j)]);
+  }
+  inverse_.emplace(std::move(share), std::move(u_uniform));
 }
 
 double Wheels::resistance_coefficient(double speed_mps, const Surface& surface) const {
