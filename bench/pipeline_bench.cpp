@@ -23,12 +23,13 @@ const wb::ScenarioSpec& highway() {
   return s;
 }
 
-// One 10 ms plant tick at highway speed in top gear, pedal held.
-void BM_PlantTick(benchmark::State& state) {
+// One 10 ms plant tick of the truck at highway speed in top gear, pedal held, with the full or the
+// rigid driveline.
+void BM_PlantTick(benchmark::State& state, wb::DrivelineModel model) {
   const wb::ScenarioSpec& s = highway();
   const wb::Road road = wb::Road::constant_grade(0.0);
   wb::PlantOptions options;
-  options.model = s.driveline;
+  options.model = model;
   wb::LongitudinalPlant plant(wb::true_vehicle(s), road, options);
   plant.reset(0.0, 0.0, 22.0);
   wb::Controls c;
@@ -42,7 +43,8 @@ void BM_PlantTick(benchmark::State& state) {
     benchmark::DoNotOptimize(plant.truth());
   }
 }
-BENCHMARK(BM_PlantTick);
+BENCHMARK_CAPTURE(BM_PlantTick, full, wb::DrivelineModel::kFull);
+BENCHMARK_CAPTURE(BM_PlantTick, rigid, wb::DrivelineModel::kRigid);
 
 // Sensors and J1939 encoding of one 10 ms tick (about one frame on average).
 void BM_BusEmitTick(benchmark::State& state) {
@@ -118,9 +120,11 @@ void BM_RlsMffUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_RlsMffUpdate);
 
-// The whole benchmark drive (30 min simulated, no trace files); the counter is the real-time factor.
-void BM_HighwayRun30min(benchmark::State& state) {
-  const wb::ScenarioSpec& s = highway();
+// A whole run without trace files (scenario path relative to the repository); the counter is the
+// real-time factor. The rigid 30-minute drive is the foundation's model, the others each vehicle's
+// shipped scenario with its full driveline.
+void BM_Run(benchmark::State& state, const char* path) {
+  const wb::ScenarioSpec s = wb::load_scenario(std::string(WB_SOURCE_DIR) + "/" + path);
   double simulated = 0.0;
   for (auto _ : state) {
     const wb::RunResult r = wb::run_closed_loop(s);
@@ -128,7 +132,12 @@ void BM_HighwayRun30min(benchmark::State& state) {
   }
   state.counters["real_time_factor"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_HighwayRun30min)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run, truck_highway_30min_rigid, "bench/scenarios/truck_highway_30min_rigid.toml")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run, truck_highway_30min, "scenarios/library/truck_highway_30min.toml")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run, truck_udds_hdv, "scenarios/library/truck_udds_hdv.toml")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run, tractor_udds_hdv, "scenarios/library/tractor_udds_hdv.toml")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run, shuttle_ocbc, "scenarios/library/shuttle_ocbc.toml")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run, tracked_cbd_cement, "scenarios/library/tracked_cbd_cement.toml")->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
