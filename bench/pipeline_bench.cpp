@@ -30,7 +30,8 @@ void BM_PlantTick(benchmark::State& state, wb::DrivelineModel model) {
   const wb::Road road = wb::Road::constant_grade(0.0);
   wb::PlantOptions options;
   options.model = model;
-  wb::LongitudinalPlant plant(wb::true_vehicle(s), road, options);
+  const std::unique_ptr<wb::Plant> owner = wb::make_plant(wb::true_vehicle(s), road, options);
+  wb::Plant& plant = *owner;
   plant.reset(0.0, 0.0, 22.0);
   wb::Controls c;
   c.clutch_depressed = false;

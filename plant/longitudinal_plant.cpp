@@ -585,4 +585,8 @@ WheelForceRange LongitudinalPlant::wheel_force_range() const {
           driveline_.wheel_torque_nm(down, gear) / r};
 }
 
+std::unique_ptr<Plant> make_plant(const VehicleParams& params, const Road& road, const PlantOptions& options) {
+  return std::make_unique<LongitudinalPlant>(params, road, options);
+}
+
 }  // namespace wb

@@ -99,7 +99,7 @@ class LongitudinalPlant final : public Plant, private OdeSystem {
 
   /// Restarts at time t, distance s and speed v, everything else relaxed (the trailer at the same
   /// speed in the middle of its play, no twist, no slip, the lag at the pedal).
-  void reset(double t_s, double distance_m, double speed_mps);
+  void reset(double t_s, double distance_m, double speed_mps) override;
   /// Advances to t_end with `controls` held (the controls apply from the current time).
   /// Throws RunFailure if the state stops being finite.
   void advance(const Controls& controls, double t_end_s) override;
@@ -179,5 +179,9 @@ class LongitudinalPlant final : public Plant, private OdeSystem {
   double t_ = 0.0;
   std::array<double, kMaxStates> y_{};
 };
+
+/// The plant of a vehicle on a road at the fidelity `options` asks for (today every fidelity is the
+/// longitudinal plant's; the multibody plant joins here). `road` must outlive it.
+std::unique_ptr<Plant> make_plant(const VehicleParams& params, const Road& road, const PlantOptions& options);
 
 }  // namespace wb

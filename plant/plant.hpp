@@ -30,6 +30,9 @@ struct PlantStats {
 class Plant {
  public:
   virtual ~Plant() = default;
+  /// Restarts at time t, distance s and speed v, in the gear and clutch state it holds, every
+  /// internal state relaxed (no twist, no slip, a trailer in the middle of its play).
+  virtual void reset(double t_s, double distance_m, double speed_mps) = 0;
   /// Advances to t_end with `controls` held (they apply from the current time). Throws RunFailure
   /// if the state stops being finite.
   virtual void advance(const Controls& controls, double t_end_s) = 0;

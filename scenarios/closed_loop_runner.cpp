@@ -87,8 +87,8 @@ RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
   const Road road = scenario_road(scenario);
   PlantOptions plant_options;
   plant_options.model = scenario.driveline;
-  LongitudinalPlant longitudinal(truth_params, road, plant_options);
-  Plant& plant = longitudinal;
+  const std::unique_ptr<Plant> plant_owner = make_plant(truth_params, road, plant_options);
+  Plant& plant = *plant_owner;
   SpeedProfileDriver driver(scenario.driver, *scenario.cycle);
   const MessageCatalog& catalog = message_catalog(scenario.vehicle.catalog);
   CanBus bus(catalog, scenario.bus, scenario.sensors, sensor_calibration(nominal), scenario.seed);
