@@ -30,15 +30,6 @@ constexpr double kNegligibleSpan_s = 1e-9;
 // below 1e-4 of its amplitude.
 constexpr double kMaxStepPhase = 0.5;
 
-// The rate of the mode λ² + c·λ + k = 0 (a spring k and damper c per unit of the two bodies'
-// inverse inertias) that sets the step through kMaxStepPhase: |λ| = √k for an oscillating pair;
-// half the faster real root of an overdamped one, because RK4 follows a decaying real mode to 2 %
-// per step at |λ·h| = 1 (R(−1) = 0.375 against e⁻¹ = 0.368) where an oscillation needs 0.5.
-double mode_step_rate(double k, double c) {
-  const double discriminant = 0.25 * c * c - k;
-  return discriminant <= 0.0 ? std::sqrt(k) : 0.5 * (0.5 * c + std::sqrt(discriminant));
-}
-
 bool fired(const AdvanceOutcome& outcome, std::uint32_t root) { return (outcome.events >> root & 1u) != 0; }
 
 // The ledger as integrated states, in one fixed order; discrete_j last (it changes only at events).
@@ -56,11 +47,6 @@ EnergyLedger from_array(const double* a) {
 
 }  // namespace
 
-double EnergyLedger::losses_j() const {
-  return accessories_j + clutch_slip_j + gears_j + shaft_damping_j + tyre_slip_j + rolling_j + aero_j +
-         friction_brakes_j + retarder_j + coupling_damping_j;
-}
-
 // Which states the plant carries, and where; -1 for a part it does not simulate.
 struct LongitudinalPlant::Layout {
   static constexpr int kS = 0;
@@ -74,14 +60,14 @@ struct LongitudinalPlant::Layout {
   int energy = -1;    // first of the EnergyLedger terms (to_array order)
   std::size_t count = 2;
 
-  Layout(const VehicleParams& p, const Driveline& driveline, const RunningGear& gear, const PlantOptions& o) {
+  Layout(const VehicleParams& p, const Powertrain& powertrain, const RunningGear& gear, const PlantOptions& o) {
     const bool full = o.model == DrivelineModel::kFull;
     const auto take = [this](int& index, std::size_t n = 1) {
       index = static_cast<int>(count);
       count += n;
     };
-    if (full && driveline.prime_mover().torque_lag_s() > 0.0) take(lag);
-    if (full && p.driveline.shafts.compliant()) {
+    if (powertrain.lagged()) take(lag);
+    if (powertrain.compliant(PowertrainMode{1, ClutchState::kLocked})) {
       take(input);
       take(twist);
     }
@@ -104,8 +90,6 @@ struct LongitudinalPlant::Evaluation {
   double input_speed = 0.0;        // ω_in
   double pm_speed = 0.0;           // ω_pm
   double pm_torque = 0.0;          // T_pm at the shaft, regeneration included
-  double input_torque = 0.0;       // T_in into the gearbox
-  double clutch_torque = 0.0;      // T_c while slipping
   double wheel_torque = 0.0;       // torque on the driven wheels (T_w rigid, T_s compliant)
   double rot_inertia = 0.0;        // J_rot turning with the wheels, at the wheel axis
   double twist_rate = 0.0;         // φ̇
@@ -124,12 +108,12 @@ struct LongitudinalPlant::Evaluation {
 LongitudinalPlant::LongitudinalPlant(const VehicleParams& params, const Road& road, const PlantOptions& options)
     : params_((params.validate(), params)),
       road_(road),
-      driveline_(params_.driveline),
+      options_(options),
       running_gear_(make_running_gear(params_.running_gear)),
       radius_m_(running_gear_->radius_m()),
       wheel_inertia_kgm2_(running_gear_->inertia_kgm2()),
-      options_(options),
-      layout_(std::make_unique<const Layout>(params_, driveline_, *running_gear_, options_)),
+      powertrain_(params_.driveline, options.model == DrivelineModel::kFull, options.model == DrivelineModel::kFull, radius_m_),
+      layout_(std::make_unique<const Layout>(params_, powertrain_, *running_gear_, options_)),
       integrator_(*this) {
   require_in("plant.max_step_s", options.max_step_s, Interval::open_closed(0.0, 0.01));
   reset(0.0, 0.0, 0.0);
@@ -140,13 +124,11 @@ LongitudinalPlant::~LongitudinalPlant() = default;
 std::size_t LongitudinalPlant::state_count() const { return layout_->count; }
 std::size_t LongitudinalPlant::root_count() const { return kRootCount; }
 
-bool LongitudinalPlant::compliant(const Mode& mode) const { return layout_->input >= 0 && mode.connected(); }
-
 double LongitudinalPlant::input_speed_radps(const double* y, const Mode& mode) const {
   if (compliant(mode)) return y[layout_->input];
   if (mode.gear == 0) return 0.0;
   const double slip = layout_->slip >= 0 ? y[layout_->slip] : 0.0;
-  return driveline_.overall_ratio(mode.gear) * y[Layout::kV] * (1.0 + slip) / radius_m_;
+  return powertrain_.driveline().overall_ratio(mode.gear) * y[Layout::kV] * (1.0 + slip) / radius_m_;
 }
 
 void LongitudinalPlant::reset(double t_s, double distance_m, double speed_mps) {
@@ -158,29 +140,21 @@ void LongitudinalPlant::reset(double t_s, double distance_m, double speed_mps) {
   if (layout_->lag >= 0) y_[layout_->lag] = controls_.accelerator_pedal;
   at_rest_ = speed_mps <= 0.0;
   in_contact_ = false;
-  mode_.gear = driveline_.gearbox().engaged();
+  mode_.gear = powertrain_.driveline().gearbox().engaged();
   mode_.clutch = select_clutch_state(y_.data(), mode_.gear);
-  if (compliant(mode_)) y_[layout_->input] = driveline_.overall_ratio(mode_.gear) * speed_mps / radius_m_;
+  if (compliant(mode_)) y_[layout_->input] = powertrain_.driveline().overall_ratio(mode_.gear) * speed_mps / radius_m_;
 }
 
 ClutchState LongitudinalPlant::select_clutch_state(const double* y, int gear) const {
-  if (gear == 0 || controls_.clutch_depressed) return ClutchState::kOpen;
-  const std::optional<ClutchParams>& clutch = params_.driveline.clutch;
-  if (!clutch) return ClutchState::kLocked;  // an electric drive: connected whenever in gear
-  // The speed the gearbox input has (locked, in the same gear) or would have with the clutch locked.
   const bool stays = mode_.clutch == ClutchState::kLocked && mode_.gear == gear;
-  const double input = stays ? input_speed_radps(y, mode_) : input_speed_radps(y, Mode{gear, ClutchState::kOpen});
-  const double threshold = stays ? driveline_.prime_mover().idle_speed_radps() : clutch->launch_speed_radps;
-  if (input >= threshold * (1.0 - kRootMargin)) return ClutchState::kLocked;
-  // Below it: a launch slips the clutch while the driver asks for torque; with the pedal up the
-  // driver (or the automated clutch) keeps it open rather than drag the engine below idle.
-  return controls_.accelerator_pedal > 0.0 ? ClutchState::kSlipping : ClutchState::kOpen;
+  const double input_locked = stays ? input_speed_radps(y, mode_) : 0.0;
+  const double input_in_gear = gear > 0 && !stays ? input_speed_radps(y, Mode{gear, ClutchState::kOpen}) : 0.0;
+  return powertrain_.select_clutch(mode_, gear, controls_, input_locked, input_in_gear);
 }
 
 LongitudinalPlant::Evaluation LongitudinalPlant::evaluate(const double* y, EnergyLedger* power) const {
   const Layout& L = *layout_;
   const BodyParams& body = params_.body;
-  const PrimeMover& mover = driveline_.prime_mover();
   const double s = y[Layout::kS];
   const double v = y[Layout::kV];
   const double r = radius_m_;
@@ -192,12 +166,7 @@ LongitudinalPlant::Evaluation LongitudinalPlant::evaluate(const double* y, Energ
   e.slip = L.slip >= 0 ? y[L.slip] : 0.0;
   const double q = (1.0 + e.slip) / r;
   e.wheel_speed = q * v;
-  const int gear = mode_.gear;
-  const bool is_connected = mode_.connected();
-  const bool is_compliant = compliant(mode_);
-  const double ratio = gear > 0 ? driveline_.overall_ratio(gear) : 0.0;
-  const double demand = L.lag >= 0 ? std::clamp(y[L.lag], 0.0, 1.0) : controls_.accelerator_pedal;
-  if (L.lag >= 0) e.lag_rate = (controls_.accelerator_pedal - y[L.lag]) / mover.torque_lag_s();
+  if (L.lag >= 0) e.lag_rate = powertrain_.lag_rate(y[L.lag], controls_.accelerator_pedal);
   e.input_speed = input_speed_radps(y, mode_);
 
   // Bodies: the powered unit, with the trailer when it is rigid.
@@ -220,67 +189,27 @@ LongitudinalPlant::Evaluation LongitudinalPlant::evaluate(const double* y, Energ
     }
   }
 
-  // Brakes: the endurance brake (regeneration or retarder) first, the friction brakes the rest.
-  const double demanded_n = controls_.brake_demand * params_.total_brake_force_n();
-  double& regen_n = e.regen_n;  // braking force the motor takes at the wheels
-  double coast_nm = 0.0; // the motor's coast regeneration at its shaft
-  const double regen_share = is_connected ? driveline_.regen_share(v) : 0.0;
-  if (regen_share > 0.0) {
-    // Released pedal: the coast torque; the brake pedal's share comes from what capacity is left.
-    const double capacity_nm = mover.regen_capacity_nm(e.input_speed) * regen_share;
-    if (controls_.accelerator_pedal <= 0.0) coast_nm = std::min(params_.driveline.regen->coast_torque_nm * regen_share, capacity_nm);
-    const double left_n = -driveline_.wheel_torque_nm(-(capacity_nm - coast_nm), gear) / r;  // at the wheels, losses taken
-    regen_n = std::min(demanded_n, left_n);
-  }
-  e.retarder_n = std::min(demanded_n - regen_n, driveline_.retarder_capacity_nm(e.wheel_speed) / r);
-  const double friction_n = demanded_n - regen_n - e.retarder_n;
+  // The powertrain: prime mover, clutch, shafts and the brake blend.
+  PowertrainInputs in;
+  in.demand = L.lag >= 0 ? std::clamp(y[L.lag], 0.0, 1.0) : controls_.accelerator_pedal;
+  in.input_speed_radps = e.input_speed;
+  in.twist_rad = L.twist >= 0 ? y[L.twist] : 0.0;
+  in.wheel_speed_radps = e.wheel_speed;
+  in.speed_mps = v;
+  in.accessory_nm = accessory_nm_;
+  in.brake_demand_n = controls_.brake_demand * params_.total_brake_force_n();
+  const PowertrainForces f = powertrain_.evaluate(mode_, controls_, in, power);
+  e.pm_speed = f.pm_speed;
+  e.pm_torque = f.pm_torque;
+  e.wheel_torque = f.wheel_torque;
+  e.twist_rate = f.twist_rate;
+  e.input_accel = f.input_accel;
+  e.regen_n = f.regen_n;
+  e.retarder_n = f.retarder_n;
+  e.rot_inertia = wheel_inertia_kgm2_ + f.inertia_kgm2;
   const double trailer_brake_share = trailer ? trailer->max_brake_force_n / params_.total_brake_force_n() : 0.0;
-  e.brake_n = friction_n * (trailer_dynamic ? 1.0 - trailer_brake_share : 1.0);
-  e.trailer_brake_n = trailer_dynamic ? friction_n * trailer_brake_share : 0.0;
-
-  // Prime mover and clutch.
-  const double regen_nm = regen_n > 0.0 ? driveline_.input_torque_nm(-regen_n * r, gear) : 0.0;  // ≤ 0 at the shaft
-  const double accessory = accessory_nm_;
-  const double gb = params_.driveline.gearbox.inertia_kgm2;
-  const double j_pm = mover.inertia_kgm2();
-  switch (mode_.clutch) {
-    case ClutchState::kLocked:
-      e.pm_speed = e.input_speed;
-      e.pm_torque = mover.shaft_torque_nm(e.pm_speed, demand) + regen_nm - coast_nm;
-      e.input_torque = e.pm_torque - accessory;
-      break;
-    case ClutchState::kSlipping: {
-      e.pm_speed = params_.driveline.clutch->launch_speed_radps;  // the driver holds launch speed
-      e.pm_torque = mover.shaft_torque_nm(e.pm_speed, demand);
-      e.clutch_torque = std::max(0.0, e.pm_torque - accessory);
-      e.input_torque = e.clutch_torque;
-      break;
-    }
-    case ClutchState::kOpen: {
-      const Gearbox& box = driveline_.gearbox();
-      e.pm_speed = mover.idle_speed_radps();
-      if (box.shifting()) {  // the driver matches revs to the gear being engaged
-        e.pm_speed = std::max(e.pm_speed, e.wheel_speed * driveline_.overall_ratio(box.target()));
-      }
-      e.pm_torque = accessory;  // the idle governor covers the accessories
-      break;
-    }
-  }
-
-  // The driveline's pull on the wheels.
-  const double j_input = (mode_.clutch == ClutchState::kLocked ? j_pm : 0.0) + gb;
-  if (is_compliant) {
-    const ShaftParams& shaft = params_.driveline.shafts;
-    e.twist_rate = e.input_speed / ratio - e.wheel_speed;
-    e.wheel_torque = shaft.stiffness_nm_per_rad * y[L.twist] + shaft.damping_nms_per_rad * e.twist_rate;
-    e.input_accel = (e.input_torque - driveline_.input_torque_nm(e.wheel_torque, gear)) / j_input;
-    e.rot_inertia = wheel_inertia_kgm2_;
-  } else if (is_connected) {
-    e.wheel_torque = driveline_.wheel_torque_nm(e.input_torque, gear);
-    e.rot_inertia = wheel_inertia_kgm2_ + j_input * ratio * ratio;
-  } else {
-    e.rot_inertia = wheel_inertia_kgm2_ + (gear > 0 ? gb * ratio * ratio : 0.0);
-  }
+  e.brake_n = f.friction_n * (trailer_dynamic ? 1.0 - trailer_brake_share : 1.0);
+  e.trailer_brake_n = trailer_dynamic ? f.friction_n * trailer_brake_share : 0.0;
 
   // Tyre slip follows its steady value for the driving force at the load on the driven wheels.
   if (L.slip >= 0) {
@@ -310,17 +239,8 @@ LongitudinalPlant::Evaluation LongitudinalPlant::evaluate(const double* y, Energ
   e.accel = (pull - e.rolling_n - e.aero_n - e.grade_n - e.brake_n - e.retarder_n - e.coupling_n) / e.effective_mass_kg;
   e.contact_force_n = e.mass_kg * e.accel + e.rolling_n + e.aero_n + e.grade_n + e.brake_n + e.retarder_n + e.coupling_n;
 
-  if (power) {
+  if (power) {  // the powertrain's terms are in already
     EnergyLedger& p = *power;
-    if (is_connected) {
-      p.prime_mover_j = (mode_.clutch == ClutchState::kSlipping ? e.clutch_torque + accessory : e.pm_torque) * e.pm_speed;
-      p.regenerated_j = std::max(0.0, -p.prime_mover_j);
-      p.accessories_j = accessory * e.pm_speed;
-      p.clutch_slip_j = e.clutch_torque * (e.pm_speed - e.input_speed);
-      p.gears_j = is_compliant ? (driveline_.input_torque_nm(e.wheel_torque, gear) - e.wheel_torque / ratio) * e.input_speed
-                            : e.input_torque * e.input_speed - e.wheel_torque * e.wheel_speed;
-    }
-    if (is_compliant) p.shaft_damping_j = params_.driveline.shafts.damping_nms_per_rad * e.twist_rate * e.twist_rate;
     p.tyre_slip_j = e.contact_force_n * v * e.slip;
     p.rolling_j = e.rolling_n * v + e.trailer_rolling_n * trailer_v;
     p.aero_j = e.aero_n * v;
@@ -368,9 +288,8 @@ void LongitudinalPlant::calc_roots(double /*t*/, const double* y, double* g) con
   const double input = input_speed_radps(y, mode_);
   g[kRootStandstill] = at_rest_ ? 1.0 : y[Layout::kV];
   g[kRootBreakaway] = at_rest_ ? hold_margin_n(y) : 1.0;
-  g[kRootClutchLock] = mode_.clutch == ClutchState::kSlipping ? params_.driveline.clutch->launch_speed_radps - input : 1.0;
-  const double idle = driveline_.prime_mover().idle_speed_radps();
-  g[kRootEngineIdle] = mode_.clutch == ClutchState::kLocked && params_.driveline.clutch && idle > 0.0 ? input - idle : 1.0;
+  g[kRootClutchLock] = powertrain_.clutch_lock_root(mode_, input);
+  g[kRootEngineIdle] = powertrain_.engine_idle_root(mode_, input);
   g[kRootCouplingEnter] = g[kRootCouplingLeave] = 1.0;
   if (layout_->trailer_dynamic() && params_.trailer->coupling_play_m > 0.0) {
     const double gap = std::abs(y[layout_->offset]) - 0.5 * params_.trailer->coupling_play_m;
@@ -385,13 +304,10 @@ double LongitudinalPlant::kinetic_energy_j(const double* y, const Mode& mode) co
   const double slip = L.slip >= 0 ? y[L.slip] : 0.0;
   const double wheel = v * (1.0 + slip) / r;
   double energy = 0.5 * params_.body.mass_kg * v * v + 0.5 * wheel_inertia_kgm2_ * wheel * wheel;
-  const double gb = params_.driveline.gearbox.inertia_kgm2;
-  const double j_input = (mode.clutch == ClutchState::kLocked ? driveline_.prime_mover().inertia_kgm2() : 0.0) + gb;
   if (compliant(mode)) {
-    energy += 0.5 * j_input * y[L.input] * y[L.input] + 0.5 * params_.driveline.shafts.stiffness_nm_per_rad * y[L.twist] * y[L.twist];
+    energy += powertrain_.kinetic_energy_j(mode, y[L.input], y[L.twist]);
   } else if (mode.gear > 0) {
-    const double input = driveline_.overall_ratio(mode.gear) * wheel;
-    energy += 0.5 * (mode.connected() ? j_input : gb) * input * input;
+    energy += powertrain_.kinetic_energy_j(mode, powertrain_.driveline().overall_ratio(mode.gear) * wheel, 0.0);
   }
   if (params_.trailer) {
     const TrailerParams& t = *params_.trailer;
@@ -471,21 +387,15 @@ double LongitudinalPlant::step_limit_s() const {
   const double r = radius_m_;
   const double m = params_.body.mass_kg;
   if (compliant(mode_)) {
-    const int gear = mode_.gear;
-    const double ratio = driveline_.overall_ratio(gear);
-    const double j1 = ((mode_.clutch == ClutchState::kLocked ? driveline_.prime_mover().inertia_kgm2() : 0.0) +
-                       params_.driveline.gearbox.inertia_kgm2) * ratio * ratio * driveline_.efficiency(gear);
-    const double j2 = m * r * r + wheel_inertia_kgm2_;
-    const double inverse = 1.0 / j1 + 1.0 / j2;
-    const ShaftParams& shaft = params_.driveline.shafts;
-    rate = std::max(rate, mode_step_rate(shaft.stiffness_nm_per_rad * inverse, shaft.damping_nms_per_rad * inverse));
+    const auto [k, c] = powertrain_.shaft_mode(mode_, m * r * r + wheel_inertia_kgm2_);
+    rate = std::max(rate, mode_step_rate(k, c));
   }
   if (layout_->trailer_dynamic()) {
     const TrailerParams& t = *params_.trailer;
     const double inverse = 1.0 / m + 1.0 / t.mass_kg;
     rate = std::max(rate, mode_step_rate(t.coupling_stiffness_n_per_m * inverse, t.coupling_damping_ns_per_m * inverse));
   }
-  if (layout_->lag >= 0) rate = std::max(rate, 1.0 / driveline_.prime_mover().torque_lag_s());
+  if (layout_->lag >= 0) rate = std::max(rate, 1.0 / powertrain_.driveline().prime_mover().torque_lag_s());
   if (layout_->slip >= 0) rate = std::max(rate, std::max(y_[Layout::kV], 0.0) / running_gear_->relaxation_length_m());
   return rate > 0.0 ? std::min(options_.max_step_s, kMaxStepPhase / rate) : options_.max_step_s;
 }
@@ -493,14 +403,15 @@ double LongitudinalPlant::step_limit_s() const {
 void LongitudinalPlant::advance(const Controls& controls, double t_end_s) {
   // RK4 starts afresh at every tick and after every event: a jump of the controls or of the
   // discrete state is taken exactly, with no history to restart.
-  Gearbox& gearbox = driveline_.gearbox();
+  Gearbox& gearbox = powertrain_.gearbox();
   controls_ = controls;
   gearbox.request(controls.gear_request, t_);
   while (t_ < t_end_s) {
     gearbox.update(t_);
     change_mode(Mode{gearbox.engaged(), select_clutch_state(y_.data(), gearbox.engaged())});
-    accessory_nm_ = driveline_.accessories().torque_nm(t_);
-    double t_stop = std::min(t_end_s, driveline_.accessories().next_change_s(t_));
+    const AccessoryLoad& accessories = powertrain_.driveline().accessories();
+    accessory_nm_ = accessories.torque_nm(t_);
+    double t_stop = std::min(t_end_s, accessories.next_change_s(t_));
     if (gearbox.shifting()) t_stop = std::min(t_stop, gearbox.shift_end_s());
     if (at_rest_) {
       if (hold_margin_n(y_.data()) < 0.0) {
@@ -546,7 +457,7 @@ TruthSample LongitudinalPlant::truth() const {
   s.grade_rad = e.grade_rad;
   s.engine_speed_radps = e.pm_speed;
   s.engine_torque_nm = e.pm_torque;
-  s.engine_friction_torque_nm = driveline_.prime_mover().internal_loss_torque_nm(e.pm_speed, e.pm_torque);
+  s.engine_friction_torque_nm = powertrain_.driveline().prime_mover().internal_loss_torque_nm(e.pm_speed, e.pm_torque);
   s.shaft_torque_nm = e.wheel_torque;
   s.accessory_torque_nm = accessory_nm_;
   s.retarder_force_n = e.retarder_n;
@@ -555,7 +466,7 @@ TruthSample LongitudinalPlant::truth() const {
   s.coupling_force_n = e.coupling_n;
   s.accelerator_pedal = controls_.accelerator_pedal;
   s.brake_demand = controls_.brake_demand;
-  s.gear = driveline_.gearbox().engaged();
+  s.gear = powertrain_.driveline().gearbox().engaged();
   // The pedal is what CCVS1 reports: pressed by the driver, or held half down through a launch.
   const bool pedal_clutch = params_.driveline.clutch && params_.driveline.clutch->pedal_operated;
   s.clutch_depressed = pedal_clutch && (controls_.clutch_depressed || mode_.clutch == ClutchState::kSlipping);
@@ -566,23 +477,10 @@ TruthSample LongitudinalPlant::truth() const {
 
 WheelForceRange LongitudinalPlant::wheel_force_range() const {
   // The pull at either end of the pedal in the state as it stands, lag and compliance aside.
-  const int gear = mode_.gear;
-  if (!mode_.connected() && !(gear > 0 && params_.driveline.clutch && !controls_.clutch_depressed)) return {};
-  const PrimeMover& mover = driveline_.prime_mover();
-  const double r = radius_m_;
-  const double input = input_speed_radps(y_.data(), mode_.connected() ? mode_ : Mode{gear, ClutchState::kOpen});
-  const double speed = mode_.clutch == ClutchState::kSlipping || (params_.driveline.clutch && mode_.clutch == ClutchState::kOpen)
-                           ? std::max(input, params_.driveline.clutch ? params_.driveline.clutch->launch_speed_radps : 0.0)
-                           : input;
-  const double coast_nm = params_.driveline.regen
-                              ? std::min(params_.driveline.regen->coast_torque_nm, mover.regen_capacity_nm(speed)) *
-                                    driveline_.regen_share(y_[Layout::kV])
-                              : 0.0;
-  const double up = mover.shaft_torque_nm(speed, 0.0) - coast_nm - accessory_nm_;
-  const double down = mover.shaft_torque_nm(speed, 1.0) - accessory_nm_;
-  const bool slipping_launch = speed > input;  // a slipping clutch passes no negative torque
-  return {driveline_.wheel_torque_nm(slipping_launch ? std::max(up, 0.0) : up, gear) / r,
-          driveline_.wheel_torque_nm(down, gear) / r};
+  const Mode in_gear = mode_.connected() ? mode_ : Mode{mode_.gear, ClutchState::kOpen};
+  const double input = mode_.gear > 0 ? input_speed_radps(y_.data(), in_gear) : 0.0;
+  const WheelTorqueRange t = powertrain_.wheel_torque_range(mode_, controls_, input, y_[Layout::kV], accessory_nm_);
+  return {t.pedal_up_nm / radius_m_, t.pedal_down_nm / radius_m_};
 }
 
 std::unique_ptr<Plant> make_plant(const VehicleParams& params, const Road& road, const PlantOptions& options) {

@@ -22,7 +22,8 @@
 ///   (m + J_w·q/r)·v̇ = T_s/r − J_w·v·κ̇/r² − resistances
 /// Slipping clutch at launch: the engine held at launch speed passes T_c = max(0, T_pm − T_acc);
 /// J_pm leaves the inertia. Open (neutral, shift, clutch pedal down): no torque; the gearbox input
-/// turns with the wheels.
+/// turns with the wheels. The driveline's part of this (modes, torques, brake blend) is the
+/// Powertrain's (plant/powertrain.hpp), shared with the multibody plant.
 /// Torque lag: ḋ = (pedal − d)/τ. Tyre slip (relaxation length σ): κ̇ = (v/σ)·(κ_ss(T_w/r, F_z) − κ),
 /// F_z = share·M·g·cos θ + M·(a + g·sin θ)·h/L. Trailer: m_t·v̇_t = F_c − f_t(v_t)·m_t·g·cos θ − m_t·g·sin θ − F_brake,t,
 /// F_c = sign(x)·max(0, k_c·(|x| − p/2) + c_c·ẋ·sign(x)) in contact, 0 in the play p.
@@ -41,7 +42,9 @@
 #include <memory>
 
 #include "driveline/driveline.hpp"
+#include "plant/energy_ledger.hpp"
 #include "plant/plant.hpp"
+#include "plant/powertrain.hpp"
 #include "plant/rk4_integrator.hpp"
 #include "plant/running_gear.hpp"
 #include "plant/vehicle_params.hpp"
@@ -60,29 +63,6 @@ struct PlantOptions {
   double max_step_s = 0.01;            ///< longest RK4 step [s], in (0, 0.01]; shorter where a mode needs it
   DrivelineModel model = DrivelineModel::kFull;  ///< which physics to simulate
   bool track_energy = false;           ///< integrate the energy ledger (tests; costs a little)
-};
-
-/// Clutch state: how the prime mover couples to the gearbox.
-enum class ClutchState { kOpen, kSlipping, kLocked };
-
-/// Where the energy went, integrated over the run [J] (PlantOptions::track_energy).
-struct EnergyLedger {
-  double prime_mover_j = 0.0;      ///< work of the engine or motor at its shaft (net: less when regenerating)
-  double regenerated_j = 0.0;      ///< of that, what flowed back into it: a motor's regeneration, an engine motored (≥ 0)
-  double accessories_j = 0.0;      ///< taken by the accessories
-  double clutch_slip_j = 0.0;      ///< dissipated in the slipping clutch
-  double gears_j = 0.0;            ///< lost in gearbox and final drive (their efficiencies)
-  double shaft_damping_j = 0.0;    ///< dissipated in the shafts' damping
-  double tyre_slip_j = 0.0;        ///< dissipated in the tyres' longitudinal slip
-  double rolling_j = 0.0;          ///< rolling resistance of vehicle and trailer
-  double aero_j = 0.0;             ///< aerodynamic drag
-  double friction_brakes_j = 0.0;  ///< friction brakes of vehicle and trailer
-  double retarder_j = 0.0;         ///< retarder
-  double coupling_damping_j = 0.0; ///< dissipated in the trailer coupling
-  double potential_j = 0.0;        ///< gain of potential energy, ∫ m·g·sin θ·v dt
-  double discrete_j = 0.0;         ///< kinetic energy the parts' joining and parting changed at once (clutch lock, shift)
-  /// Every loss, accessories included.
-  double losses_j() const;
 };
 
 /// Longitudinal plant of any vehicle the parts describe (see the file comment).
@@ -108,7 +88,7 @@ class LongitudinalPlant final : public Plant, private OdeSystem {
   /// What the driveline could push with now, for a driver's feed-forward.
   WheelForceRange wheel_force_range() const override;
   /// True while a gear change interrupts the torque.
-  bool shifting() const override { return driveline_.gearbox().shifting(); }
+  bool shifting() const override { return powertrain_.driveline().gearbox().shifting(); }
   /// RK4 steps and right-hand sides, located events (standstill, clutch lock and slip, coupling contact).
   PlantStats stats() const override { return {integrator_.steps(), integrator_.rhs_evaluations(), events_}; }
   /// Current time [s].
@@ -122,7 +102,7 @@ class LongitudinalPlant final : public Plant, private OdeSystem {
   /// The true parameters.
   const VehicleParams& params() const { return params_; }
   /// The driveline (its parts and gearbox state).
-  const Driveline& driveline() const { return driveline_; }
+  const Driveline& driveline() const { return powertrain_.driveline(); }
 
  private:
   struct Layout;
@@ -135,15 +115,11 @@ class LongitudinalPlant final : public Plant, private OdeSystem {
   void calc_roots(double t, const double* y, double* g) const override;
 
   // The discrete state the continuous states are set up for: gear engaged and clutch.
-  struct Mode {
-    int gear = 0;
-    ClutchState clutch = ClutchState::kOpen;
-    bool connected() const { return gear > 0 && clutch != ClutchState::kOpen; }
-  };
+  using Mode = PowertrainMode;
 
   Evaluation evaluate(const double* y, EnergyLedger* power) const;
   double kinetic_energy_j(const double* y, const Mode& mode) const;
-  bool compliant(const Mode& mode) const;
+  bool compliant(const Mode& mode) const { return powertrain_.compliant(mode); }
   ClutchState select_clutch_state(const double* y, int gear) const;
   double input_speed_radps(const double* y, const Mode& mode) const;
   double hold_margin_n(const double* y) const;
@@ -155,11 +131,11 @@ class LongitudinalPlant final : public Plant, private OdeSystem {
 
   VehicleParams params_;
   const Road& road_;
-  Driveline driveline_;
+  PlantOptions options_;
   std::unique_ptr<RunningGear> running_gear_;
   double radius_m_;            // the running gear's radius and inertia, read once (the right-hand side's hottest reads)
   double wheel_inertia_kgm2_;
-  PlantOptions options_;
+  Powertrain powertrain_;
   std::unique_ptr<const Layout> layout_;
   Rk4Integrator integrator_;
   Controls controls_;

@@ -98,4 +98,9 @@ AdvanceOutcome Rk4Integrator::advance(double& t, double* y, double t_stop, doubl
   return outcome;
 }
 
+double mode_step_rate(double k, double c) {
+  const double discriminant = 0.25 * c * c - k;
+  return discriminant <= 0.0 ? std::sqrt(k) : 0.5 * (0.5 * c + std::sqrt(discriminant));
+}
+
 }  // namespace wb

@@ -75,4 +75,10 @@ class Rk4Integrator {
   mutable long rhs_evaluations_ = 0;
 };
 
+/// The rate of a mode λ² + c·λ + k = 0 (a spring k and damper c per unit of the two bodies'
+/// inverse inertias) that sets a step through |λ·h| ≤ phase: |λ| = √k for an oscillating pair;
+/// half the faster real root of an overdamped one, because RK4 follows a decaying real mode to 2 %
+/// per step at |λ·h| = 1 (R(−1) = 0.375 against e⁻¹ = 0.368) where an oscillation needs 0.5.
+double mode_step_rate(double k, double c);
+
 }  // namespace wb
