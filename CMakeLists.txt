@@ -31,6 +31,7 @@ endif()
 
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode arkode nvecserial sunnonlinsolfixedpoint)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Simbody 3.7 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

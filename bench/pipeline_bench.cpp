@@ -13,6 +13,7 @@
 #include "can/can_decoder.hpp"
 #include "estimators/estimator_registry.hpp"
 #include "plant/longitudinal_plant.hpp"
+#include "plant/make_plant.hpp"
 #include "scenarios/closed_loop_runner.hpp"
 #include "scenarios/scenario_loader.hpp"
 

@@ -3,6 +3,9 @@
 /// Where a plant's energy went, integrated over a run: the plants carry it as states when asked
 /// (PlantOptions::track_energy), so that W_pm = ΔE_kin + ΔE_pot + losses can be checked.
 
+#include <array>
+#include <cstddef>
+
 namespace wb {
 
 /// Work and losses so far [J].
@@ -19,13 +22,32 @@ struct EnergyLedger {
   double friction_brakes_j = 0.0;  ///< friction brakes of vehicle and trailer
   double retarder_j = 0.0;         ///< retarder
   double coupling_damping_j = 0.0; ///< dissipated in the trailer coupling
+  double suspension_damping_j = 0.0;  ///< dissipated in suspension dampers and the tyres' vertical damping (multibody)
   double potential_j = 0.0;        ///< gain of potential energy, ∫ m·g·sin θ·v dt
   double discrete_j = 0.0;         ///< kinetic energy the parts' joining and parting changed at once (clutch lock, shift)
   /// Every loss, accessories included.
   double losses_j() const {
     return accessories_j + clutch_slip_j + gears_j + shaft_damping_j + tyre_slip_j + rolling_j + aero_j +
-           friction_brakes_j + retarder_j + coupling_damping_j;
+           friction_brakes_j + retarder_j + coupling_damping_j + suspension_damping_j;
   }
 };
+
+/// Number of terms of the ledger.
+inline constexpr std::size_t kEnergyLedgerTerms = 15;
+/// The ledger as a plant integrates it: its terms in one fixed order, discrete_j last (it changes
+/// only at events).
+using EnergyLedgerTerms = std::array<double, kEnergyLedgerTerms>;
+
+/// The terms of a ledger, in the integrated order.
+inline EnergyLedgerTerms to_terms(const EnergyLedger& e) {
+  return {e.prime_mover_j, e.regenerated_j, e.accessories_j, e.clutch_slip_j, e.gears_j, e.shaft_damping_j, e.tyre_slip_j,
+          e.rolling_j, e.aero_j, e.friction_brakes_j, e.retarder_j, e.coupling_damping_j, e.suspension_damping_j, e.potential_j,
+          e.discrete_j};
+}
+
+/// The ledger of terms in the integrated order.
+inline EnergyLedger from_terms(const double* a) {
+  return {a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8], a[9], a[10], a[11], a[12], a[13], a[14]};
+}
 
 }  // namespace wb

@@ -32,19 +32,6 @@ constexpr double kMaxStepPhase = 0.5;
 
 bool fired(const AdvanceOutcome& outcome, std::uint32_t root) { return (outcome.events >> root & 1u) != 0; }
 
-// The ledger as integrated states, in one fixed order; discrete_j last (it changes only at events).
-constexpr std::size_t kEnergyTerms = 14;
-using EnergyArray = std::array<double, kEnergyTerms>;
-
-EnergyArray to_array(const EnergyLedger& e) {
-  return {e.prime_mover_j, e.regenerated_j, e.accessories_j, e.clutch_slip_j, e.gears_j, e.shaft_damping_j, e.tyre_slip_j,
-          e.rolling_j, e.aero_j, e.friction_brakes_j, e.retarder_j, e.coupling_damping_j, e.potential_j, e.discrete_j};
-}
-
-EnergyLedger from_array(const double* a) {
-  return {a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8], a[9], a[10], a[11], a[12], a[13]};
-}
-
 }  // namespace
 
 // Which states the plant carries, and where; -1 for a part it does not simulate.
@@ -76,7 +63,7 @@ struct LongitudinalPlant::Layout {
       take(offset);
       take(trailer_v);
     }
-    if (o.track_energy) take(energy, kEnergyTerms);
+    if (o.track_energy) take(energy, kEnergyLedgerTerms);
     WB_CHECK(count <= kMaxStates, "the plant has more states than the integrator holds");
   }
   bool trailer_dynamic() const { return offset >= 0; }
@@ -215,7 +202,7 @@ LongitudinalPlant::Evaluation LongitudinalPlant::evaluate(const double* y, Energ
   if (L.slip >= 0) {
     const double total_mass = params_.total_mass_kg();
     double load = body.driven_axle_load_share * total_mass * kGravity * cos_g;
-    if (body.cg_height_m > 0.0) load += total_mass * (last_accel_mps2_ + kGravity * sin_g) * body.cg_height_m / body.wheelbase_m;
+    if (body.wheelbase_m > 0.0) load += total_mass * (last_accel_mps2_ + kGravity * sin_g) * body.cg_height_m / body.wheelbase_m;
     const double steady = running_gear_->steady_slip(e.wheel_torque / r, std::max(load, 0.0));
     e.slip_rate = std::max(v, 0.0) / running_gear_->relaxation_length_m() * (steady - e.slip);
   }
@@ -278,7 +265,7 @@ void LongitudinalPlant::calc_derivatives(double /*t*/, const double* y, double* 
     ydot[L.trailer_v] = moving ? e.trailer_accel : 0.0;
   }
   if (with_energy) {
-    EnergyArray rates = to_array(power);
+    EnergyLedgerTerms rates = to_terms(power);
     rates.back() = 0.0;  // discrete_j changes only at events
     std::copy(rates.begin(), rates.end(), ydot + L.energy);
   }
@@ -324,12 +311,12 @@ double LongitudinalPlant::kinetic_energy_j(const double* y, const Mode& mode) co
 double LongitudinalPlant::kinetic_energy_j() const { return kinetic_energy_j(y_.data(), mode_); }
 
 EnergyLedger LongitudinalPlant::energy() const {
-  return layout_->energy < 0 ? EnergyLedger{} : from_array(y_.data() + layout_->energy);
+  return layout_->energy < 0 ? EnergyLedger{} : from_terms(y_.data() + layout_->energy);
 }
 
 // What a change of the discrete state moved in or out of the kinetic energy at once.
 void LongitudinalPlant::book_discrete(double energy_before_j) {
-  if (layout_->energy >= 0) y_[static_cast<std::size_t>(layout_->energy) + kEnergyTerms - 1] += kinetic_energy_j() - energy_before_j;
+  if (layout_->energy >= 0) y_[static_cast<std::size_t>(layout_->energy) + kEnergyLedgerTerms - 1] += kinetic_energy_j() - energy_before_j;
 }
 
 // Applies a new gear and clutch state at the current time and sets up the states of the new topology.
@@ -429,7 +416,7 @@ void LongitudinalPlant::advance(const Controls& controls, double t_end_s) {
     for (std::size_t i = 0; i < layout_->count; ++i) {
       if (!std::isfinite(y_[i])) throw RunFailure("plant state is not finite at t = " + format_number(t_) + " s");
     }
-    if (layout_->slip >= 0 && params_.body.cg_height_m > 0.0) last_accel_mps2_ = evaluate(y_.data(), nullptr).accel;
+    if (layout_->slip >= 0 && params_.body.wheelbase_m > 0.0) last_accel_mps2_ = evaluate(y_.data(), nullptr).accel;
     if (outcome.events == 0) continue;
     ++events_;
     if (fired(outcome, kRootStandstill)) set_rest();
@@ -481,10 +468,6 @@ WheelForceRange LongitudinalPlant::wheel_force_range() const {
   const double input = mode_.gear > 0 ? input_speed_radps(y_.data(), in_gear) : 0.0;
   const WheelTorqueRange t = powertrain_.wheel_torque_range(mode_, controls_, input, y_[Layout::kV], accessory_nm_);
   return {t.pedal_up_nm / radius_m_, t.pedal_down_nm / radius_m_};
-}
-
-std::unique_ptr<Plant> make_plant(const VehicleParams& params, const Road& road, const PlantOptions& options) {
-  return std::make_unique<LongitudinalPlant>(params, road, options);
 }
 
 }  // namespace wb

@@ -44,6 +44,7 @@
 #include "driveline/driveline.hpp"
 #include "plant/energy_ledger.hpp"
 #include "plant/plant.hpp"
+#include "plant/plant_options.hpp"
 #include "plant/powertrain.hpp"
 #include "plant/rk4_integrator.hpp"
 #include "plant/running_gear.hpp"
@@ -51,19 +52,6 @@
 #include "road_profiles/road.hpp"
 
 namespace wb {
-
-/// How much of the driveline the plant simulates.
-enum class DrivelineModel {
-  kRigid,  ///< rigid shafts, no torque lag, no tyre slip, a rigid trailer: the estimators' own model
-  kFull,   ///< every part the vehicle file gives: compliance, lag, slip, the trailer's coupling
-};
-
-/// Integration settings of the plant.
-struct PlantOptions {
-  double max_step_s = 0.01;            ///< longest RK4 step [s], in (0, 0.01]; shorter where a mode needs it
-  DrivelineModel model = DrivelineModel::kFull;  ///< which physics to simulate
-  bool track_energy = false;           ///< integrate the energy ledger (tests; costs a little)
-};
 
 /// Longitudinal plant of any vehicle the parts describe (see the file comment).
 class LongitudinalPlant final : public Plant, private OdeSystem {
@@ -155,9 +143,5 @@ class LongitudinalPlant final : public Plant, private OdeSystem {
   double t_ = 0.0;
   std::array<double, kMaxStates> y_{};
 };
-
-/// The plant of a vehicle on a road at the fidelity `options` asks for (today every fidelity is the
-/// longitudinal plant's; the multibody plant joins here). `road` must outlive it.
-std::unique_ptr<Plant> make_plant(const VehicleParams& params, const Road& road, const PlantOptions& options);
 
 }  // namespace wb

@@ -25,7 +25,7 @@
 namespace wb {
 
 /// Most states a plant integrates.
-inline constexpr std::size_t kMaxStates = 32;
+inline constexpr std::size_t kMaxStates = 64;
 /// Most root functions a plant watches.
 inline constexpr std::size_t kMaxRoots = 8;
 /// Events are located to within this time [s].

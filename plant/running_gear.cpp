@@ -48,6 +48,9 @@ void TracksParams::validate() const {
   check_range("tracks.inertia_kgm2", inertia_kgm2, 0.0, 1e5);
   check_range("tracks.internal_resistance_coeff", internal_resistance_coeff, 0.0, 0.2);
   check_range("tracks.internal_resistance_per_mps", internal_resistance_per_mps, 0.0, 0.05);
+  check_range("tracks.traction_coefficient", traction_coefficient, 0.1, 1.5);
+  check_range("tracks.traction_slip_stiffness", traction_slip_stiffness, 1.0, 1000.0);
+  check_range("tracks.traction_relaxation_length_m", traction_relaxation_length_m, 0.01, 5.0);
 }
 
 Wheels::Wheels(WheelsParams params) : params_((params.validate(), std::move(params))) {

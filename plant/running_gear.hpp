@@ -53,6 +53,9 @@ struct TracksParams {
   double inertia_kgm2 = 0.0;                 ///< sprockets, idlers, road wheels and the tracks' motion, at the sprocket [kg·m²]
   double internal_resistance_coeff = 0.0;    ///< c_0 [-]
   double internal_resistance_per_mps = 0.0;  ///< c_1 [s/m]
+  double traction_coefficient = 0.8;         ///< μ_t: largest tractive force over load (multibody) [-]
+  double traction_slip_stiffness = 40.0;     ///< k_t: tractive force per load per unit of track slip at no slip (multibody) [-]
+  double traction_relaxation_length_m = 0.5; ///< σ: the track's slip follows its steady value over this distance (multibody) [m]
   /// Throws InputError naming the first parameter outside its domain.
   void validate() const;
 };

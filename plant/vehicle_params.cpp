@@ -3,10 +3,47 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/error.hpp"
 #include "core/parameter_check.hpp"
+#include "core/units.hpp"
 #include "core/units.hpp"
 
 namespace wb {
+
+void AxleParams::validate(const std::string& name) const {
+  check_range(name + ".position_m", position_m, -30.0, 30.0);
+  check_range(name + ".unsprung_mass_kg", unsprung_mass_kg, 1.0, 1e4);
+  check_range(name + ".tyres", tyres, 1, 16);
+  check_range(name + ".suspension_stiffness_n_per_m", suspension_stiffness_n_per_m, 1e3, 1e8);
+  check_range(name + ".suspension_damping_ns_per_m", suspension_damping_ns_per_m, 0.0, 1e7);
+  check_range(name + ".tyre_stiffness_n_per_m", tyre_stiffness_n_per_m, 1e4, 1e9);
+  check_range(name + ".tyre_damping_ns_per_m", tyre_damping_ns_per_m, 0.0, 1e7);
+  check_range(name + ".brake_share", brake_share, 0.0, 1.0);
+}
+
+namespace {
+
+// The axles of one unit: each valid, front first, the brake shares adding to one.
+void validate_axles(const std::string& unit, const std::vector<AxleParams>& axles, double mass_kg) {
+  if (axles.size() < 2) throw InputError(unit + ".axles: the multibody plant needs at least two axles (or stations), front first");
+  double unsprung = 0.0, shares = 0.0;
+  for (std::size_t i = 0; i < axles.size(); ++i) {
+    axles[i].validate(unit + ".axles[" + std::to_string(i) + "]");
+    if (i > 0 && !(axles[i].position_m < axles[i - 1].position_m)) {
+      throw InputError(unit + ".axles[" + std::to_string(i) + "].position_m: axles are listed front first; " +
+                       format_number(axles[i].position_m) + " m is not behind the one before");
+    }
+    unsprung += axles[i].unsprung_mass_kg;
+    shares += axles[i].brake_share;
+  }
+  if (!(unsprung < mass_kg)) {
+    throw InputError(unit + ".axles: the unsprung masses (" + format_number(unsprung) + " kg) leave no sprung body of the " +
+                     format_number(mass_kg) + " kg");
+  }
+  if (std::abs(shares - 1.0) > 1e-9) throw InputError(unit + ".axles: the brake shares add to " + format_number(shares) + ", not 1");
+}
+
+}  // namespace
 
 void BodyParams::validate() const {
   check_range("body.mass_kg", mass_kg, 100.0, 200000.0);
@@ -15,7 +52,9 @@ void BodyParams::validate() const {
   check_range("body.max_brake_force_n", max_brake_force_n, 0.0, 2e6);
   require_in("body.driven_axle_load_share", driven_axle_load_share, Interval::open_closed(0.0, 1.0));
   check_range("body.cg_height_m", cg_height_m, 0.0, 5.0);
-  check_range("body.wheelbase_m", wheelbase_m, cg_height_m > 0.0 ? 0.5 : 0.0, 20.0);
+  check_range("body.wheelbase_m", wheelbase_m, 0.0, 20.0);
+  if (wheelbase_m > 0.0 && wheelbase_m < 0.5) throw InputError("body.wheelbase_m = " + format_number(wheelbase_m) + " is outside [0.5, 20] (0: no load transfer)");
+  if (wheelbase_m > 0.0 && !(cg_height_m > 0.0)) throw InputError("body.wheelbase_m: the load transfer needs body.cg_height_m too");
 }
 
 void TrailerParams::validate() const {
@@ -33,6 +72,39 @@ void VehicleParams::validate() const {
   make_running_gear(running_gear);  // validates it
   driveline.validate();
   if (trailer) trailer->validate();
+}
+
+bool VehicleParams::has_multibody_geometry() const {
+  return !axles.empty() && body.pitch_radius_of_gyration_m > 0.0 && body.cg_height_m > 0.0 &&
+         (!trailer || (!trailer->axles.empty() && trailer->pitch_radius_of_gyration_m > 0.0));
+}
+
+void VehicleParams::validate_multibody() const {
+  const bool tracks = std::holds_alternative<TracksParams>(running_gear);
+  if (!(body.cg_height_m > 0.0)) throw InputError("body.cg_height_m: the multibody plant needs the centre of mass's height");
+  check_range("body.pitch_radius_of_gyration_m", body.pitch_radius_of_gyration_m, 0.1, 20.0);
+  if (tracks) {
+    std::vector<AxleParams> stations = axles;
+    for (AxleParams& a : stations) a.brake_share = 1.0 / static_cast<double>(stations.size());  // the sprockets brake the track
+    validate_axles("tracks", stations, body.mass_kg);
+  } else {
+    validate_axles("body", axles, body.mass_kg);
+    if (std::count_if(axles.begin(), axles.end(), [](const AxleParams& a) { return a.driven; }) != 1) {
+      throw InputError("body.axles: exactly one axle is driven (driven = true)");
+    }
+  }
+  if (trailer) {
+    const TrailerParams& t = *trailer;
+    check_range("trailer.cg_height_m", t.cg_height_m, 0.1, 5.0);
+    check_range("trailer.pitch_radius_of_gyration_m", t.pitch_radius_of_gyration_m, 0.1, 20.0);
+    check_range("trailer.kingpin_position_m", t.kingpin_position_m, 0.1, 30.0);
+    check_range("trailer.fifth_wheel_position_m", t.fifth_wheel_position_m, -10.0, 10.0);
+    check_range("trailer.fifth_wheel_height_m", t.fifth_wheel_height_m, 0.1, 3.0);
+    validate_axles("trailer", t.axles, t.mass_kg);
+    for (std::size_t i = 0; i < t.axles.size(); ++i) {
+      if (t.axles[i].driven) throw InputError("trailer.axles[" + std::to_string(i) + "].driven: a trailer's axles are not driven");
+    }
+  }
 }
 
 double running_gear_radius_m(const RunningGearParams& params) { return make_running_gear(params)->radius_m(); }

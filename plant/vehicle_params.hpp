@@ -3,11 +3,30 @@
 /// The true vehicle of one run: body, running gear, driveline and, for a combination, its trailer.
 
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "driveline/driveline.hpp"
 #include "plant/running_gear.hpp"
 
 namespace wb {
+
+/// An axle on its suspension, or a tracked vehicle's road-wheel station: what the multibody plant
+/// needs of it. SI units.
+struct AxleParams {
+  double position_m = 0.0;                   ///< ahead of the sprung body's centre of mass (behind: negative) [m]
+  double unsprung_mass_kg = 0.0;             ///< axle, wheels and brakes; a station's road wheels and arms [kg] > 0
+  int tyres = 2;                             ///< tyres on it (they share the wheels' inertia and the tyre model's load)
+  double suspension_stiffness_n_per_m = 0.0; ///< its springs together [N/m] > 0 (torsion bars: at the wheel)
+  double suspension_damping_ns_per_m = 0.0;  ///< its dampers together [N·s/m] ≥ 0
+  double tyre_stiffness_n_per_m = 0.0;       ///< vertical stiffness of its tyres together (road wheels on the track) [N/m] > 0
+  double tyre_damping_ns_per_m = 0.0;        ///< their vertical damping [N·s/m] ≥ 0
+  bool driven = false;                       ///< the driveline drives it (wheels; the sprockets drive a track)
+  double brake_share = 0.0;                  ///< its share of the unit's service brakes [0, 1] (wheels)
+
+  /// Throws InputError naming `name`'s first parameter outside its domain.
+  void validate(const std::string& name) const;
+};
 
 /// The body of the powered unit (the whole vehicle, or the tractor of a combination). SI units.
 struct BodyParams {
@@ -16,8 +35,9 @@ struct BodyParams {
   double air_density_kgpm3 = 1.2;        ///< ρ [kg/m³]
   double max_brake_force_n = 0.0;        ///< its service brakes at full demand [N]
   double driven_axle_load_share = 1.0;   ///< share of the vehicle's (or combination's) weight on the driven wheels at rest [-]
-  double cg_height_m = 0.0;              ///< centre-of-mass height for the load transfer [m]; 0: none
-  double wheelbase_m = 0.0;              ///< wheelbase for the load transfer [m]
+  double cg_height_m = 0.0;              ///< centre-of-mass height above the road at rest [m] (the sprung body's, for the multibody plant)
+  double wheelbase_m = 0.0;              ///< wheelbase for the longitudinal plant's load transfer onto the driven axle [m]; 0: none
+  double pitch_radius_of_gyration_m = 0.0;  ///< of the sprung body about its centre of mass (multibody) [m]
 
   /// Throws InputError naming the first parameter that is NaN or outside its domain.
   void validate() const;
@@ -32,6 +52,13 @@ struct TrailerParams {
   double coupling_play_m = 0.0;            ///< total free travel of the coupling [m] ≥ 0
   double coupling_stiffness_n_per_m = 0.0; ///< stiffness once the play is taken up [N/m] > 0
   double coupling_damping_ns_per_m = 0.0;  ///< damping in contact [N·s/m] ≥ 0
+  // Multibody geometry: the trailer's body, its axles and where it couples.
+  double cg_height_m = 0.0;                ///< its sprung body's centre of mass above the road at rest [m]
+  double pitch_radius_of_gyration_m = 0.0; ///< of its sprung body [m]
+  double kingpin_position_m = 0.0;         ///< kingpin ahead of its centre of mass [m] > 0
+  double fifth_wheel_position_m = 0.0;     ///< fifth wheel ahead of the tractor body's centre of mass [m]
+  double fifth_wheel_height_m = 0.0;       ///< fifth wheel's plate above the road at rest [m]
+  std::vector<AxleParams> axles;           ///< its axles, front first
 
   /// Throws InputError naming the first parameter that is NaN or outside its domain.
   void validate() const;
@@ -43,11 +70,17 @@ struct VehicleParams {
   RunningGearParams running_gear;     ///< wheels with tyres, or sprockets and tracks
   DrivelineParams driveline;          ///< prime mover to wheels
   std::optional<TrailerParams> trailer;  ///< a semi-trailer, if any
+  std::vector<AxleParams> axles;      ///< axles (tracks: road-wheel stations), front first (multibody)
 
   /// Validates every part.
   void validate() const;
   /// Mass of the vehicle or combination [kg].
   double total_mass_kg() const { return body.mass_kg + (trailer ? trailer->mass_kg : 0.0); }
+  /// True when the file gives what the multibody plant needs (axles, pitch inertia, a trailer's geometry).
+  bool has_multibody_geometry() const;
+  /// Throws InputError naming what the multibody plant lacks or cannot build: no axles, a sprung mass
+  /// not above zero, brake shares that do not add up, no driven axle on wheels, ...
+  void validate_multibody() const;
   /// Brake force of the vehicle or combination at full demand [N].
   double total_brake_force_n() const { return body.max_brake_force_n + (trailer ? trailer->max_brake_force_n : 0.0); }
 };

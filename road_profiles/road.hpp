@@ -24,6 +24,8 @@ class Road {
 
   /// Grade at distance s [rad], positive uphill.
   double grade_rad(double distance_m) const { return grade_(distance_m); }
+  /// The distances of the grade table's breakpoints [m] (one for a constant grade).
+  const std::vector<double>& grade_breakpoints_m() const { return grade_.x(); }
   /// The surface at distance s.
   const Surface& surface(double /*distance_m*/) const { return surface_; }
 

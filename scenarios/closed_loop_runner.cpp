@@ -12,6 +12,7 @@
 #include "core/units.hpp"
 #include "drivers/speed_profile_driver.hpp"
 #include "plant/longitudinal_plant.hpp"
+#include "plant/make_plant.hpp"
 #include "road_profiles/road.hpp"
 
 namespace wb {
@@ -87,6 +88,7 @@ RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
   const Road road = scenario_road(scenario);
   PlantOptions plant_options;
   plant_options.model = scenario.driveline;
+  plant_options.fidelity = scenario.fidelity;
   const std::unique_ptr<Plant> plant_owner = make_plant(truth_params, road, plant_options);
   Plant& plant = *plant_owner;
   SpeedProfileDriver driver(scenario.driver, *scenario.cycle);

@@ -15,6 +15,7 @@
 #include "drivers/speed_profile_driver.hpp"
 #include "estimators/estimator_registry.hpp"
 #include "plant/longitudinal_plant.hpp"
+#include "plant/plant_options.hpp"
 #include "plant/vehicle_params.hpp"
 #include "road_profiles/road.hpp"
 
@@ -69,6 +70,7 @@ struct ScenarioSpec {
   VehicleModel vehicle;               ///< nominal vehicle
   TruthDeviation truth;               ///< the true vehicle relative to the nominal
   DrivelineModel driveline = DrivelineModel::kFull;  ///< how much of the driveline the plant simulates
+  Fidelity fidelity = Fidelity::kLongitudinal;       ///< which plant: longitudinal or multibody
   std::vector<double> road_distance_m;  ///< grade breakpoints [m] (one point: constant grade)
   std::vector<double> road_grade_rad;   ///< grade at the breakpoints [rad], positive uphill
   std::string road_surface = "asphalt"; ///< the road's surface (road_profiles/surface.hpp)

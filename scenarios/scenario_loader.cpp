@@ -176,6 +176,9 @@ RunningGearParams read_tracks(TomlTable& t) {
   k.inertia_kgm2 = t.number("inertia_kgm2", 0.0, 1e5, "kg·m²");
   k.internal_resistance_coeff = t.number("internal_resistance_coeff", 0.0, 0.2, "");
   k.internal_resistance_per_mps = t.number_or("internal_resistance_per_kmh", 0.0, 0.0, 0.01, "1/(km/h)") / kKmhToMps;
+  k.traction_coefficient = t.number_or("traction_coefficient", k.traction_coefficient, 0.1, 1.5, "");
+  k.traction_slip_stiffness = t.number_or("traction_slip_stiffness", k.traction_slip_stiffness, 1.0, 1000.0, "");
+  k.traction_relaxation_length_m = t.number_or("traction_relaxation_length_m", k.traction_relaxation_length_m, 0.01, 5.0, "m");
   return k;
 }
 
@@ -196,6 +199,30 @@ AccessoryLoadParams read_accessories(TomlTable& t) {
   return a;
 }
 
+// An axle of [[...axles]] (wheels: its tyres, whether it is driven, its brakes) or a road-wheel
+// station of [[vehicle.tracks.road_wheels]]: the multibody plant's geometry.
+AxleParams read_axle(TomlTable& t, bool wheels) {
+  AxleParams a;
+  a.position_m = t.number("position_m", -30.0, 30.0, "m");
+  a.unsprung_mass_kg = t.number("unsprung_mass_kg", 1.0, 1e4, "kg");
+  a.suspension_stiffness_n_per_m = t.number("suspension_stiffness_n_per_m", 1e3, 1e8, "N/m");
+  a.suspension_damping_ns_per_m = t.number("suspension_damping_ns_per_m", 0.0, 1e7, "N·s/m");
+  a.tyre_stiffness_n_per_m = t.number("tyre_stiffness_n_per_m", 1e4, 1e9, "N/m");
+  a.tyre_damping_ns_per_m = t.number_or("tyre_damping_ns_per_m", 0.0, 0.0, 1e7, "N·s/m");
+  if (wheels) {
+    a.tyres = static_cast<int>(t.integer_or("tyres", a.tyres, 1, 16));
+    a.driven = t.boolean_or("driven", false);
+    a.brake_share = t.number("brake_share", 0.0, 1.0, "");
+  }
+  return a;
+}
+
+std::vector<AxleParams> read_axles(TomlTable& parent, const std::string& key, bool wheels) {
+  std::vector<AxleParams> axles;
+  for (TomlTable& t : parent.tables(key)) axles.push_back(read_axle(t, wheels));
+  return axles;
+}
+
 TrailerParams read_trailer(TomlTable& t) {
   TrailerParams p;
   p.mass_kg = t.number("unladen_mass_kg", 100.0, 200000.0, "kg");
@@ -205,6 +232,12 @@ TrailerParams read_trailer(TomlTable& t) {
   p.coupling_play_m = t.number("coupling_play_mm", 0.0, 200.0, "mm") * 1e-3;
   p.coupling_stiffness_n_per_m = t.number("coupling_stiffness_n_per_m", 1e3, 1e10, "N/m");
   p.coupling_damping_ns_per_m = t.number_or("coupling_damping_ns_per_m", 0.0, 0.0, 1e8, "N·s/m");
+  p.cg_height_m = t.number_or("cg_height_m", 0.0, 0.0, 5.0, "m");
+  p.pitch_radius_of_gyration_m = t.number_or("pitch_radius_of_gyration_m", 0.0, 0.0, 20.0, "m");
+  p.kingpin_position_m = t.number_or("kingpin_position_m", 0.0, 0.0, 30.0, "m");
+  p.fifth_wheel_position_m = t.number_or("fifth_wheel_position_m", 0.0, -10.0, 10.0, "m");
+  p.fifth_wheel_height_m = t.number_or("fifth_wheel_height_m", 0.0, 0.0, 3.0, "m");
+  p.axles = read_axles(t, "axles", true);
   return p;
 }
 
@@ -414,14 +447,21 @@ VehicleModel read_vehicle(TomlTable& v) {
     b.max_brake_force_n = t.number("max_brake_force_n", 1.0, 2e6, "N");
     b.driven_axle_load_share = t.number_or("driven_axle_load_share", b.driven_axle_load_share, 0.01, 1.0, "");
     b.cg_height_m = t.number_or("cg_height_m", 0.0, 0.0, 5.0, "m");
-    b.wheelbase_m = t.number_or("wheelbase_m", 0.0, b.cg_height_m > 0.0 ? 0.5 : 0.0, 20.0, "m");
+    b.wheelbase_m = t.number_or("wheelbase_m", 0.0, 0.0, 20.0, "m");
+    b.pitch_radius_of_gyration_m = t.number_or("pitch_radius_of_gyration_m", 0.0, 0.0, 20.0, "m");
     revalidate(t.where(""), [&] { b.validate(); });
   });
   const std::string running_gear = one_of(v, "wheels", "tracks");
   read_table(v, running_gear, [&](TomlTable& t) {
     p.running_gear = running_gear == "wheels" ? read_wheels(t) : read_tracks(t);
+    if (running_gear == "tracks") p.axles = read_axles(t, "road_wheels", false);
     revalidate(t.where(""), [&] { make_running_gear(p.running_gear); });
   });
+  if (running_gear == "wheels") {
+    p.axles = read_axles(v, "axles", true);
+  } else if (v.has("axles")) {
+    throw InputError(v.where("axles"), "a tracked vehicle gives its road-wheel stations as [[" + v.path_of("tracks") + ".road_wheels]]");
+  }
   const std::string mover = one_of(v, "engine", "motor");
   read_table(v, mover, [&](TomlTable& t) {
     d.prime_mover = mover == "engine" ? PrimeMoverParams(read_engine(t)) : PrimeMoverParams(read_motor(t));
@@ -477,6 +517,10 @@ VehicleModel read_vehicle(TomlTable& v) {
   }
   v.finish();
   revalidate(v.where(""), [&] { p.validate(); });
+  // The multibody geometry is checked whole once any of it is given.
+  if (!p.axles.empty() || (p.trailer && !p.trailer->axles.empty())) {
+    revalidate(v.where(running_gear == "wheels" ? "axles" : "tracks"), [&] { p.validate_multibody(); });
+  }
   if (message_catalog(m.catalog).j1939() && !std::holds_alternative<DieselEngineParams>(d.prime_mover)) {
     throw InputError(v.where("catalog"), "the J1939 catalog reports an engine's torque in % of its reference torque; "
                                          "a vehicle with a motor needs a catalog of its own (shuttle_ev)");
@@ -489,6 +533,7 @@ ScenarioSpec read_scenario(TomlTable& root) {
   s.source_file = root.file();
   double duration_s = 0.0;
   SourceLocation duration_key;
+  SourceLocation fidelity_key;
   read_table(root, "scenario", [&](TomlTable& t) {
     s.name = t.string("name");
     s.tick_s = t.number_or("tick_s", s.tick_s, 1e-4, 0.01, "s");  // 10 ms or less (docs/conventions.md, Time)
@@ -500,6 +545,12 @@ ScenarioSpec read_scenario(TomlTable& root) {
       throw InputError(t.where("driveline"), "'" + model + "' is not a driveline model; expected full or rigid");
     }
     s.driveline = model == "full" ? DrivelineModel::kFull : DrivelineModel::kRigid;
+    const std::string fidelity = t.string_or("fidelity", "longitudinal");
+    if (fidelity != "longitudinal" && fidelity != "multibody") {
+      throw InputError(t.where("fidelity"), "'" + fidelity + "' is not a fidelity; expected longitudinal or multibody");
+    }
+    s.fidelity = fidelity == "multibody" ? Fidelity::kMultibody : Fidelity::kLongitudinal;
+    fidelity_key = t.where("fidelity");
     if (t.has("vehicle") == root.has("vehicle")) {
       throw InputError(t.where(""), "give the vehicle either as 'scenario.vehicle = \"file.toml\"' or as an inline [vehicle] table, once");
     }
@@ -513,6 +564,11 @@ ScenarioSpec read_scenario(TomlTable& root) {
     }
   });
   if (auto v = root.table_if("vehicle")) s.vehicle = read_vehicle(*v);
+  if (s.fidelity == Fidelity::kMultibody && !s.vehicle.params.has_multibody_geometry()) {
+    throw InputError(fidelity_key, "vehicle '" + s.vehicle.name + "' has no multibody geometry: the multibody fidelity needs its " +
+                                       "axles ([[vehicle.axles]], or [[vehicle.tracks.road_wheels]]), body.cg_height_m and " +
+                                       "body.pitch_radius_of_gyration_m, and a trailer's (docs/scenario_reference.md)");
+  }
   read_optional_table(root, "truth", [&](TomlTable& t) { read_truth(t, s); });
   read_optional_table(root, "road", [&](TomlTable& t) { read_road(t, s); });
   if (s.road_distance_m.empty()) {

@@ -50,6 +50,26 @@ toml::table cycle_table(const AccessoryCycle& c) {
   return toml::table{{"torque_nm", c.torque_nm}, {"period_s", c.period_s}, {"on_s", c.on_s}, {"start_s", c.start_s}};
 }
 
+// The multibody geometry of axles (wheels: tyres, driven, brake share) or road-wheel stations.
+toml::array axles_array(const std::vector<AxleParams>& axles, bool wheels) {
+  toml::array a;
+  for (const AxleParams& x : axles) {
+    toml::table t{{"position_m", x.position_m},
+                  {"unsprung_mass_kg", x.unsprung_mass_kg},
+                  {"suspension_stiffness_n_per_m", x.suspension_stiffness_n_per_m},
+                  {"suspension_damping_ns_per_m", x.suspension_damping_ns_per_m},
+                  {"tyre_stiffness_n_per_m", x.tyre_stiffness_n_per_m},
+                  {"tyre_damping_ns_per_m", x.tyre_damping_ns_per_m}};
+    if (wheels) {
+      t.insert("tyres", x.tyres);
+      t.insert("driven", x.driven);
+      t.insert("brake_share", x.brake_share);
+    }
+    a.push_back(std::move(t));
+  }
+  return a;
+}
+
 toml::table vehicle_table(const VehicleModel& v) {
   const VehicleParams& p = v.params;
   const DrivelineParams& d = p.driveline;
@@ -66,7 +86,8 @@ toml::table vehicle_table(const VehicleModel& v) {
                            {"max_brake_force_n", p.body.max_brake_force_n},
                            {"driven_axle_load_share", p.body.driven_axle_load_share},
                            {"cg_height_m", p.body.cg_height_m},
-                           {"wheelbase_m", p.body.wheelbase_m}}},
+                           {"wheelbase_m", p.body.wheelbase_m},
+                           {"pitch_radius_of_gyration_m", p.body.pitch_radius_of_gyration_m}}},
       {"final_drive", toml::table{{"ratio", d.final_drive_ratio}, {"efficiency", d.final_drive_efficiency}}},
   };
   std::visit(Overloaded{[&](const WheelsParams& w) {
@@ -85,13 +106,18 @@ toml::table vehicle_table(const VehicleModel& v) {
                                                               {"relaxation_length_m", y.relaxation_length_m}});
                           }
                           t.insert("wheels", std::move(wheels));
+                          if (!p.axles.empty()) t.insert("axles", axles_array(p.axles, true));
                         },
                         [&](const TracksParams& k) {
-                          t.insert("tracks", toml::table{{"sprocket_radius_m", k.sprocket_radius_m},
-                                                         {"inertia_kgm2", k.inertia_kgm2},
-                                                         {"internal_resistance_coeff", k.internal_resistance_coeff},
-                                                         {"internal_resistance_per_kmh",
-                                                          exact_in_units(k.internal_resistance_per_mps, per_kmh)}});
+                          toml::table tracks{{"sprocket_radius_m", k.sprocket_radius_m},
+                                             {"inertia_kgm2", k.inertia_kgm2},
+                                             {"internal_resistance_coeff", k.internal_resistance_coeff},
+                                             {"internal_resistance_per_kmh", exact_in_units(k.internal_resistance_per_mps, per_kmh)},
+                                             {"traction_coefficient", k.traction_coefficient},
+                                             {"traction_slip_stiffness", k.traction_slip_stiffness},
+                                             {"traction_relaxation_length_m", k.traction_relaxation_length_m}};
+                          if (!p.axles.empty()) tracks.insert("road_wheels", axles_array(p.axles, false));
+                          t.insert("tracks", std::move(tracks));
                         }},
              p.running_gear);
   std::visit(Overloaded{[&](const DieselEngineParams& e) {
@@ -145,13 +171,20 @@ toml::table vehicle_table(const VehicleModel& v) {
   t.insert("accessories", std::move(accessories));
   if (p.trailer) {
     const TrailerParams& r = *p.trailer;
-    t.insert("trailer", toml::table{{"unladen_mass_kg", r.mass_kg},
-                                    {"rolling_resistance_coeff", r.rolling_resistance_coeff},
-                                    {"rolling_resistance_per_kmh", exact_in_units(r.rolling_resistance_per_mps, per_kmh)},
-                                    {"max_brake_force_n", r.max_brake_force_n},
-                                    {"coupling_play_mm", exact_in_units(r.coupling_play_m, 1e-3)},
-                                    {"coupling_stiffness_n_per_m", r.coupling_stiffness_n_per_m},
-                                    {"coupling_damping_ns_per_m", r.coupling_damping_ns_per_m}});
+    toml::table trailer{{"unladen_mass_kg", r.mass_kg},
+                        {"rolling_resistance_coeff", r.rolling_resistance_coeff},
+                        {"rolling_resistance_per_kmh", exact_in_units(r.rolling_resistance_per_mps, per_kmh)},
+                        {"max_brake_force_n", r.max_brake_force_n},
+                        {"coupling_play_mm", exact_in_units(r.coupling_play_m, 1e-3)},
+                        {"coupling_stiffness_n_per_m", r.coupling_stiffness_n_per_m},
+                        {"coupling_damping_ns_per_m", r.coupling_damping_ns_per_m},
+                        {"cg_height_m", r.cg_height_m},
+                        {"pitch_radius_of_gyration_m", r.pitch_radius_of_gyration_m},
+                        {"kingpin_position_m", r.kingpin_position_m},
+                        {"fifth_wheel_position_m", r.fifth_wheel_position_m},
+                        {"fifth_wheel_height_m", r.fifth_wheel_height_m}};
+    if (!r.axles.empty()) trailer.insert("axles", axles_array(r.axles, true));
+    t.insert("trailer", std::move(trailer));
   }
   if (g.kind != GearboxKind::kSingleReduction) t.insert("shift", shift_table(v.shifting));
   return t;
@@ -273,7 +306,8 @@ void write_resolved_scenario(std::ostream& out, const ScenarioSpec& s) {
                                {"tick_s", s.tick_s},
                                {"duration_s", s.duration_s},
                                {"seed", static_cast<std::int64_t>(s.seed)},
-                               {"driveline", s.driveline == DrivelineModel::kFull ? "full" : "rigid"}}},
+                               {"driveline", s.driveline == DrivelineModel::kFull ? "full" : "rigid"},
+                               {"fidelity", s.fidelity == Fidelity::kMultibody ? "multibody" : "longitudinal"}}},
       {"vehicle", vehicle_table(s.vehicle)},
       {"truth", std::move(truth)},
       {"road", toml::table{{"distance_m", to_array(s.road_distance_m)}, {"grade_pct", std::move(grade_pct)},

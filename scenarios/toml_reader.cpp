@@ -133,6 +133,14 @@ std::string TomlTable::string_or(const std::string& key, const std::string& fall
   return lookup(key) ? string(key) : fallback;
 }
 
+bool TomlTable::boolean_or(const std::string& key, bool fallback) {
+  const toml::node* node = lookup(key);
+  if (!node) return fallback;
+  const auto* b = node->as_boolean();
+  if (!b) throw InputError(location_of(*node, file_, path_of(key)), "expected true or false, found " + type_name(*node));
+  return b->get();
+}
+
 std::vector<double> TomlTable::numbers(const std::string& key, double lo, double hi, const std::string& unit,
                                        std::size_t min_size) {
   const toml::node& node = require(key);

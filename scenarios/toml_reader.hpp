@@ -39,6 +39,8 @@ class TomlTable {
   std::string string(const std::string& key);
   /// An optional string.
   std::string string_or(const std::string& key, const std::string& fallback);
+  /// A boolean, or `fallback` if the key is absent.
+  bool boolean_or(const std::string& key, bool fallback);
   /// A required array of numbers, each in [lo, hi], with at least `min_size` entries.
   std::vector<double> numbers(const std::string& key, double lo, double hi, const std::string& unit,
                               std::size_t min_size = 1);

@@ -214,6 +214,8 @@ def load_scenario(path):
     sc = root.sub("scenario")
     spec = {"name": sc.get("name"), "tick_s": sc.number("tick_s", 0.01), "seed": int(sc.get("seed", 1))}
     duration_s = sc.number("duration_s", 0.0)
+    if sc.get("fidelity", "longitudinal") != "longitudinal":
+        raise Unsupported("scenario.fidelity: the yardstick is the longitudinal plant")
     if sc.get("driveline", "full") != "rigid":
         raise Unsupported("scenario.driveline: the yardstick simulates the rigid model only (driveline = \"rigid\")")
     vehicle_path = resolve(path, sc.get("vehicle"))
@@ -221,8 +223,9 @@ def load_scenario(path):
 
     with open(vehicle_path, "rb") as f:
         vfile = Table(tomllib.load(f), "")
-    # The rigid model has no shaft compliance, torque lag or tyre slip: those parts are read past.
-    v = vfile.sub("vehicle", ignored=("name", "description", "shafts"))
+    # The rigid model has no shaft compliance, torque lag or tyre slip, and the longitudinal plant
+    # no axles: those parts are read past.
+    v = vfile.sub("vehicle", ignored=("name", "description", "shafts", "axles"))
     for part in ("trailer", "tracks", "motor", "retarder", "regen"):
         if part in v.data:
             raise Unsupported(f"vehicle.{part}: not simulated by the yardstick")
@@ -230,7 +233,7 @@ def load_scenario(path):
         raise Unsupported("vehicle.catalog: the yardstick sends the j1939_truck catalog only")
     unladen = v.number("unladen_mass_kg")
     max_mass = v.number("max_mass_kg")
-    body = v.sub("body", ignored=("driven_axle_load_share", "cg_height_m", "wheelbase_m"))
+    body = v.sub("body", ignored=("driven_axle_load_share", "cg_height_m", "wheelbase_m", "pitch_radius_of_gyration_m"))
     wheels = v.sub("wheels", ignored=("tyre",))
     engine = v.sub("engine", ignored=("torque_lag_s",))
     clutch = v.sub("clutch")

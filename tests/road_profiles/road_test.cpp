@@ -1,4 +1,5 @@
 #include "road_profiles/road.hpp"
+#include "road_profiles/road_geometry.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -58,6 +59,30 @@ TEST_CASE("grade percent and angle round-trip", "[road]") {
     CAPTURE(rad);
     CHECK(grade_pct_to_rad(grade_rad_to_pct(rad)) == Approx(rad).epsilon(1e-13).margin(1e-18));
   }
+}
+
+TEST_CASE("the road's curve is the integral of its grade, and the distance under a horizontal position inverts it",
+          "[road]") {
+  const double g = grade_pct_to_rad(4.0);
+  const Road flat_then_hill = Road::grade_table({100.0, 300.0, 500.0}, {0.0, g, -g});
+  const RoadGeometry curve(flat_then_hill);
+  // Against a fine trapezoid of cos θ and sin θ from 0, over the pieces and past both ends.
+  for (const double s : {-50.0, 0.0, 100.0, 137.5, 300.0, 420.0, 500.0, 800.0}) {
+    double x = 0.0, y = 0.0;
+    const int n = 200000;
+    for (int i = 0; i < n; ++i) {
+      const double a = s * i / n, b = s * (i + 1) / n;
+      x += 0.5 * (b - a) * (std::cos(flat_then_hill.grade_rad(a)) + std::cos(flat_then_hill.grade_rad(b)));
+      y += 0.5 * (b - a) * (std::sin(flat_then_hill.grade_rad(a)) + std::sin(flat_then_hill.grade_rad(b)));
+    }
+    CAPTURE(s);
+    CHECK(curve.point(s).x_m == Approx(x).margin(1e-6));
+    CHECK(curve.point(s).y_m == Approx(y).margin(1e-6));
+    CHECK(curve.distance_at(curve.point(s).x_m, s + 7.0) == Approx(s).margin(1e-8));
+  }
+  const RoadGeometry constant(Road::constant_grade(g));
+  CHECK(constant.point(250.0).x_m == Approx(250.0 * std::cos(g)).epsilon(1e-14));
+  CHECK(constant.point(250.0).y_m == Approx(250.0 * std::sin(g)).epsilon(1e-14));
 }
 
 }  // namespace wb
