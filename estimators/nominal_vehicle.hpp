@@ -28,7 +28,7 @@ struct NominalVehicle {
   std::vector<double> gear_efficiencies;  ///< η_g per gear, index 0 = first gear [-]
   double prime_mover_inertia_kgm2 = 0.0; ///< engine, flywheel and clutch at the crank, or the motor's rotor [kg·m²]
   double gearbox_inertia_kgm2 = 0.0;      ///< gearbox referred to its input shaft [kg·m²]
-  double wheel_inertia_kgm2 = 0.0;        ///< all wheels, tyres and axles (or the track system) together [kg·m²]
+  double wheel_inertia_kgm2 = 0.0;        ///< all wheels, tyres and axles, a trailer's too (or the track system) [kg·m²]
   double reference_torque_nm = 0.0;       ///< J1939 engine reference torque, SPN 544 [N·m] (percent reports only)
   TorqueReport torque_report = TorqueReport::kPercentOfReference;  ///< how the bus carries the torque
   bool has_gear_signal = true;            ///< the bus reports the gear (no: a single reduction, always "first")

@@ -194,6 +194,7 @@ LongitudinalPlant::Evaluation LongitudinalPlant::evaluate(const double* y, Energ
   e.regen_n = f.regen_n;
   e.retarder_n = f.retarder_n;
   e.rot_inertia = wheel_inertia_kgm2_ + f.inertia_kgm2;
+  if (trailer && !trailer_dynamic) e.rot_inertia += trailer->wheel_inertia_kgm2;  // its wheels roll with the body
   const double trailer_brake_share = trailer ? trailer->max_brake_force_n / params_.total_brake_force_n() : 0.0;
   e.brake_n = f.friction_n * (trailer_dynamic ? 1.0 - trailer_brake_share : 1.0);
   e.trailer_brake_n = trailer_dynamic ? f.friction_n * trailer_brake_share : 0.0;
@@ -217,7 +218,8 @@ LongitudinalPlant::Evaluation LongitudinalPlant::evaluate(const double* y, Energ
       const double side = x >= 0.0 ? 1.0 : -1.0;
       e.coupling_n = side * std::max(0.0, trailer->coupling_stiffness_n_per_m * gap + trailer->coupling_damping_ns_per_m * rate * side);
     }
-    e.trailer_accel = (e.coupling_n - e.trailer_rolling_n - e.trailer_grade_n - e.trailer_brake_n) / trailer->mass_kg;
+    e.trailer_accel = (e.coupling_n - e.trailer_rolling_n - e.trailer_grade_n - e.trailer_brake_n) /
+                      (trailer->mass_kg + trailer->wheel_inertia_kgm2 / (r * r));
   }
 
   // The body: m·v̇ = F_x − resistances, F_x from the wheels' torque less their inertia.
@@ -276,7 +278,7 @@ void LongitudinalPlant::calc_roots(double /*t*/, const double* y, double* g) con
   g[kRootStandstill] = at_rest_ ? 1.0 : y[Layout::kV];
   g[kRootBreakaway] = at_rest_ ? hold_margin_n(y) : 1.0;
   g[kRootClutchLock] = powertrain_.clutch_lock_root(mode_, input);
-  g[kRootEngineIdle] = powertrain_.engine_idle_root(mode_, input);
+  g[kRootEngineIdle] = powertrain_.engine_idle_root(mode_, controls_, input);
   g[kRootCouplingEnter] = g[kRootCouplingLeave] = 1.0;
   if (layout_->trailer_dynamic() && params_.trailer->coupling_play_m > 0.0) {
     const double gap = std::abs(y[layout_->offset]) - 0.5 * params_.trailer->coupling_play_m;
@@ -299,7 +301,7 @@ double LongitudinalPlant::kinetic_energy_j(const double* y, const Mode& mode) co
   if (params_.trailer) {
     const TrailerParams& t = *params_.trailer;
     const double vt = L.trailer_dynamic() ? y[L.trailer_v] : v;
-    energy += 0.5 * t.mass_kg * vt * vt;
+    energy += 0.5 * (t.mass_kg + t.wheel_inertia_kgm2 / (r * r)) * vt * vt;
     if (L.trailer_dynamic()) {
       const double gap = std::max(0.0, std::abs(y[L.offset]) - 0.5 * t.coupling_play_m);
       energy += 0.5 * t.coupling_stiffness_n_per_m * gap * gap;

@@ -257,7 +257,11 @@ MultibodyPlant::MultibodyPlant(const VehicleParams& params, const Road& road, co
     m.groups.push_back(g);
   } else {
     const MagicFormulaTyreParams& tyre = *std::get<WheelsParams>(params_.running_gear).tyre;
-    const double trailer_inertia_per_tyre = running_gear_->inertia_kgm2() / total_tyres;  // a trailer's tyres as the vehicle's
+    double trailer_tyres = 0.0;
+    if (params_.trailer) {
+      for (const AxleParams& a : params_.trailer->axles) trailer_tyres += a.tyres;
+    }
+    const double trailer_inertia_per_tyre = params_.trailer ? params_.trailer->wheel_inertia_kgm2 / trailer_tyres : 0.0;
     for (std::size_t i = 0; i < m.axles.size(); ++i) {
       Model::Axle& x = m.axles[i];
       Model::Group g;
@@ -435,7 +439,7 @@ MultibodyPlant::Evaluation MultibodyPlant::evaluate(const double* y, EnergyLedge
 
   // Each axle: its spring, its tyre's normal force, its speed along the road.
   const std::size_t n_axles = m.axles.size();
-  std::array<double, kMaxAxles> normal{}, speed_t{};
+  std::array<double, kMaxAxles> normal{}, speed_t{}, contact_height{};
   std::array<Vec2, kMaxAxles> contact_t{}, contact_n{}, centre{}, axis{};
   double suspension_loss = 0.0;
   for (std::size_t i = 0; i < n_axles; ++i) {
@@ -458,6 +462,7 @@ MultibodyPlant::Evaluation MultibodyPlant::evaluate(const double* y, EnergyLedge
     contact_t[i] = {under.cos_grade, under.sin_grade};
     contact_n[i] = {-under.sin_grade, under.cos_grade};
     const double height = (centre[i].y - under.height_m) * under.cos_grade;
+    contact_height[i] = height;
     const double deflection = x.free_radius_m - height, rate = -dot(velocity, contact_n[i]);
     if (deflection > 0.0) {
       normal[i] = std::max(0.0, x.p.tyre_stiffness_n_per_m * deflection + x.p.tyre_damping_ns_per_m * rate);
@@ -530,7 +535,11 @@ MultibodyPlant::Evaluation MultibodyPlant::evaluate(const double* y, EnergyLedge
                                      : running_gear_->resistance_coefficient(speed_t[i], surface);
       const double rolling = coeff * normal[i] * std::clamp(speed_t[i] / kRollingSpeed_mps, -1.0, 1.0);
       hold_rolling += coeff * normal[i];
-      apply(static_cast<std::size_t>(x.unit), centre[i], (fx - rolling) * contact_t[i] + normal[i] * contact_n[i], x.q, axis[i]);
+      // The held contact's force acts where the tyre meets the road (the wheels do not turn to carry
+      // its moment about the centre); a rolling tyre's at the centre, its moment in the wheel's spin.
+      const Vec2 at = at_rest_ ? centre[i] - contact_height[i] * contact_n[i] : centre[i];
+      apply(static_cast<std::size_t>(x.unit), at, fx * contact_t[i], x.q, axis[i]);
+      apply(static_cast<std::size_t>(x.unit), centre[i], normal[i] * contact_n[i] - rolling * contact_t[i], x.q, axis[i]);
       rolling_loss += rolling * speed_t[i];
       tyre_loss += fx * (omega * r - speed_t[i]);
       e.axles[i].longitudinal_force_n = fx;
@@ -647,7 +656,7 @@ void MultibodyPlant::calc_roots(double /*t*/, const double* y, double* g) const 
   g[kRootStandstill] = at_rest_ ? 1.0 : speed;
   g[kRootBreakaway] = at_rest_ ? hold_margin_n(y) : 1.0;
   g[kRootClutchLock] = powertrain_.clutch_lock_root(mode_, input);
-  g[kRootEngineIdle] = powertrain_.engine_idle_root(mode_, input);
+  g[kRootEngineIdle] = powertrain_.engine_idle_root(mode_, controls_, input);
   g[kRootCouplingEnter] = g[kRootCouplingLeave] = 1.0;
   if (params_.trailer && params_.trailer->coupling_play_m > 0.0) {
     const double c0 = std::cos(y[q0]), s0 = std::sin(y[q0]);
@@ -723,9 +732,9 @@ void MultibodyPlant::change_mode(const PowertrainMode& mode) {
 
 void MultibodyPlant::set_rest() {
   Model& m = *model_;
-  const double before = kinetic_energy_j();
   // Each contact held where its spring carries on with the force the tyre had (as it rolled).
   at_rest_ = false;
+  const double before = kinetic_energy_j();
   const Evaluation e = evaluate(y_.data(), nullptr);
   for (std::size_t i = 0; i < m.axles.size(); ++i) {
     m.anchors[i] = m.axles[i].road_s + e.axles[i].longitudinal_force_n / m.axles[i].hold_stiffness;
@@ -745,6 +754,7 @@ void MultibodyPlant::set_rest() {
 void MultibodyPlant::leave_rest() {
   // The tyres carry on with the force that held them: the slip that gives it.
   Model& m = *model_;
+  const double before = kinetic_energy_j();
   const Evaluation e = evaluate(y_.data(), nullptr);
   for (const Model::Group& g : m.groups) {
     double force = 0.0;
@@ -752,6 +762,7 @@ void MultibodyPlant::leave_rest() {
     y_[static_cast<std::size_t>(g.kappa)] = force / g.stiffness_n;
   }
   at_rest_ = false;
+  book_discrete(before);  // the held contacts' springs let go
 }
 
 void MultibodyPlant::advance(const Controls& controls, double t_end_s) {
@@ -835,11 +846,19 @@ WheelForceRange MultibodyPlant::wheel_force_range() const {
   return {t.pedal_up_nm / m.radius_m, t.pedal_down_nm / m.radius_m};
 }
 
+void MultibodyPlant::perturb_body(double heave_m, double pitch_rad) {
+  const std::size_t q = static_cast<std::size_t>(model_->units[0].q);
+  y_[q] += pitch_rad;
+  y_[q + 2] += heave_m;
+}
+
 std::vector<AxleState> MultibodyPlant::axles() const {
   const Evaluation e = evaluate(y_.data(), nullptr);
   return {e.axles.begin(), e.axles.begin() + static_cast<std::ptrdiff_t>(model_->axles.size())};
 }
 
 double MultibodyPlant::pitch_rad() const { return y_[static_cast<std::size_t>(model_->units[0].q)]; }
+
+double MultibodyPlant::body_height_m() const { return y_[static_cast<std::size_t>(model_->units[0].q + 2)]; }
 
 }  // namespace wb

@@ -89,6 +89,11 @@ class MultibodyPlant final : public Plant, private OdeSystem {
   std::vector<AxleState> axles() const;
   /// Pitch of the powered unit's body against the horizontal [rad], nose up positive.
   double pitch_rad() const;
+  /// Height of the powered unit's sprung centre of mass above the road's origin [m].
+  double body_height_m() const;
+  /// Moves the powered unit's body up by `heave_m` and pitches it by `pitch_rad` from where it is,
+  /// its speeds unchanged: to ring its modes in tests.
+  void perturb_body(double heave_m, double pitch_rad);
   /// The true parameters.
   const VehicleParams& params() const { return params_; }
 

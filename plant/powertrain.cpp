@@ -24,7 +24,7 @@ ClutchState Powertrain::select_clutch(const PowertrainMode& current, int gear, c
   // The speed the gearbox input has (locked, in the same gear) or would have with the clutch locked.
   const bool stays = current.clutch == ClutchState::kLocked && current.gear == gear;
   const double input = stays ? input_locked_radps : input_in_gear_radps;
-  const double threshold = stays ? driveline_.prime_mover().idle_speed_radps() : clutch->launch_speed_radps;
+  const double threshold = stays ? release_speed_radps(controls) : clutch->launch_speed_radps;
   if (input >= threshold * (1.0 - kSpeedMargin)) return ClutchState::kLocked;
   // Below it: a launch slips the clutch while the driver asks for torque; with the pedal up the
   // driver (or the automated clutch) keeps it open rather than drag the engine below idle.
@@ -113,9 +113,18 @@ double Powertrain::clutch_lock_root(const PowertrainMode& mode, double input_spe
   return mode.clutch == ClutchState::kSlipping ? driveline_.params().clutch->launch_speed_radps - input_speed_radps : 1.0;
 }
 
-double Powertrain::engine_idle_root(const PowertrainMode& mode, double input_speed_radps) const {
-  const double idle = driveline_.prime_mover().idle_speed_radps();
-  return mode.clutch == ClutchState::kLocked && driveline_.params().clutch && idle > 0.0 ? input_speed_radps - idle : 1.0;
+double Powertrain::release_speed_radps(const Controls& controls) const {
+  // A driver's clutch opens when the engine would stall (the driver declutches before, the root
+  // catches the rest); an automated one, with the pedal up, already below launch speed, before the
+  // governor has to fight the brakes to hold idle.
+  const std::optional<ClutchParams>& clutch = driveline_.params().clutch;
+  if (clutch && !clutch->pedal_operated && controls.accelerator_pedal <= 0.0) return clutch->launch_speed_radps;
+  return driveline_.prime_mover().idle_speed_radps();
+}
+
+double Powertrain::engine_idle_root(const PowertrainMode& mode, const Controls& controls, double input_speed_radps) const {
+  const double release = release_speed_radps(controls);
+  return mode.clutch == ClutchState::kLocked && driveline_.params().clutch && release > 0.0 ? input_speed_radps - release : 1.0;
 }
 
 double Powertrain::kinetic_energy_j(const PowertrainMode& mode, double input_speed_radps, double twist_rad) const {

@@ -91,8 +91,8 @@ class Powertrain {
   double lag_rate(double demand, double pedal) const { return (pedal - demand) / driveline_.prime_mover().torque_lag_s(); }
 
   /// The clutch state `gear` takes from `current`: open in neutral or with the pedal down; locked
-  /// above idle (staying locked) or launch speed (locking); below, slipping while the pedal asks for
-  /// torque and open otherwise. `input_locked_radps` is the input speed in `current` if it stays
+  /// above its release speed (staying locked) or launch speed (locking); below, slipping while the
+  /// pedal asks for torque and open otherwise. `input_locked_radps` is the input speed in `current` if it stays
   /// locked in the same gear, `input_in_gear_radps` the speed the input would have locked in `gear`.
   ClutchState select_clutch(const PowertrainMode& current, int gear, const Controls& controls, double input_locked_radps,
                             double input_in_gear_radps) const;
@@ -102,8 +102,11 @@ class Powertrain {
                             EnergyLedger* power) const;
   /// Root that falls to 0 when a slipping clutch reaches launch speed (+1 otherwise).
   double clutch_lock_root(const PowertrainMode& mode, double input_speed_radps) const;
-  /// Root that falls to 0 when a locked clutch would drag the engine below idle (+1 otherwise).
-  double engine_idle_root(const PowertrainMode& mode, double input_speed_radps) const;
+  /// Speed below which a locked clutch opens: idle, or, for an automated clutch with the pedal up,
+  /// launch speed (the controller opens it before the engine lugs towards idle).
+  double release_speed_radps(const Controls& controls) const;
+  /// Root that falls to 0 when a locked clutch reaches its release speed (+1 otherwise).
+  double engine_idle_root(const PowertrainMode& mode, const Controls& controls, double input_speed_radps) const;
   /// Kinetic energy of the driveline's own inertia and the shafts' spring in `mode` [J].
   double kinetic_energy_j(const PowertrainMode& mode, double input_speed_radps, double twist_rad) const;
   /// Wheel torque at either end of the pedal as it stands, lag and compliance aside; zero where

@@ -62,6 +62,7 @@ void TrailerParams::validate() const {
   check_range("trailer.rolling_resistance_coeff", rolling_resistance_coeff, 0.0, 0.1);
   check_range("trailer.rolling_resistance_per_mps", rolling_resistance_per_mps, 0.0, 0.01);
   check_range("trailer.max_brake_force_n", max_brake_force_n, 0.0, 2e6);
+  check_range("trailer.wheel_inertia_kgm2", wheel_inertia_kgm2, 0.0, 1000.0);
   check_range("trailer.coupling_play_m", coupling_play_m, 0.0, 0.2);
   check_range("trailer.coupling_stiffness_n_per_m", coupling_stiffness_n_per_m, 1e3, 1e10);
   check_range("trailer.coupling_damping_ns_per_m", coupling_damping_ns_per_m, 0.0, 1e8);

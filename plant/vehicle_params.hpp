@@ -49,6 +49,7 @@ struct TrailerParams {
   double rolling_resistance_coeff = 0.0;   ///< f_0 of its tyres on asphalt [-]
   double rolling_resistance_per_mps = 0.0; ///< f_1 [s/m]
   double max_brake_force_n = 0.0;          ///< its brakes at full demand [N]
+  double wheel_inertia_kgm2 = 0.0;         ///< all its wheels, tyres and hubs [kg·m²]
   double coupling_play_m = 0.0;            ///< total free travel of the coupling [m] ≥ 0
   double coupling_stiffness_n_per_m = 0.0; ///< stiffness once the play is taken up [N/m] > 0
   double coupling_damping_ns_per_m = 0.0;  ///< damping in contact [N·s/m] ≥ 0

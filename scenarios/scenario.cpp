@@ -72,7 +72,7 @@ NominalVehicle nominal_vehicle(const VehicleModel& v) {
   n.drag_area_m2 = p.body.drag_area_m2;
   n.air_density_kgpm3 = p.body.air_density_kgpm3;
   n.wheel_radius_m = running_gear_radius_m(p.running_gear);
-  n.wheel_inertia_kgm2 = running_gear_inertia_kgm2(p.running_gear);
+  n.wheel_inertia_kgm2 = running_gear_inertia_kgm2(p.running_gear) + (p.trailer ? p.trailer->wheel_inertia_kgm2 : 0.0);
   const DrivelineParams& d = p.driveline;
   n.final_drive_ratio = d.final_drive_ratio;
   n.final_drive_efficiency = d.final_drive_efficiency;

@@ -229,6 +229,7 @@ TrailerParams read_trailer(TomlTable& t) {
   p.rolling_resistance_coeff = t.number("rolling_resistance_coeff", 0.0, 0.1, "");
   p.rolling_resistance_per_mps = t.number_or("rolling_resistance_per_kmh", 0.0, 0.0, 0.01, "1/(km/h)") / kKmhToMps;
   p.max_brake_force_n = t.number("max_brake_force_n", 0.0, 2e6, "N");
+  p.wheel_inertia_kgm2 = t.number_or("wheel_inertia_kgm2", 0.0, 0.0, 1000.0, "kg·m²");
   p.coupling_play_m = t.number("coupling_play_mm", 0.0, 200.0, "mm") * 1e-3;
   p.coupling_stiffness_n_per_m = t.number("coupling_stiffness_n_per_m", 1e3, 1e10, "N/m");
   p.coupling_damping_ns_per_m = t.number_or("coupling_damping_ns_per_m", 0.0, 0.0, 1e8, "N·s/m");

@@ -175,6 +175,7 @@ toml::table vehicle_table(const VehicleModel& v) {
                         {"rolling_resistance_coeff", r.rolling_resistance_coeff},
                         {"rolling_resistance_per_kmh", exact_in_units(r.rolling_resistance_per_mps, per_kmh)},
                         {"max_brake_force_n", r.max_brake_force_n},
+                        {"wheel_inertia_kgm2", r.wheel_inertia_kgm2},
                         {"coupling_play_mm", exact_in_units(r.coupling_play_m, 1e-3)},
                         {"coupling_stiffness_n_per_m", r.coupling_stiffness_n_per_m},
                         {"coupling_damping_ns_per_m", r.coupling_damping_ns_per_m},

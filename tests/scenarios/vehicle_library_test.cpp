@@ -79,7 +79,7 @@ void engage(LongitudinalPlant& plant, int gear, double speed_mps) {
 
 TEST_CASE("each vehicle's reflected inertia in each gear is ((J_pm + J_gb)·(i_g·i_0)² + J_w)/r², in the plant and in the nominal",
           "[vehicles]") {
-  // Hand calculation from the vehicle files: J_pm + J_gb, i_0, J_w (wheels or track system), r, ratios.
+  // Hand calculation from the vehicle files: J_pm + J_gb, i_0, J_w (wheels, a trailer's too, or the track system), r, ratios.
   struct Hand {
     std::string scenario;
     double j_input, final_drive, j_wheels, radius;
@@ -87,7 +87,7 @@ TEST_CASE("each vehicle's reflected inertia in each gear is ((J_pm + J_gb)·(i_g
   };
   const std::vector<Hand> hands = {
       {"truck_udds_hdv", 1.35 + 0.15, 5.43, 75.0, 0.50, {6.75, 3.60, 2.13, 1.39, 1.00, 0.78}},
-      {"tractor_udds_hdv", 3.5 + 0.35, 2.71, 110.0, 0.49, {11.32, 9.16, 7.19, 5.82, 4.63, 3.75, 3.02, 2.44, 1.92, 1.55, 1.24, 1.00}},
+      {"tractor_udds_hdv", 3.5 + 0.35, 2.71, 110.0 + 80.0, 0.49, {11.32, 9.16, 7.19, 5.82, 4.63, 3.75, 3.02, 2.44, 1.92, 1.55, 1.24, 1.00}},
       {"shuttle_ocbc", 0.05, 9.665, 6.0, 0.34, {1.0}},
       {"tracked_cbd_cement", 1.45 + 0.30, 1.0, 200.0, 0.283, {28.35, 13.23, 9.45, 6.71, 4.3}},
   };

@@ -1,0 +1,261 @@
+// The multibody plant against statics, its modes' closed forms, the uphill cases that caught
+// Project Chrono (its PR #139: a wrong contact point on slopes sped vehicles up uphill), energy, and
+// the longitudinal plant where their physics overlap.
+
+#include <catch2/catch.hpp>
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/units.hpp"
+#include "plant/longitudinal_plant.hpp"
+#include "plant/make_plant.hpp"
+#include "plant/multibody_plant.hpp"
+#include "scenarios/closed_loop_runner.hpp"
+#include "scenarios/scenario_loader.hpp"
+#include "tests/support/temp_dir.hpp"
+
+namespace wb {
+namespace {
+
+ScenarioSpec shipped(const std::string& name) { return load_scenario(test::library_dir() + "/" + name + ".toml"); }
+
+PlantOptions multibody(bool energy = false) {
+  PlantOptions o;
+  o.fidelity = Fidelity::kMultibody;
+  o.track_energy = energy;
+  return o;
+}
+
+void hold(Plant& plant, const Controls& c, double t_end, double dt, const std::function<void(const TruthSample&)>& each = {}) {
+  double t = plant.truth().t_s;
+  while (t < t_end - 1e-12) {
+    t = std::min(t_end, t + dt);
+    plant.advance(c, t);
+    if (each) each(plant.truth());
+  }
+}
+
+void drive(const ScenarioSpec& scenario, Plant& plant, double duration_s, const std::function<void(const TruthSample&)>& each) {
+  SpeedProfileDriver driver(scenario.driver, *scenario.cycle);
+  TruthSample now = plant.truth();
+  const auto ticks = static_cast<long>(std::llround(duration_s / scenario.tick_s));
+  for (long k = 0; k < ticks; ++k) {
+    plant.advance(driver.calc_controls(make_driver_view(plant, now), scenario.tick_s), static_cast<double>(k + 1) * scenario.tick_s);
+    now = plant.truth();
+    each(now);
+  }
+}
+
+Road hills() {
+  std::vector<double> s, grade;
+  for (int i = 0; i <= 60; ++i) {
+    s.push_back(200.0 * i);
+    grade.push_back(grade_pct_to_rad(i % 4 == 1 ? 3.0 : i % 4 == 3 ? -3.0 : 0.0));
+  }
+  return Road::grade_table(s, grade);
+}
+
+// A body on linear supports (positions a_i from its sprung centre of mass, series stiffness of spring
+// and tyre k_i) tilted by the grade θ from its level design loads N_i0: the loads change by
+// k_i·(z + a_i·β) so that they carry the weight's normal part and the moment the weight's part along
+// the road makes at each body's height z_b above the road (held at the road, where the contacts are),
+// and the sprung centre of mass, d = h − r above the axles, moves by d·β along the road as the body
+// pitches (the geometric stiffness −m_s·g·cos θ·d of the pitch):
+//   Σ ΔN_i = W·(cos θ − 1),
+//   Σ ΔN_i·a_i = m_s·g·cos θ·d·β + Σ m_u·g·(cos θ − 1)·a_i − g·sin θ·(m_s·h + Σ m_u·r).
+struct Statics {
+  std::vector<double> loads;
+  double pitch_rad;  // of the body against the road, nose up
+};
+Statics statics_on_grade(const VehicleParams& p, double grade, double rolling_radius) {
+  const double c = std::cos(grade), s = std::sin(grade);
+  double unsprung = 0.0;
+  for (const AxleParams& a : p.axles) unsprung += a.unsprung_mass_kg;
+  const double sprung = p.body.mass_kg - unsprung;
+  const double weight = p.body.mass_kg * kGravity;
+  double moment = -sprung * kGravity * s * p.body.cg_height_m;
+  double k0 = 0.0, k1 = 0.0, k2 = 0.0;
+  for (const AxleParams& a : p.axles) {
+    moment += a.unsprung_mass_kg * kGravity * ((c - 1.0) * a.position_m - s * rolling_radius);
+    const double k = a.suspension_stiffness_n_per_m * a.tyre_stiffness_n_per_m / (a.suspension_stiffness_n_per_m + a.tyre_stiffness_n_per_m);
+    k0 += k;
+    k1 += k * a.position_m;
+    k2 += k * a.position_m * a.position_m;
+  }
+  const double force = weight * (c - 1.0);
+  k2 -= sprung * kGravity * c * (p.body.cg_height_m - rolling_radius);
+  const double det = k0 * k2 - k1 * k1;
+  const double z = (force * k2 - moment * k1) / det, beta = (k0 * moment - k1 * force) / det;
+  // design loads: a level body, its sprung weight on compatible supports, each axle's own weight
+  std::vector<double> a, k;
+  for (const AxleParams& x : p.axles) {
+    a.push_back(x.position_m);
+    k.push_back(x.suspension_stiffness_n_per_m * x.tyre_stiffness_n_per_m / (x.suspension_stiffness_n_per_m + x.tyre_stiffness_n_per_m));
+  }
+  double d0 = 0.0, d1 = 0.0, d2 = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    d0 += k[i];
+    d1 += k[i] * a[i];
+    d2 += k[i] * a[i] * a[i];
+  }
+  const double w = sprung * kGravity, dd = d0 * d2 - d1 * d1;
+  const double z0 = w * d2 / dd, b0 = -d1 * w / dd;
+  Statics out;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double design = k[i] * (z0 + a[i] * b0) + p.axles[i].unsprung_mass_kg * kGravity;
+    out.loads.push_back(design + k[i] * (z + a[i] * beta));
+  }
+  out.pitch_rad = -beta;  // the supports ahead go down for β > 0: nose down
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("multibody: static axle loads and pitch on a 10 % grade are the statics of each vehicle within 1 %",
+          "[multibody]") {
+  for (const char* name : {"truck_udds_hdv", "shuttle_ocbc", "tracked_cbd_cement"}) {
+    const ScenarioSpec s = shipped(name);
+    const VehicleParams p = true_vehicle(s);
+    const double grade = grade_pct_to_rad(10.0);
+    const Road road = Road::constant_grade(grade);
+    MultibodyPlant plant(p, road, multibody());
+    Controls braked;
+    braked.brake_demand = 0.6;
+    hold(plant, braked, 10.0, 0.01);  // settle from the level placement
+    const double radius = running_gear_radius_m(p.running_gear);
+    const Statics expected = statics_on_grade(p, grade, radius);
+    const std::vector<AxleState> axles = plant.axles();
+    for (std::size_t i = 0; i < axles.size(); ++i) {
+      CAPTURE(name, i, expected.loads[i]);
+      CHECK(axles[i].normal_load_n == Approx(expected.loads[i]).epsilon(0.01));
+    }
+    const double pitch = plant.pitch_rad() - grade;
+    CAPTURE(name, pitch, expected.pitch_rad);
+    CHECK(pitch == Approx(expected.pitch_rad).epsilon(0.01));
+    // What the accelerometer adds: the body's pitch against the road, g·(sin(θ + φ) − sin θ).
+    const TruthSample t = plant.truth();
+    CHECK(t.specific_force_mps2 - t.accel_mps2 - kGravity * std::sin(grade) ==
+          Approx(kGravity * (std::sin(grade + expected.pitch_rad) - std::sin(grade))).epsilon(0.01));
+    // ... and stays where it is: held, it neither creeps down nor up
+    const double before = t.distance_m;
+    hold(plant, braked, 20.0, 0.01);
+    CHECK(std::abs(plant.truth().distance_m - before) < 1e-4);
+    CHECK(std::abs(plant.truth().speed_mps) < 1e-4);
+  }
+}
+
+TEST_CASE("multibody: the truck's heave and pitch frequencies are the two-degree-of-freedom closed form within 5 %",
+          "[multibody]") {
+  ScenarioSpec s = shipped("truck_udds_hdv");
+  VehicleParams p = true_vehicle(s);
+  for (AxleParams& a : p.axles) a.suspension_damping_ns_per_m = a.tyre_damping_ns_per_m = 0.0;  // ring freely
+  // Closed form: the sprung body on supports of series stiffness k_i at a_i, mass m_s, inertia m_s·k².
+  double unsprung = 0.0, k0 = 0.0, k1 = 0.0, k2 = 0.0;
+  for (const AxleParams& a : p.axles) {
+    unsprung += a.unsprung_mass_kg;
+    const double k = a.suspension_stiffness_n_per_m * a.tyre_stiffness_n_per_m / (a.suspension_stiffness_n_per_m + a.tyre_stiffness_n_per_m);
+    k0 += k;
+    k1 += k * a.position_m;
+    k2 += k * a.position_m * a.position_m;
+  }
+  const double m = p.body.mass_kg - unsprung, inertia = m * p.body.pitch_radius_of_gyration_m * p.body.pitch_radius_of_gyration_m;
+  // det([k0 − ω²m, k1; k1, k2 − ω²I]) = 0
+  const double b = k0 * inertia + k2 * m, root = std::sqrt(b * b - 4.0 * m * inertia * (k0 * k2 - k1 * k1));
+  for (const double w2 : {(b - root) / (2.0 * m * inertia), (b + root) / (2.0 * m * inertia)}) {
+    // the mode's shape: heave z (down) per pitch β (nose down) = −k1/(k0 − ω²m)
+    const double z_per_beta = -k1 / (k0 - w2 * m);
+    const double beta = 0.002 / std::hypot(1.0, z_per_beta);
+    const Road road = Road::constant_grade(0.0);
+    MultibodyPlant plant(p, road, multibody());
+    // Rolling in neutral, so that the body is free to surge as it pitches (held at rest the
+    // contacts would make it pitch about the road instead of its centre of mass).
+    plant.reset(0.0, 0.0, 10.0);
+    plant.perturb_body(-z_per_beta * beta, -beta);
+    // The mode's larger motion, heave or pitch, about its mean (coasting pitches the body a little).
+    const bool heave = std::abs(z_per_beta) > std::abs(p.body.pitch_radius_of_gyration_m);
+    std::vector<double> t, motion;
+    hold(plant, Controls{}, 6.0, 0.002, [&](const TruthSample& x) {
+      t.push_back(x.t_s);
+      motion.push_back(heave ? plant.body_height_m() : plant.pitch_rad());
+    });
+    double mean = 0.0;
+    for (double x : motion) mean += x / static_cast<double>(motion.size());
+    std::vector<double> crossings;  // upward crossings of the mean
+    for (std::size_t i = 1; i < motion.size(); ++i) {
+      const double lo = motion[i - 1] - mean, hi = motion[i] - mean;
+      if (lo < 0.0 && hi >= 0.0) crossings.push_back(t[i - 1] + (t[i] - t[i - 1]) * -lo / (hi - lo));
+    }
+    REQUIRE(crossings.size() >= 3);
+    const double measured = static_cast<double>(crossings.size() - 1) / (crossings.back() - crossings.front());
+    const double closed = std::sqrt(w2) / (2.0 * kPi);
+    CAPTURE(measured, closed, crossings.size());
+    CHECK(measured == Approx(closed).epsilon(0.05));
+  }
+}
+
+TEST_CASE("multibody: coasting uphill decelerates by g·(sin θ + C_r·cos θ) plus drag, over the moving mass", "[multibody]") {
+  const ScenarioSpec s = shipped("truck_udds_hdv");
+  const VehicleParams p = true_vehicle(s);
+  const double grade = grade_pct_to_rad(5.0);
+  const Road road = Road::constant_grade(grade);
+  MultibodyPlant plant(p, road, multibody());
+  plant.reset(0.0, 0.0, 20.0);
+  hold(plant, Controls{}, 1.0, 0.01);  // the tyres settle into their rolling slip
+  const TruthSample a = plant.truth();
+  hold(plant, Controls{}, 3.0, 0.01);
+  const TruthSample b = plant.truth();
+  const double measured = (b.speed_mps - a.speed_mps) / (b.t_s - a.t_s);
+  const WheelsParams& w = std::get<WheelsParams>(p.running_gear);
+  const double v = 0.5 * (a.speed_mps + b.speed_mps);
+  const double resist = p.body.mass_kg * kGravity * (std::sin(grade) + (w.rolling_resistance_coeff + w.rolling_resistance_per_mps * v) * std::cos(grade)) +
+                        0.5 * p.body.air_density_kgpm3 * p.body.drag_area_m2 * v * v;
+  const double expected = -resist / (p.body.mass_kg + w.inertia_kgm2 / (w.radius_m * w.radius_m));
+  CAPTURE(measured, expected);
+  CHECK(measured < 0.0);  // never faster uphill
+  CHECK(measured == Approx(expected).epsilon(0.01));
+}
+
+TEST_CASE("multibody: every vehicle's energy balances within 0.5 % over a drive with shifts, braking and hills",
+          "[multibody]") {
+  for (const char* name : {"truck_udds_hdv", "tractor_udds_hdv", "shuttle_ocbc", "tracked_cbd_cement"}) {
+    const ScenarioSpec s = shipped(name);
+    const Road road = hills();
+    MultibodyPlant plant(true_vehicle(s), road, multibody(true));
+    const double start = plant.kinetic_energy_j();
+    drive(s, plant, 400.0, [](const TruthSample&) {});
+    const EnergyLedger e = plant.energy();
+    const double kinetic = plant.kinetic_energy_j() - start;
+    const double balance = kinetic + e.potential_j + e.losses_j() - e.discrete_j;
+    CAPTURE(name, e.prime_mover_j, kinetic, e.potential_j, e.losses_j(), e.suspension_damping_j, e.discrete_j);
+    CHECK(std::abs(e.prime_mover_j - balance) < 0.005 * std::abs(e.prime_mover_j));
+  }
+}
+
+TEST_CASE("multibody and longitudinal agree where their physics overlap: speed within 1 % RMS flat, 2 % on hills",
+          "[multibody]") {
+  for (const char* name : {"truck_udds_hdv", "tractor_udds_hdv", "shuttle_ocbc", "tracked_cbd_cement"}) {
+    const ScenarioSpec s = shipped(name);
+    const VehicleParams p = true_vehicle(s);
+    for (const bool hilly : {false, true}) {
+      const Road road = hilly ? hills() : Road::constant_grade(0.0, surface_named(s.road_surface));
+      LongitudinalPlant longitudinal(p, road);
+      MultibodyPlant multi(p, road, multibody());
+      std::vector<double> a, b;
+      drive(s, longitudinal, 500.0, [&](const TruthSample& x) { a.push_back(x.speed_mps); });
+      drive(s, multi, 500.0, [&](const TruthSample& x) { b.push_back(x.speed_mps); });
+      double diff = 0.0, speed = 0.0;
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        diff += (a[i] - b[i]) * (a[i] - b[i]);
+        speed += a[i] * a[i];
+      }
+      const double relative = std::sqrt(diff / speed);
+      CAPTURE(name, hilly, relative);
+      CHECK(relative < (hilly ? 0.02 : 0.01));
+    }
+  }
+}
+
+}  // namespace wb
