@@ -26,6 +26,7 @@ namespace {
 // The axles of one unit: each valid, front first, the brake shares adding to one.
 void validate_axles(const std::string& unit, const std::vector<AxleParams>& axles, double mass_kg) {
   if (axles.size() < 2) throw InputError(unit + ".axles: the multibody plant needs at least two axles (or stations), front first");
+  if (axles.size() > 12) throw InputError(unit + ".axles: " + std::to_string(axles.size()) + " axles; the multibody plant takes at most 12 a unit");
   double unsprung = 0.0, shares = 0.0;
   for (std::size_t i = 0; i < axles.size(); ++i) {
     axles[i].validate(unit + ".axles[" + std::to_string(i) + "]");
@@ -40,7 +41,9 @@ void validate_axles(const std::string& unit, const std::vector<AxleParams>& axle
     throw InputError(unit + ".axles: the unsprung masses (" + format_number(unsprung) + " kg) leave no sprung body of the " +
                      format_number(mass_kg) + " kg");
   }
-  if (std::abs(shares - 1.0) > 1e-9) throw InputError(unit + ".axles: the brake shares add to " + format_number(shares) + ", not 1");
+  if (std::abs(shares - 1.0) > 1e-9) {
+    throw InputError(unit + ".axles: the brake shares add to " + format_number(std::round(shares * 1e9) / 1e9) + ", not 1");
+  }
 }
 
 }  // namespace
