@@ -124,7 +124,7 @@ BENCHMARK(BM_RlsMffUpdate);
 
 // A whole run without trace files (scenario path relative to the repository); the counter is the
 // real-time factor. The rigid 30-minute drive is the foundation's model, the others each vehicle's
-// shipped scenario with its full driveline.
+// shipped scenario with its full driveline, on the longitudinal and on the multibody plant.
 void BM_Run(benchmark::State& state, const char* path) {
   const wb::ScenarioSpec s = wb::load_scenario(std::string(WB_SOURCE_DIR) + "/" + path);
   double simulated = 0.0;
@@ -140,6 +140,11 @@ BENCHMARK_CAPTURE(BM_Run, truck_udds_hdv, "scenarios/library/truck_udds_hdv.toml
 BENCHMARK_CAPTURE(BM_Run, tractor_udds_hdv, "scenarios/library/tractor_udds_hdv.toml")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Run, shuttle_ocbc, "scenarios/library/shuttle_ocbc.toml")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Run, tracked_cbd_cement, "scenarios/library/tracked_cbd_cement.toml")->Unit(benchmark::kMillisecond);
+// The multibody reference plant on the same scenarios.
+BENCHMARK_CAPTURE(BM_Run, truck_udds_hdv_multibody, "scenarios/library/truck_udds_hdv_multibody.toml")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run, tractor_udds_hdv_multibody, "bench/scenarios/tractor_udds_hdv_multibody.toml")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run, shuttle_ocbc_multibody, "bench/scenarios/shuttle_ocbc_multibody.toml")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run, tracked_cbd_cement_multibody, "bench/scenarios/tracked_cbd_cement_multibody.toml")->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
