@@ -112,6 +112,96 @@ Statics statics_on_grade(const VehicleParams& p, double grade, double rolling_ra
   return out;
 }
 
+// A unit's body on supports (axles, and for a trailer its kingpin on the fifth-wheel plate): loads
+// L_i = L_i0 + k_i·(z + a_i·β) carrying a normal force F and a moment M about the road point below
+// the sprung centre of mass, with the geometric stiffness G of what the pitch moves along the road
+// (Σ L_i·a_i = M + G·β). Returns the loads.
+std::vector<double> beam_loads(const std::vector<double>& a, const std::vector<double>& k, const std::vector<double>& design,
+                               double normal_n, double moment_nm, double geometric_nm) {
+  double k0 = 0.0, k1 = 0.0, k2 = -geometric_nm, f = normal_n, m = moment_nm;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    k0 += k[i];
+    k1 += k[i] * a[i];
+    k2 += k[i] * a[i] * a[i];
+    f -= design[i];
+    m -= design[i] * a[i];
+  }
+  const double det = k0 * k2 - k1 * k1;
+  const double z = (f * k2 - m * k1) / det, beta = (k0 * m - k1 * f) / det;
+  std::vector<double> loads;
+  for (std::size_t i = 0; i < a.size(); ++i) loads.push_back(design[i] + k[i] * (z + a[i] * beta));
+  return loads;
+}
+
+double series_stiffness(const AxleParams& a) {
+  return a.suspension_stiffness_n_per_m * a.tyre_stiffness_n_per_m / (a.suspension_stiffness_n_per_m + a.tyre_stiffness_n_per_m);
+}
+
+// The tractor-trailer braked on a grade. Each held contact is the tyre's longitudinal spring
+// k_0·N_i0/σ; the units settle down the slope by x_0 and x_1 with the coupling's stiffness beyond
+// half its play carrying H between them,
+//   K_0·x_0 = W_0·sin θ + H,  K_1·x_1 = W_1·sin θ − H,  H = k_c·(x_1 − x_0 − p/2);
+// the trailer is then a body on its axles and the kingpin, with H at the plate's height, and the
+// tractor a body on its axles carrying the kingpin's load V and H there (beam_loads for each).
+std::vector<double> combination_loads_on_grade(const VehicleParams& p, double grade, double radius) {
+  const TrailerParams& t = *p.trailer;
+  const double c = std::cos(grade), s = std::sin(grade);
+  const MagicFormulaTyreParams& tyre = *std::get<WheelsParams>(p.running_gear).tyre;
+  const auto sprung = [](double mass, const std::vector<AxleParams>& axles) {
+    for (const AxleParams& a : axles) mass -= a.unsprung_mass_kg;
+    return mass;
+  };
+  const double m0 = sprung(p.body.mass_kg, p.axles), m1 = sprung(t.mass_kg, t.axles);
+  // design loads on the level: the trailer's sprung weight on its kingpin and axles, then the tractor's
+  std::vector<double> a1{t.kingpin_position_m}, k1{t.coupling_stiffness_n_per_m};
+  for (const AxleParams& x : t.axles) {
+    a1.push_back(x.position_m);
+    k1.push_back(series_stiffness(x));
+  }
+  std::vector<double> design1 = beam_loads(a1, k1, std::vector<double>(a1.size(), 0.0), m1 * kGravity, 0.0, 0.0);
+  const double kingpin0 = design1.front();
+  std::vector<double> a0, k0;
+  for (const AxleParams& x : p.axles) {
+    a0.push_back(x.position_m);
+    k0.push_back(series_stiffness(x));
+  }
+  std::vector<double> design0 =
+      beam_loads(a0, k0, std::vector<double>(a0.size(), 0.0), m0 * kGravity + kingpin0, kingpin0 * t.fifth_wheel_position_m, 0.0);
+  // the tyres' design loads (with their axles' weight) and the held contacts' longitudinal stiffness
+  double hold0 = 0.0, hold1 = 0.0, unsprung0 = 0.0, unsprung1 = 0.0, moment0 = 0.0, moment1 = 0.0;
+  for (std::size_t i = 0; i < p.axles.size(); ++i) {
+    const double wu = p.axles[i].unsprung_mass_kg * kGravity;
+    design0[i] += wu;
+    unsprung0 += wu;
+    moment0 += wu * (c * p.axles[i].position_m - s * radius);
+    hold0 += tyre.slip_stiffness_per_load * design0[i] / tyre.relaxation_length_m;
+  }
+  for (std::size_t j = 0; j < t.axles.size(); ++j) {
+    const double wu = t.axles[j].unsprung_mass_kg * kGravity;
+    design1[j + 1] += wu;
+    unsprung1 += wu;
+    moment1 += wu * (c * t.axles[j].position_m - s * radius);
+    hold1 += tyre.slip_stiffness_per_load * design1[j + 1] / tyre.relaxation_length_m;
+  }
+  const double w0 = p.body.mass_kg * kGravity, w1 = t.mass_kg * kGravity, kc = t.coupling_stiffness_n_per_m;
+  // [K0 + kc, −kc; −kc, K1 + kc]·[x0; x1] = [W0·s − kc·p/2; W1·s + kc·p/2]
+  const double r0 = w0 * s - kc * 0.5 * t.coupling_play_m, r1 = w1 * s + kc * 0.5 * t.coupling_play_m;
+  const double det = (hold0 + kc) * (hold1 + kc) - kc * kc;
+  const double x0 = (r0 * (hold1 + kc) + kc * r1) / det, x1 = (kc * r0 + (hold0 + kc) * r1) / det;
+  const double h = kc * (x1 - x0 - 0.5 * t.coupling_play_m);  // the trailer pulls the tractor down the slope
+  // the trailer: its weight's normal part; the moments of its weight along the road and of the
+  // tractor's hold on it, +H at the plate's height
+  moment1 += -m1 * kGravity * s * t.cg_height_m + h * t.fifth_wheel_height_m;
+  const std::vector<double> trailer =
+      beam_loads(a1, k1, design1, (m1 * kGravity + unsprung1) * c, moment1, m1 * kGravity * c * (t.cg_height_m - radius));
+  const double kingpin = trailer.front();
+  moment0 += -m0 * kGravity * s * p.body.cg_height_m + kingpin * t.fifth_wheel_position_m - h * t.fifth_wheel_height_m;
+  std::vector<double> loads = beam_loads(a0, k0, design0, (m0 * kGravity + unsprung0) * c + kingpin, moment0,
+                                         m0 * kGravity * c * (p.body.cg_height_m - radius) + kingpin * (t.fifth_wheel_height_m - radius));
+  loads.insert(loads.end(), trailer.begin() + 1, trailer.end());
+  return loads;
+}
+
 }  // namespace
 
 TEST_CASE("multibody: static axle loads and pitch on a 10 % grade are the statics of each vehicle within 1 %",
@@ -145,6 +235,27 @@ TEST_CASE("multibody: static axle loads and pitch on a 10 % grade are the static
     CHECK(std::abs(plant.truth().distance_m - before) < 1e-4);
     CHECK(std::abs(plant.truth().speed_mps) < 1e-4);
   }
+}
+
+TEST_CASE("multibody: the tractor-trailer's static axle loads on a 10 % grade are its statics within 1 %", "[multibody]") {
+  const ScenarioSpec s = shipped("tractor_udds_hdv");
+  const VehicleParams p = true_vehicle(s);
+  const double grade = grade_pct_to_rad(10.0);
+  const Road road = Road::constant_grade(grade);
+  MultibodyPlant plant(p, road, multibody());
+  Controls braked;
+  braked.brake_demand = 0.6;
+  hold(plant, braked, 10.0, 0.01);
+  const std::vector<double> expected = combination_loads_on_grade(p, grade, running_gear_radius_m(p.running_gear));
+  const std::vector<AxleState> axles = plant.axles();
+  REQUIRE(axles.size() == expected.size());
+  double total = 0.0;
+  for (std::size_t i = 0; i < axles.size(); ++i) {
+    CAPTURE(i, expected[i]);
+    CHECK(axles[i].normal_load_n == Approx(expected[i]).epsilon(0.01));
+    total += axles[i].normal_load_n;
+  }
+  CHECK(total == Approx(p.total_mass_kg() * kGravity * std::cos(grade)).epsilon(1e-4));
 }
 
 TEST_CASE("multibody: the truck's heave and pitch frequencies are the two-degree-of-freedom closed form within 5 %",
