@@ -29,7 +29,6 @@ constexpr double kMaxStepPhase = 0.5;       // as the longitudinal plant: |λ·h
 constexpr double kRollingSpeed_mps = 0.1;   // rolling resistance regularised below this speed
 constexpr double kAnchorDampingRatio = 0.7; // a held contact's damper against its stiffness
 constexpr double kNegligibleSpan_s = 1e-9;
-constexpr double kSettledLag = 1e-9;
 // Capacities of the right-hand side's scratch arrays (no allocation in it): the units, their axles
 // and the generalized coordinates of the largest vehicle a file can give.
 constexpr std::size_t kMaxUnits = 2;
@@ -82,7 +81,6 @@ struct MultibodyPlant::Model {
     double free_radius_m = 0.0;
     double static_load_n = 0.0;
     double tyre_scale = 1.0;   // its tyres over the driven axle's: the tyre model's load and force
-    int group = 0;
     double rolling_coeff = 0.0, rolling_per_mps = 0.0;  // the trailer's own tyres
     double hold_stiffness = 0.0, hold_damping = 0.0;    // at rest: the tyre's longitudinal stiffness, a damper
     bool trailer = false;
@@ -92,7 +90,6 @@ struct MultibodyPlant::Model {
     int q = 0;                 // first of its Planar coordinates (φ, X, Y) in y
     double sprung_kg = 0.0;
     double cg_height_m = 0.0;
-    double brake_force_n = 0.0;
   };
   struct Group {
     std::vector<int> axles;
@@ -188,13 +185,13 @@ MultibodyPlant::MultibodyPlant(const VehicleParams& params, const Road& road, co
   const SimTK::Rotation vertical(SimTK::Pi / 2, SimTK::ZAxis);  // a Slider moves along its frame's x
   int driven_tyres = 0;
   for (const AxleParams& a : params_.axles) driven_tyres += a.driven ? a.tyres : 0;
-  const auto add_unit = [&](double mass_kg, double gyration_m, double cg_height_m, double brake_force_n,
+  const auto add_unit = [&](double mass_kg, double gyration_m, double cg_height_m,
                             const std::vector<AxleParams>& axles, const std::vector<double>& loads, bool trailer) {
     const double sprung_kg = sprung(mass_kg, axles);
     const double pitch_inertia = sprung_kg * gyration_m * gyration_m;
     SimTK::Body::Rigid body(SimTK::MassProperties(sprung_kg, SimTK::Vec3(0), SimTK::Inertia(pitch_inertia, pitch_inertia, pitch_inertia)));
     SimTK::MobilizedBody::Planar planar(m.matter.Ground(), SimTK::Transform(), body, SimTK::Transform());
-    m.units.push_back({static_cast<int>(planar.getMobilizedBodyIndex()), sprung_kg, cg_height_m, brake_force_n});
+    m.units.push_back({static_cast<int>(planar.getMobilizedBodyIndex()), sprung_kg, cg_height_m});
     for (std::size_t i = 0; i < axles.size(); ++i) {
       Model::Axle x;
       x.p = axles[i];
@@ -218,11 +215,10 @@ MultibodyPlant::MultibodyPlant(const VehicleParams& params, const Road& road, co
       m.axles.push_back(x);
     }
   };
-  add_unit(params_.body.mass_kg, params_.body.pitch_radius_of_gyration_m, params_.body.cg_height_m, params_.body.max_brake_force_n,
-           params_.axles, tractor_loads, false);
+  add_unit(params_.body.mass_kg, params_.body.pitch_radius_of_gyration_m, params_.body.cg_height_m, params_.axles, tractor_loads, false);
   if (params_.trailer) {
     const TrailerParams& t = *params_.trailer;
-    add_unit(t.mass_kg, t.pitch_radius_of_gyration_m, t.cg_height_m, t.max_brake_force_n, t.axles, trailer_loads, true);
+    add_unit(t.mass_kg, t.pitch_radius_of_gyration_m, t.cg_height_m, t.axles, trailer_loads, true);
     m.fifth_wheel = {t.fifth_wheel_position_m, t.fifth_wheel_height_m - params_.body.cg_height_m};
     m.kingpin = {t.kingpin_position_m, t.fifth_wheel_height_m - t.cg_height_m};
   }
@@ -280,7 +276,6 @@ MultibodyPlant::MultibodyPlant(const VehicleParams& params, const Road& road, co
     for (int a : g.axles) group_load += m.axles[static_cast<std::size_t>(a)].static_load_n;
     for (int a : g.axles) {
       Model::Axle& x = m.axles[static_cast<std::size_t>(a)];
-      x.group = static_cast<int>(gi);
       // held, a contact is the tyre's (track's) longitudinal spring C/σ with a damper of ζ = 0.7
       x.hold_stiffness = g.stiffness_n / m.relaxation_m * x.static_load_n / group_load;
       x.hold_damping = 2.0 * kAnchorDampingRatio * std::sqrt(x.hold_stiffness * x.static_load_n / kGravity);
@@ -674,8 +669,6 @@ double MultibodyPlant::hold_margin_n(const double* y) const {
   return e.hold_n - (e.drive_n - e.grade_force_n);
 }
 
-bool MultibodyPlant::rest_is_steady() const { return false; }  // the suspension keeps moving while held
-
 double MultibodyPlant::step_limit_s() const {
   const Model& m = *model_;
   double rate = m.fixed_rate;
@@ -800,9 +793,6 @@ void MultibodyPlant::advance(const Controls& controls, double t_end_s) {
     if (fired(outcome, kRootCouplingLeave)) in_contact_ = false;
   }
   t_ = t_end_s;
-  if (m.lag >= 0 && at_rest_ && std::abs(y_[static_cast<std::size_t>(m.lag)] - controls_.accelerator_pedal) < kSettledLag) {
-    y_[static_cast<std::size_t>(m.lag)] = controls_.accelerator_pedal;
-  }
 }
 
 TruthSample MultibodyPlant::truth() const {

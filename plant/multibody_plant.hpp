@@ -111,7 +111,6 @@ class MultibodyPlant final : public Plant, private OdeSystem {
   double input_speed_radps(const double* y, const PowertrainMode& mode) const;
   ClutchState select_clutch_state(const double* y, int gear) const;
   double hold_margin_n(const double* y) const;
-  bool rest_is_steady() const;
   double step_limit_s() const;
   void change_mode(const PowertrainMode& mode);
   void set_rest();
