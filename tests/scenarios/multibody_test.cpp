@@ -58,66 +58,22 @@ Road hills() {
   return Road::grade_table(s, grade);
 }
 
-// A body on linear supports (positions a_i from its sprung centre of mass, series stiffness of spring
-// and tyre k_i) tilted by the grade θ from its level design loads N_i0: the loads change by
-// k_i·(z + a_i·β) so that they carry the weight's normal part and the moment the weight's part along
-// the road makes at each body's height z_b above the road (held at the road, where the contacts are),
-// and the sprung centre of mass, d = h − r above the axles, moves by d·β along the road as the body
-// pitches (the geometric stiffness −m_s·g·cos θ·d of the pitch):
-//   Σ ΔN_i = W·(cos θ − 1),
-//   Σ ΔN_i·a_i = m_s·g·cos θ·d·β + Σ m_u·g·(cos θ − 1)·a_i − g·sin θ·(m_s·h + Σ m_u·r).
-struct Statics {
-  std::vector<double> loads;
-  double pitch_rad;  // of the body against the road, nose up
-};
-Statics statics_on_grade(const VehicleParams& p, double grade, double rolling_radius) {
-  const double c = std::cos(grade), s = std::sin(grade);
-  double unsprung = 0.0;
-  for (const AxleParams& a : p.axles) unsprung += a.unsprung_mass_kg;
-  const double sprung = p.body.mass_kg - unsprung;
-  const double weight = p.body.mass_kg * kGravity;
-  double moment = -sprung * kGravity * s * p.body.cg_height_m;
-  double k0 = 0.0, k1 = 0.0, k2 = 0.0;
-  for (const AxleParams& a : p.axles) {
-    moment += a.unsprung_mass_kg * kGravity * ((c - 1.0) * a.position_m - s * rolling_radius);
-    const double k = a.suspension_stiffness_n_per_m * a.tyre_stiffness_n_per_m / (a.suspension_stiffness_n_per_m + a.tyre_stiffness_n_per_m);
-    k0 += k;
-    k1 += k * a.position_m;
-    k2 += k * a.position_m * a.position_m;
-  }
-  const double force = weight * (c - 1.0);
-  k2 -= sprung * kGravity * c * (p.body.cg_height_m - rolling_radius);
-  const double det = k0 * k2 - k1 * k1;
-  const double z = (force * k2 - moment * k1) / det, beta = (k0 * moment - k1 * force) / det;
-  // design loads: a level body, its sprung weight on compatible supports, each axle's own weight
-  std::vector<double> a, k;
-  for (const AxleParams& x : p.axles) {
-    a.push_back(x.position_m);
-    k.push_back(x.suspension_stiffness_n_per_m * x.tyre_stiffness_n_per_m / (x.suspension_stiffness_n_per_m + x.tyre_stiffness_n_per_m));
-  }
-  double d0 = 0.0, d1 = 0.0, d2 = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    d0 += k[i];
-    d1 += k[i] * a[i];
-    d2 += k[i] * a[i] * a[i];
-  }
-  const double w = sprung * kGravity, dd = d0 * d2 - d1 * d1;
-  const double z0 = w * d2 / dd, b0 = -d1 * w / dd;
-  Statics out;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const double design = k[i] * (z0 + a[i] * b0) + p.axles[i].unsprung_mass_kg * kGravity;
-    out.loads.push_back(design + k[i] * (z + a[i] * beta));
-  }
-  out.pitch_rad = -beta;  // the supports ahead go down for β > 0: nose down
-  return out;
+double series_stiffness(const AxleParams& a) {
+  return a.suspension_stiffness_n_per_m * a.tyre_stiffness_n_per_m / (a.suspension_stiffness_n_per_m + a.tyre_stiffness_n_per_m);
 }
 
-// A unit's body on supports (axles, and for a trailer its kingpin on the fifth-wheel plate): loads
+// A unit's body on linear supports (positions a_i from its sprung centre of mass, series stiffness
+// of spring and tyre k_i; for a trailer also its kingpin on the fifth-wheel plate): loads
 // L_i = L_i0 + k_i·(z + a_i·β) carrying a normal force F and a moment M about the road point below
 // the sprung centre of mass, with the geometric stiffness G of what the pitch moves along the road
-// (Σ L_i·a_i = M + G·β). Returns the loads.
-std::vector<double> beam_loads(const std::vector<double>& a, const std::vector<double>& k, const std::vector<double>& design,
-                               double normal_n, double moment_nm, double geometric_nm) {
+// (the sprung centre of mass d = h − r above the axles moves by d·β as the body pitches, so
+// Σ L_i·a_i = M + G·β with G = m_s·g·cos θ·d).
+struct Beam {
+  std::vector<double> loads;
+  double beta;  // nose down
+};
+Beam beam_loads(const std::vector<double>& a, const std::vector<double>& k, const std::vector<double>& design, double normal_n,
+                double moment_nm, double geometric_nm) {
   double k0 = 0.0, k1 = 0.0, k2 = -geometric_nm, f = normal_n, m = moment_nm;
   for (std::size_t i = 0; i < a.size(); ++i) {
     k0 += k[i];
@@ -128,13 +84,38 @@ std::vector<double> beam_loads(const std::vector<double>& a, const std::vector<d
   }
   const double det = k0 * k2 - k1 * k1;
   const double z = (f * k2 - m * k1) / det, beta = (k0 * m - k1 * f) / det;
-  std::vector<double> loads;
-  for (std::size_t i = 0; i < a.size(); ++i) loads.push_back(design[i] + k[i] * (z + a[i] * beta));
-  return loads;
+  Beam out{{}, beta};
+  for (std::size_t i = 0; i < a.size(); ++i) out.loads.push_back(design[i] + k[i] * (z + a[i] * beta));
+  return out;
 }
 
-double series_stiffness(const AxleParams& a) {
-  return a.suspension_stiffness_n_per_m * a.tyre_stiffness_n_per_m / (a.suspension_stiffness_n_per_m + a.tyre_stiffness_n_per_m);
+// A rigid vehicle tilted by the grade θ from its level design loads (its sprung weight on the
+// supports, each axle's own weight on its tyres): the loads carry the weight's normal part and the
+// moment the weight's part along the road makes at each body's height above the road (held at the
+// road, where the contacts are).
+struct Statics {
+  std::vector<double> loads;
+  double pitch_rad;  // of the body against the road, nose up
+};
+Statics statics_on_grade(const VehicleParams& p, double grade, double rolling_radius) {
+  const double c = std::cos(grade), s = std::sin(grade);
+  double sprung = p.body.mass_kg;
+  std::vector<double> a, k;
+  for (const AxleParams& x : p.axles) {
+    sprung -= x.unsprung_mass_kg;
+    a.push_back(x.position_m);
+    k.push_back(series_stiffness(x));
+  }
+  std::vector<double> design = beam_loads(a, k, std::vector<double>(a.size(), 0.0), sprung * kGravity, 0.0, 0.0).loads;
+  double moment = -sprung * kGravity * s * p.body.cg_height_m;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double wu = p.axles[i].unsprung_mass_kg * kGravity;
+    design[i] += wu;
+    moment += wu * (c * a[i] - s * rolling_radius);
+  }
+  const Beam tilted = beam_loads(a, k, design, p.body.mass_kg * kGravity * c, moment,
+                                 sprung * kGravity * c * (p.body.cg_height_m - rolling_radius));
+  return {tilted.loads, -tilted.beta};  // the supports ahead go down for β > 0: nose down
 }
 
 // The tractor-trailer braked on a grade. Each held contact is the tyre's longitudinal spring
@@ -158,7 +139,7 @@ std::vector<double> combination_loads_on_grade(const VehicleParams& p, double gr
     a1.push_back(x.position_m);
     k1.push_back(series_stiffness(x));
   }
-  std::vector<double> design1 = beam_loads(a1, k1, std::vector<double>(a1.size(), 0.0), m1 * kGravity, 0.0, 0.0);
+  std::vector<double> design1 = beam_loads(a1, k1, std::vector<double>(a1.size(), 0.0), m1 * kGravity, 0.0, 0.0).loads;
   const double kingpin0 = design1.front();
   std::vector<double> a0, k0;
   for (const AxleParams& x : p.axles) {
@@ -166,7 +147,7 @@ std::vector<double> combination_loads_on_grade(const VehicleParams& p, double gr
     k0.push_back(series_stiffness(x));
   }
   std::vector<double> design0 =
-      beam_loads(a0, k0, std::vector<double>(a0.size(), 0.0), m0 * kGravity + kingpin0, kingpin0 * t.fifth_wheel_position_m, 0.0);
+      beam_loads(a0, k0, std::vector<double>(a0.size(), 0.0), m0 * kGravity + kingpin0, kingpin0 * t.fifth_wheel_position_m, 0.0).loads;
   // the tyres' design loads (with their axles' weight) and the held contacts' longitudinal stiffness
   double hold0 = 0.0, hold1 = 0.0, unsprung0 = 0.0, unsprung1 = 0.0, moment0 = 0.0, moment1 = 0.0;
   for (std::size_t i = 0; i < p.axles.size(); ++i) {
@@ -193,11 +174,11 @@ std::vector<double> combination_loads_on_grade(const VehicleParams& p, double gr
   // tractor's hold on it, +H at the plate's height
   moment1 += -m1 * kGravity * s * t.cg_height_m + h * t.fifth_wheel_height_m;
   const std::vector<double> trailer =
-      beam_loads(a1, k1, design1, (m1 * kGravity + unsprung1) * c, moment1, m1 * kGravity * c * (t.cg_height_m - radius));
+      beam_loads(a1, k1, design1, (m1 * kGravity + unsprung1) * c, moment1, m1 * kGravity * c * (t.cg_height_m - radius)).loads;
   const double kingpin = trailer.front();
   moment0 += -m0 * kGravity * s * p.body.cg_height_m + kingpin * t.fifth_wheel_position_m - h * t.fifth_wheel_height_m;
   std::vector<double> loads = beam_loads(a0, k0, design0, (m0 * kGravity + unsprung0) * c + kingpin, moment0,
-                                         m0 * kGravity * c * (p.body.cg_height_m - radius) + kingpin * (t.fifth_wheel_height_m - radius));
+                                         m0 * kGravity * c * (p.body.cg_height_m - radius) + kingpin * (t.fifth_wheel_height_m - radius)).loads;
   loads.insert(loads.end(), trailer.begin() + 1, trailer.end());
   return loads;
 }
@@ -267,7 +248,7 @@ TEST_CASE("multibody: the truck's heave and pitch frequencies are the two-degree
   double unsprung = 0.0, k0 = 0.0, k1 = 0.0, k2 = 0.0;
   for (const AxleParams& a : p.axles) {
     unsprung += a.unsprung_mass_kg;
-    const double k = a.suspension_stiffness_n_per_m * a.tyre_stiffness_n_per_m / (a.suspension_stiffness_n_per_m + a.tyre_stiffness_n_per_m);
+    const double k = series_stiffness(a);
     k0 += k;
     k1 += k * a.position_m;
     k2 += k * a.position_m * a.position_m;
@@ -342,6 +323,32 @@ TEST_CASE("multibody: every vehicle's energy balances within 0.5 % over a drive 
     const double balance = kinetic + e.potential_j + e.losses_j() - e.discrete_j;
     CAPTURE(name, e.prime_mover_j, kinetic, e.potential_j, e.losses_j(), e.suspension_damping_j, e.discrete_j);
     CHECK(std::abs(e.prime_mover_j - balance) < 0.005 * std::abs(e.prime_mover_j));
+  }
+}
+
+TEST_CASE("multibody: coasting over a symmetric hill, every vehicle returns with the energy its losses allow",
+          "[multibody]") {
+  // up 2 % and down again over 300 m: the road ends at the height it began
+  const Road road = Road::grade_table({0.0, 75.0, 150.0, 225.0, 300.0},
+                                      {0.0, grade_pct_to_rad(2.0), 0.0, grade_pct_to_rad(-2.0), 0.0});
+  for (const char* name : {"truck_udds_hdv", "tractor_udds_hdv", "shuttle_ocbc", "tracked_cbd_cement"}) {
+    const VehicleParams p = true_vehicle(shipped(name));
+    MultibodyPlant plant(p, road, multibody(true));
+    plant.reset(0.0, 0.0, 20.0);
+    const double start = plant.kinetic_energy_j();
+    double peak = 0.0;
+    while (plant.truth().distance_m < 320.0 && plant.truth().speed_mps > 1.0) {
+      hold(plant, Controls{}, plant.truth().t_s + 0.1, 0.01);
+      peak = std::max(peak, plant.energy().potential_j);
+    }
+    REQUIRE(plant.truth().distance_m >= 320.0);  // over the top and down
+    const EnergyLedger e = plant.energy();
+    const double kinetic = plant.kinetic_energy_j() - start;
+    CAPTURE(name, kinetic, e.potential_j, peak, e.losses_j(), e.prime_mover_j);
+    CHECK(peak > 0.9 * p.total_mass_kg() * kGravity * 1.5);  // it did climb the 1.5 m
+    CHECK(std::abs(e.potential_j) < 1e-3 * peak);           // and came back down to where it began
+    CHECK(kinetic < 0.0);                                   // never more than it had
+    CHECK(-kinetic == Approx(e.losses_j() - e.prime_mover_j - e.discrete_j).epsilon(0.005));
   }
 }
 
