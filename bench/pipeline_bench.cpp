@@ -6,10 +6,14 @@
 
 #include <algorithm>
 #include <memory>
+#include <sstream>
+#include <string>
 #include <utility>
 #include <vector>
 
+#include "can/asc_log.hpp"
 #include "can/can_bus.hpp"
+#include "can/candump_log.hpp"
 #include "can/can_decoder.hpp"
 #include "estimators/estimator_registry.hpp"
 #include "plant/longitudinal_plant.hpp"
@@ -88,6 +92,53 @@ void BM_DecodeFrame(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_DecodeFrame);
+
+// A log of the benchmark drive's bus: its first 600 s, about 60 000 frames (the bus with its
+// sensors at the highway truth, frames from every message at its own rate).
+template <class Writer>
+const std::string& bus_log_text() {
+  static const std::string text = [] {
+    const wb::ScenarioSpec& s = highway();
+    const wb::MessageCatalog& catalog = wb::message_catalog(s.vehicle.catalog);
+    wb::CanBus bus(catalog, s.bus, s.sensors, wb::sensor_calibration(wb::nominal_vehicle(s.vehicle)), 1);
+    wb::TruthSample a, b;
+    a.speed_mps = b.speed_mps = 22.0;
+    a.wheel_speed_radps = b.wheel_speed_radps = 44.0;
+    a.engine_speed_radps = b.engine_speed_radps = 190.0;
+    b.t_s = 600.0;
+    std::vector<wb::CanFrame> frames;
+    bus.emit(a, b, frames);
+    std::ostringstream out;
+    Writer writer(out);
+    for (const wb::CanFrame& f : frames) writer.write(f);
+    return out.str();
+  }();
+  return text;
+}
+
+// Reading a log and decoding every frame into the snapshot, per frame: the replay path's front end.
+template <class Reader, class Writer>
+void BM_ReadDecodeLog(benchmark::State& state) {
+  const std::string& text = bus_log_text<Writer>();
+  const wb::MessageCatalog& catalog = wb::message_catalog(highway().vehicle.catalog);
+  wb::CanDecoder decoder(catalog);
+  wb::SignalSnapshot snapshot;
+  std::int64_t frames = 0;
+  for (auto _ : state) {
+    std::istringstream in(text);
+    Reader reader(in, "bus.log");
+    wb::CanFrame frame;
+    while (reader.next(frame)) {
+      decoder.decode(frame, snapshot);
+      ++frames;
+    }
+    benchmark::DoNotOptimize(snapshot);
+  }
+  state.SetItemsProcessed(frames);
+  state.counters["bytes_per_frame"] = static_cast<double>(text.size()) * static_cast<double>(state.iterations()) / static_cast<double>(frames);
+}
+BENCHMARK_TEMPLATE(BM_ReadDecodeLog, wb::CandumpReader, wb::CandumpWriter)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_ReadDecodeLog, wb::AscReader, wb::AscWriter)->Unit(benchmark::kMillisecond);
 
 // One rls_mff update per decoded frame, on the frame stream of the benchmark drive (recorded once:
 // the snapshot each update saw), so the figure is the estimator's alone. Reported per frame; the

@@ -7,4 +7,7 @@ wb_library(wb_can
     can_decoder.cpp
     dbc_writer.cpp
     candump_log.cpp
+    log_reader.cpp
+    asc_log.cpp
+    log_file.cpp
   DEPS wb_core fmt::fmt)

@@ -1,12 +1,11 @@
 #include "can/candump_log.hpp"
 
-#include <charconv>
 #include <cstdio>
 #include <string_view>
 #include <utility>
 
+#include "can/log_text.hpp"
 #include "core/error.hpp"
-#include "core/text_excerpt.hpp"
 
 namespace wb {
 
@@ -25,96 +24,78 @@ void append_hex(std::string& line, std::uint32_t value, std::size_t digits) {
   for (std::size_t i = digits; i-- > 0;) line += kHexDigits[value >> (4 * i) & 0xF];
 }
 
-// A cursor over one line: whitespace-separated tokens, each parsed or rejected.
-class LineParser {
- public:
-  explicit LineParser(std::string_view line) : rest_(line) {}
-
-  std::string_view token() {
-    skip_space();
-    std::size_t n = 0;
-    while (n < rest_.size() && rest_[n] != ' ' && rest_[n] != '\t') ++n;
-    const std::string_view out = rest_.substr(0, n);
-    rest_.remove_prefix(n);
-    return out;
-  }
-  bool at_end() {
-    skip_space();
-    return rest_.empty();
-  }
-
- private:
-  void skip_space() {
-    while (!rest_.empty() && (rest_.front() == ' ' || rest_.front() == '\t')) rest_.remove_prefix(1);
-  }
-  std::string_view rest_;
-};
-
-bool parse_hex(std::string_view text, std::uint32_t& value) {
-  if (text.empty()) return false;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value, 16);
-  return ec == std::errc() && end == text.data() + text.size();
-}
-
-bool parse_byte(std::string_view text, std::uint8_t& byte) {
-  std::uint32_t value = 0;
-  if (text.size() != 2 || !parse_hex(text, value)) return false;
-  byte = static_cast<std::uint8_t>(value);
-  return true;
-}
-
-// "(seconds)" into t_s.
-bool parse_time(std::string_view text, double& t_s) {
-  if (text.size() < 3 || text.front() != '(' || text.back() != ')') return false;
-  const char* first = text.data() + 1;
-  const char* last = text.data() + text.size() - 1;
-  const auto [end, ec] = std::from_chars(first, last, t_s);
-  return ec == std::errc() && end == last;
-}
-
 bool parse_id(std::string_view text, CanFrame& frame) {
-  if (!parse_hex(text, frame.id)) return false;
+  if (!log_text::hex_number(text, frame.id)) return false;
   frame.extended = text.size() > kStandardIdDigits;
   return frame.id <= (frame.extended ? kMaxExtendedId : kMaxStandardId);
 }
 
-// "ID#DATA" (candump -L).
-bool parse_compact(std::string_view text, CanFrame& frame) {
-  const std::size_t hash = text.find('#');
-  if (hash == std::string_view::npos || !parse_id(text.substr(0, hash), frame)) return false;
-  const std::string_view hex = text.substr(hash + 1);
+// "B0B1..." after the '#' of candump -L.
+bool parse_compact_data(std::string_view hex, CanFrame& frame) {
   if (hex.size() % 2 != 0 || hex.size() > 2 * kMaxDlc) return false;
   frame.dlc = static_cast<std::uint8_t>(hex.size() / 2);
   for (std::size_t i = 0; i < frame.dlc; ++i) {
-    if (!parse_byte(hex.substr(2 * i, 2), frame.data[i])) return false;
+    if (!log_text::hex_byte(hex.data() + 2 * i, frame.data[i])) return false;
   }
   return true;
 }
 
-// "ID [len] B0 B1 ..." (candump's default screen format); the id token is already consumed.
-bool parse_spaced(std::string_view id, LineParser& rest, CanFrame& frame) {
-  const std::string_view len = rest.token();
-  if (!parse_id(id, frame) || len.size() != 3 || len.front() != '[' || len.back() != ']') return false;
-  const char digit = len[1];
-  if (digit < '0' || digit > '8') return false;
-  frame.dlc = static_cast<std::uint8_t>(digit - '0');
+// "[len] B0 B1 ..." (candump's default screen format).
+bool parse_spaced_data(std::string_view rest, CanFrame& frame) {
+  const std::string_view len = log_text::token(rest);
+  if (len.size() != 3 || len.front() != '[' || len.back() != ']' || len[1] < '0' || len[1] > '8') return false;
+  frame.dlc = static_cast<std::uint8_t>(len[1] - '0');
   for (std::size_t i = 0; i < frame.dlc; ++i) {
-    if (!parse_byte(rest.token(), frame.data[i])) return false;
+    const std::string_view byte = log_text::token(rest);
+    if (byte.size() != 2 || !log_text::hex_byte(byte.data(), frame.data[i])) return false;
   }
-  return rest.at_end();
+  return log_text::blank(rest);
 }
 
-bool parse_line(std::string_view line, CanFrame& frame) {
-  LineParser parser(line);
-  if (!parse_time(parser.token(), frame.t_s)) return false;
-  if (parser.token().empty()) return false;  // interface
-  const std::string_view id_or_frame = parser.token();
-  if (id_or_frame.find('#') == std::string_view::npos) return parse_spaced(id_or_frame, parser, frame);
-  if (!parse_compact(id_or_frame, frame)) return false;
-  const std::string_view flag = parser.token();
-  const bool flag_ok = flag.empty() || flag == "R" || flag == "T" || flag == "r" || flag == "t";
-  return flag_ok && parser.at_end();
+// The common line, "(seconds) interface ID#DATA" with single spaces, in one pass (a log is read at
+// millions of lines a second); false sends the line to the general parser, which also says why.
+bool parse_common(std::string_view line, CanFrame& frame) {
+  const char* p = line.data();
+  const char* const end = p + line.size();
+  if (p == end || *p++ != '(') return false;
+  std::uint64_t n = 0;
+  int significant = 0, decimals = -1;
+  for (; p < end && *p != ')'; ++p) {
+    if (*p == '.') {
+      if (decimals >= 0) return false;
+      decimals = 0;
+      continue;
+    }
+    const auto digit = static_cast<unsigned>(*p - '0');
+    if (digit > 9 || ((n != 0 || digit != 0) && ++significant > log_text::kMaxExactDigits)) return false;
+    n = n * 10 + digit;
+    if (decimals >= 0) ++decimals;
+  }
+  if (p == end || decimals <= 0 || decimals > log_text::kMaxExactDigits) return false;
+  frame.t_s = static_cast<double>(n) / log_text::kPow10[static_cast<std::size_t>(decimals)];
+  if (++p == end || *p++ != ' ') return false;
+  const char* const interface = p;
+  while (p < end && *p != ' ') ++p;
+  if (p == interface || p == end) return false;
+  const char* const id = ++p;
+  std::uint32_t value = 0;
+  for (; p < end && *p != '#'; ++p) {
+    const int digit = log_text::hex_digit(*p);
+    if (digit < 0 || p - id == kExtendedIdDigits) return false;
+    value = value << 4 | static_cast<std::uint32_t>(digit);
+  }
+  const auto digits = static_cast<std::size_t>(p - id);
+  if (p == end || digits == 0) return false;
+  frame.id = value;
+  frame.extended = digits > kStandardIdDigits;
+  if (value > (frame.extended ? kMaxExtendedId : kMaxStandardId)) return false;
+  std::size_t k = 0;
+  for (++p; end - p >= 2 && k < kMaxDlc && log_text::hex_byte(p, frame.data[k]); p += 2) ++k;
+  frame.dlc = static_cast<std::uint8_t>(k);
+  return p == end;  // anything after the data (a flag, an odd digit, a ninth byte): the general parser
 }
+
+bool is_flag(std::string_view flag) { return flag.empty() || flag == "R" || flag == "T" || flag == "r" || flag == "t"; }
 
 }  // namespace
 
@@ -137,23 +118,27 @@ void CandumpWriter::write(const CanFrame& frame) {
   out_.write(line.data(), static_cast<std::streamsize>(line.size()));
 }
 
-std::vector<CanFrame> read_candump(std::istream& in, const std::string& path_for_messages) {
-  std::vector<CanFrame> frames;
-  std::string line;
-  int line_number = 0;
-  while (std::getline(in, line)) {
-    ++line_number;
-    std::string_view text(line);
-    if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
-    if (text.find_first_not_of(" \t") == std::string_view::npos) continue;
-    CanFrame frame;
-    if (!parse_line(text, frame)) {
-      throw InputError(SourceLocation{path_for_messages, line_number, 0, ""},
-                       std::string(kExpected) + ", found " + quoted_excerpt(text));
-    }
-    frames.push_back(frame);
+LogReader::Line CandumpReader::parse(std::string_view line, CanFrame& frame, std::string& reason) {
+  if (parse_common(line, frame)) return Line::kFrame;
+  frame = CanFrame{};
+  if (log_text::blank(line)) return Line::kIgnored;
+  std::string_view rest = line;
+  const std::string_view stamp = log_text::token(rest);
+  const std::string_view interface = log_text::token(rest);
+  const std::string_view id_or_frame = log_text::token(rest);
+  bool ok = stamp.size() >= 3 && stamp.front() == '(' && stamp.back() == ')' &&
+            log_text::seconds(stamp.substr(1, stamp.size() - 2), frame.t_s) && !interface.empty();
+  const std::size_t hash = ok ? id_or_frame.find('#') : std::string_view::npos;
+  if (ok && hash == std::string_view::npos) {
+    ok = parse_id(id_or_frame, frame) && parse_spaced_data(rest, frame);
+  } else if (ok) {
+    const std::string_view data = id_or_frame.substr(hash + 1);
+    ok = parse_id(id_or_frame.substr(0, hash), frame) && is_flag(log_text::token(rest)) && log_text::blank(rest);
+    if (ok && !data.empty() && (data[0] == 'R' || data[0] == 'r')) return Line::kIgnored;  // a remote frame: a request, no data
+    ok = ok && parse_compact_data(data, frame);
   }
-  return frames;
+  if (!ok) reason = kExpected;
+  return ok ? Line::kFrame : Line::kBad;
 }
 
 }  // namespace wb

@@ -5,16 +5,17 @@
 ///   `(0000000001.020000) can0 0CF00400#FF7D7DE02FFFFFFF`
 /// (seconds with 6 decimals, 8 hex digits for an extended id, 3 for a standard one, data in
 /// upper-case hex), which python-can's CanutilsLogReader and canplayer read.
-/// Read: that format (an optional trailing R/T flag allowed) and candump's default screen format
-/// with absolute timestamps (`candump -ta`): `(1717747200.123456)  can0  18FEF100   [8]  B0 .. B7`.
-/// As python-can does, an id of more than 3 hex digits is extended.
+/// Read: that format (an optional trailing R/T flag allowed; a remote frame `123#R` carries no
+/// data and is passed over) and candump's default screen format with absolute timestamps
+/// (`candump -ta`): `(1717747200.123456)  can0  18FEF100   [8]  B0 .. B7`. As python-can does,
+/// an id of more than 3 hex digits is extended. Bad lines follow LogReader's rule.
 
 #include <istream>
 #include <ostream>
 #include <string>
-#include <vector>
 
 #include "can/can_frame.hpp"
+#include "can/log_reader.hpp"
 
 namespace wb {
 
@@ -33,8 +34,14 @@ class CandumpWriter {
   std::string line_;  // reused line buffer: no allocation per frame
 };
 
-/// Reads every frame of a candump log (either format above; blank lines skipped). A malformed line
-/// throws InputError "path:line: expected '...', found '...'" using path_for_messages.
-std::vector<CanFrame> read_candump(std::istream& in, const std::string& path_for_messages);
+/// Reads a candump log (either format above) a frame at a time.
+class CandumpReader final : public LogReader {
+ public:
+  /// Reads `in` (which must outlive the reader), naming `path` in messages.
+  CandumpReader(std::istream& in, std::string path) : LogReader(in, std::move(path)) {}
+
+ private:
+  Line parse(std::string_view line, CanFrame& frame, std::string& reason) override;
+};
 
 }  // namespace wb

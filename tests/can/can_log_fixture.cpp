@@ -1,5 +1,5 @@
 // wb_can_log_fixture DIR: runs the truck catalog's CanBus over a few seconds of a truth ramp (no sensor noise, with
-// jitter) and writes DIR/bus.log (candump -L), DIR/bus.dbc and DIR/expected.csv
+// jitter) and writes DIR/bus.log (candump -L), DIR/bus.asc (Vector ASC), DIR/bus.dbc and DIR/expected.csv
 // (t_s,id_hex,data_hex,wheel_speed_kmh; the speed only on CCVS1 rows), for
 // check_log_with_python_can.py to compare against python-can and canmatrix.
 
@@ -10,6 +10,7 @@
 #include <string>
 
 #include "bus_test_support.hpp"
+#include "can/asc_log.hpp"
 #include "can/candump_log.hpp"
 #include "can/dbc_writer.hpp"
 #include "can/can_bus.hpp"
@@ -51,6 +52,11 @@ int main(int argc, char** argv) {
     std::ofstream log = open(dir + "/bus.log");
     wb::CandumpWriter writer(log);
     for (const wb::CanFrame& f : frames) writer.write(f);
+    std::ofstream asc = open(dir + "/bus.asc");
+    {
+      wb::AscWriter asc_writer(asc);
+      for (const wb::CanFrame& f : frames) asc_writer.write(f);
+    }
 
     std::ofstream dbc = open(dir + "/bus.dbc");
     wb::write_dbc(dbc, wb::test::truck_catalog());
@@ -74,7 +80,7 @@ int main(int argc, char** argv) {
       }
       csv << '\n';
     }
-    if (!log || !dbc || !csv) throw std::runtime_error("write failed in " + dir);
+    if (!log || !asc || !dbc || !csv) throw std::runtime_error("write failed in " + dir);
     std::cout << "wrote " << frames.size() << " frames to " << dir << "\n";
     return 0;
   } catch (const std::exception& e) {

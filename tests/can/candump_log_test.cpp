@@ -2,8 +2,15 @@
 
 #include <catch2/catch.hpp>
 
+#include <sys/resource.h>
+
 #include <cmath>
+#include <cstdio>
+#include <memory>
 #include <sstream>
+#include <streambuf>
+#include <string>
+#include <vector>
 
 #include "bus_test_support.hpp"
 #include "core/error.hpp"
@@ -38,7 +45,10 @@ TEST_CASE("candump write then read round-trips exactly", "[can][candump]") {
   std::stringstream log;
   CandumpWriter writer(log);
   for (const CanFrame& f : frames) writer.write(f);
-  const auto back = read_candump(log, "bus.log");
+  CandumpReader reader(log, "bus.log");
+  std::vector<CanFrame> back;
+  read_all(reader, back);
+  CHECK(reader.skipped_lines() == 0);
   REQUIRE(back.size() == frames.size());
   for (std::size_t i = 0; i < frames.size(); ++i) {
     CHECK(std::abs(back[i].t_s - frames[i].t_s) <= 0.5e-6 + 1e-12);
@@ -55,8 +65,12 @@ TEST_CASE("candump's default format and -L with a direction flag parse", "[can][
       "\n"
       " (1717747200.223456)  can0  123   [2]  AB CD\r\n"
       "(1717747200.323456) can1 18F00503#FFFFFF84FFFFFFFF R\n"
-      "(1717747200.423456) can1 0F1#\n");
-  const auto frames = read_candump(in, "real.log");
+      "(1717747200.423456) can1 0F1#\n"
+      "(1717747200.523456) can1 0F1#R\n");
+  CandumpReader reader(in, "real.log");
+  std::vector<CanFrame> frames;
+  read_all(reader, frames);
+  CHECK(reader.skipped_lines() == 0);
   REQUIRE(frames.size() == 4);
   CHECK(frames[0].t_s == Approx(1717747200.123456).epsilon(1e-15));
   CHECK(frames[0].id == 0x18FEF100u);
@@ -73,7 +87,26 @@ TEST_CASE("candump's default format and -L with a direction flag parse", "[can][
   CHECK(frames[3].dlc == 0);
 }
 
-TEST_CASE("a malformed candump line throws InputError with file and line", "[can][candump]") {
+// What a reader made of a text: its frames and its report.
+struct Read {
+  std::vector<CanFrame> frames;
+  std::uint64_t skipped = 0;
+  std::vector<InputError> bad_lines;
+  std::string summary;
+};
+Read read_text(const std::string& text) {
+  std::istringstream in(text);
+  CandumpReader reader(in, "bus.log");
+  Read out;
+  read_all(reader, out.frames);
+  out.skipped = reader.skipped_lines();
+  out.bad_lines = reader.bad_lines();
+  out.summary = reader.skipped_summary();
+  return out;
+}
+
+TEST_CASE("a malformed candump line is skipped and reported with file and line; the frames around it are kept",
+          "[can][candump]") {
   const char* bad_lines[] = {
       "(1.0) can0 18FEF100#FF0",           // odd number of hex digits
       "(1.0) can0 18FEF100#FF00FF00FF00FF00FF",  // 9 bytes
@@ -84,16 +117,88 @@ TEST_CASE("a malformed candump line throws InputError with file and line", "[can
       "(1.0) can0 800#FF",                 // beyond 11 bits
       "(1.0) can0",                        // nothing after the interface
       "(1.0) can0 18FEF100#FF X",          // unknown flag
+      "(nan) can0 18FEF100#FF",            // not a time
+      "(-1.0) can0 18FEF100#FF",           // before the start
+      "(0.25) can0 18FEF100#FF",           // earlier than the frame before
+      "(1e400) can0 18FEF100#FF",          // out of range
   };
   for (const char* bad : bad_lines) {
     INFO(bad);
-    std::istringstream in(std::string("(0.5) can0 18FEF100#FF\n\n") + bad + "\n");
-    CHECK_THROWS_AS(read_candump(in, "bus.log"), InputError);
+    const Read r = read_text(std::string("(0.5) can0 18FEF100#FF\n\n") + bad + "\n(2.0) can0 18FEF100#01\n");
+    REQUIRE(r.frames.size() == 2);
+    CHECK(r.frames[1].data[0] == 0x01);
+    CHECK(r.skipped == 1);
+    REQUIRE(r.bad_lines.size() == 1);
+    CHECK(r.bad_lines[0].where().line == 3);
+    CHECK(r.summary == "1 bad line skipped of 4 in bus.log");
   }
-  std::istringstream in("(0.5) can0 18FEF100#FF\n\n(x) can0 1#\n");
-  CHECK_THROWS_WITH(read_candump(in, "bus.log"),
-                    "bus.log:3: expected '(seconds) interface ID#DATA' or '(seconds) interface ID "
-                    "[len] bytes', found '(x) can0 1#'");
+  const Read r = read_text("(0.5) can0 18FEF100#FF\n\n(x) can0 1#\n(0.25) can0 1#\n");
+  REQUIRE(r.bad_lines.size() == 2);
+  CHECK(std::string(r.bad_lines[0].what()) ==
+        "bus.log:3: expected '(seconds) interface ID#DATA' or '(seconds) interface ID [len] bytes', found '(x) can0 1#'");
+  CHECK(std::string(r.bad_lines[1].what()) ==
+        "bus.log:4: the timestamp goes back from the frame before (0.5 s), found '(0.25) can0 1#'");
+}
+
+TEST_CASE("candump: a truncated last line, a line without its line end and binary garbage", "[can][candump]") {
+  Read r = read_text("(0.5) can0 18FEF100#FF\n(0.6) can0 18FEF100#0102");
+  REQUIRE(r.frames.size() == 2);  // the last line has no line end, but is whole
+  CHECK(r.frames[1].dlc == 2);
+  r = read_text("(0.5) can0 18FEF100#FF\n(0.6) can0 18FE");
+  CHECK(r.frames.size() == 1);  // cut in the middle: one bad line
+  CHECK(r.skipped == 1);
+  const std::string garbage(3 * LineStream::kMaxLineBytes, '\x01');  // one line far longer than any log line
+  r = read_text("(0.5) can0 18FEF100#FF\n" + garbage + "\n(0.7) can0 18FEF100#FF\n");
+  CHECK(r.frames.size() == 2);
+  CHECK(r.skipped == 1);
+  REQUIRE(r.bad_lines.size() == 1);
+  CHECK(r.bad_lines[0].where().line == 2);
+}
+
+TEST_CASE("candump: timestamps read exactly as std::from_chars reads them", "[can][candump]") {
+  for (const char* stamp : {"0000000001.020000", "1717747200.123456", "0.1", "12", "3.000000000000001", "123456789.987654321"}) {
+    INFO(stamp);
+    const Read r = read_text(std::string("(") + stamp + ") can0 1#\n");
+    REQUIRE(r.frames.size() == 1);
+    CHECK(r.frames[0].t_s == std::stod(stamp));
+  }
+}
+
+// Lines made as they are read, so that the log is larger than anything the test keeps.
+class GeneratedLog : public std::streambuf {
+ public:
+  explicit GeneratedLog(long lines) : left_(lines) {}
+
+ private:
+  int_type underflow() override {
+    if (left_-- <= 0) return traits_type::eof();
+    const int n = std::snprintf(line_, sizeof line_, "(%017.6f) can0 0CF00400#FF7D7DE02FFFFFFF\n", 0.001 * ++k_);
+    setg(line_, line_, line_ + n);
+    return traits_type::to_int_type(line_[0]);
+  }
+  char line_[64];
+  long left_;
+  long k_ = 0;
+};
+
+long max_resident_kib() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss;
+}
+
+TEST_CASE("candump: a log of any size streams: memory does not grow with the file", "[can][candump]") {
+  constexpr long kLines = 1'000'000;  // 51 MB of text
+  GeneratedLog text(kLines);
+  std::istream in(&text);
+  CandumpReader reader(in, "big.log");
+  const long before = max_resident_kib();
+  CanFrame frame;
+  long frames = 0;
+  while (reader.next(frame)) ++frames;
+  CHECK(frames == kLines);
+  CHECK(reader.skipped_lines() == 0);
+  CHECK(max_resident_kib() - before < 8 * 1024);  // far below the file's 51 MB: the reader keeps one block
 }
 
 }  // namespace
