@@ -1,9 +1,34 @@
 #pragma once
 /// @file
 /// Decodes frames into a SignalSnapshot, in SI (J1939 percentages become fractions, rpm rad/s, km/h
-/// m/s), by the vehicle's catalog. J1939 messages are found by PGN whatever the source address;
-/// error and not-available codes become NaN. Frames the catalog does not know are counted and ignored.
+/// m/s), by the vehicle's catalog. Error and not-available codes become NaN. Frames the catalog does
+/// not know are counted and ignored.
+///
+/// J1939 catalogs: a message is found by its PGN whatever the source address (SA, the identifier's
+/// low byte), and each signal takes its values from the SA its DecoderOptions entry names. Real
+/// trucks send the same PGN from several SAs, and some senders fill with "not available" the very
+/// fields another sender fills with values (J1939-71 §5.1.4: such a code is "no data", not a value).
+/// The rule, per signal:
+/// - a fixed SA (the default, kCatalogSender: the SA of the catalog message's can_id, e.g. 0x00 the
+///   engine for EEC1/EEC2/CCVS1, 0x03 the transmission for ETC2; or any 0..253): only frames from
+///   that SA feed the signal. Its value, valid or not, is stored; a not-available or error value
+///   from that SA is stored as NaN (the chosen sender says it does not know). Frames from other
+///   SAs are ignored for the signal.
+/// - kAnySender: a valid value from any SA is stored and that SA becomes the signal's current
+///   source. A not-available or error value is stored (as NaN) only when it comes from the current
+///   source, or when no valid value has been received yet; from any other SA it is ignored, so a
+///   second sender's "not available" never overwrites a valid value. Use it when exactly one node
+///   fills the field and others may send not-available; two nodes that both send valid values would
+///   alternate, so name one of them instead.
+/// A signal that is not stored keeps its value, time and count: an estimator sees a held value by
+/// its t_s and count not advancing, as for a dropped frame.
+///
+/// Counters: unknown_frames() are identifiers the catalog does not have; other_source_frames() are
+/// frames of a catalog message that fed none of its signals because of their SA (by either rule);
+/// ignored_values(id) counts, per signal, the values not stored for that reason. Catalogs that are
+/// not J1939 (the shuttle's 11-bit ids) match the identifier exactly and have no SA.
 
+#include <array>
 #include <cstdint>
 
 #include "can/can_frame.hpp"
@@ -12,21 +37,74 @@
 
 namespace wb {
 
+/// Which J1939 source address feeds each decoded signal. A replay map file or a scenario can fill it;
+/// the default (every signal from its catalog message's own sender) suits the closed-loop bus.
+struct DecoderOptions {
+  /// The SA in the catalog message's can_id (the default).
+  static constexpr int kCatalogSender = -1;
+  /// Any SA; not-available or error never overwrites a valid value from another SA.
+  static constexpr int kAnySender = -2;
+  /// Largest SA a node may send from (254 is the null address, 255 global).
+  static constexpr int kMaxSourceAddress = 253;
+
+  /// Per signal (indexed by SignalId): kCatalogSender, kAnySender or an SA 0..253.
+  std::array<int, kSignalCount> source_address = all(kCatalogSender);
+
+  /// Sets the source address preference of `id`; returns *this for chaining.
+  DecoderOptions& set(SignalId id, int preference) {
+    source_address[static_cast<std::size_t>(id)] = preference;
+    return *this;
+  }
+  /// The preference of `id`.
+  int preference(SignalId id) const { return source_address[static_cast<std::size_t>(id)]; }
+  /// Every signal with the same preference.
+  static DecoderOptions every_signal(int preference) {
+    DecoderOptions options;
+    options.source_address = all(preference);
+    return options;
+  }
+  /// Throws InputError naming the signal and value when an entry is none of the three kinds.
+  void validate() const;
+
+ private:
+  static std::array<int, kSignalCount> all(int preference) {
+    std::array<int, kSignalCount> a{};
+    a.fill(preference);
+    return a;
+  }
+};
+
 /// The estimators' side of the bus: frames in, latest signal values out.
 class CanDecoder {
  public:
-  /// Decodes by `catalog`, which must outlive the decoder.
-  explicit CanDecoder(const MessageCatalog& catalog) : catalog_(catalog) {}
-  /// Sets every catalog signal the frame carries in out, stamped with frame.t_s. A signal whose
-  /// field lies past the frame's dlc is left as it was.
+  /// Decodes by `catalog`, which must outlive the decoder, with each signal's source address taken
+  /// from `options`. Throws InputError for invalid options, or for options other than
+  /// kCatalogSender on a catalog that is not J1939.
+  explicit CanDecoder(const MessageCatalog& catalog, const DecoderOptions& options = {});
+  /// Sets every catalog signal the frame carries in out, stamped with frame.t_s, by the source
+  /// address rule above. A signal whose field lies past the frame's dlc is left as it was.
   void decode(const CanFrame& frame, SignalSnapshot& out);
 
   /// Frames ignored so far: identifiers the catalog does not have.
   std::uint64_t unknown_frames() const { return unknown_frames_; }
+  /// Frames of a catalog message ignored so far because of their source address: none of the
+  /// message's signals took a value from them.
+  std::uint64_t other_source_frames() const { return other_source_frames_; }
+  /// Values of `id` not stored so far because of their source address.
+  std::uint64_t ignored_values(SignalId id) const { return ignored_values_[static_cast<std::size_t>(id)]; }
+  /// The SA that delivered the last valid value of `id`, or −1 if none has (or the catalog has no SAs).
+  int current_source(SignalId id) const { return last_valid_sa_[static_cast<std::size_t>(id)]; }
 
  private:
+  /// Whether a value of `signal` (NaN when not valid) from `sa`, in a frame of `message`, is stored.
+  bool accepts(const MessageSpec& message, const SignalSpec& signal, int sa, bool valid) const;
+
   const MessageCatalog& catalog_;
+  DecoderOptions options_;
   std::uint64_t unknown_frames_ = 0;
+  std::uint64_t other_source_frames_ = 0;
+  std::array<std::uint64_t, kSignalCount> ignored_values_{};
+  std::array<int, kSignalCount> last_valid_sa_{};
 };
 
 }  // namespace wb
