@@ -76,11 +76,15 @@ void write_dbc(std::ostream& out, const MessageCatalog& catalog) {
     }
   }
 
+  // Value descriptions: a state signal's states, and for every J1939 signal its error and
+  // not-available codes (raw values, as a DBC's VAL_ keys are).
   for (const MessageSpec& message : catalog.messages()) {
     for (const SignalSpec& s : message.signals) {
-      if (!is_state(s)) continue;
-      out << fmt::format("VAL_ {} {} 0 \"{}\" 1 \"{}\"", dbc_id(message), s.name, s.state_names[0], s.state_names[1]);
-      if (s.coding == SignalCoding::kJ1939) {
+      const bool j1939 = s.coding == SignalCoding::kJ1939;
+      if (!is_state(s) && !j1939) continue;
+      out << fmt::format("VAL_ {} {}", dbc_id(message), s.name);
+      if (is_state(s)) out << fmt::format(" 0 \"{}\" 1 \"{}\"", s.state_names[0], s.state_names[1]);
+      if (j1939) {
         out << fmt::format(" {} \"Error\" {} \"NotAvailable\"", raw_error(s.bit_length), raw_not_available(s.bit_length));
       }
       out << " ;\n";

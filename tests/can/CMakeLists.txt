@@ -17,3 +17,11 @@ target_link_libraries(wb_can_log_fixture PRIVATE wb_can)
 add_test(NAME can_log_read_by_python_can
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_log_with_python_can.py
                  $<TARGET_FILE:wb_can_log_fixture> ${CMAKE_CURRENT_BINARY_DIR}/can_fixture)
+
+# canmatrix decodes sample frames (not-available, error and reserved codes included) through our
+# DBC files to the values CanDecoder gives.
+add_executable(wb_dbc_decode_fixture dbc_decode_fixture.cpp)
+target_link_libraries(wb_dbc_decode_fixture PRIVATE wb_can)
+add_test(NAME dbc_decoded_by_canmatrix
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_dbc_with_canmatrix.py
+                 $<TARGET_FILE:wb_dbc_decode_fixture> ${CMAKE_CURRENT_BINARY_DIR}/dbc_fixture)

@@ -29,6 +29,17 @@ TEST_CASE("DBC carries the catalog with extended ids and J1939 attributes", "[ca
   has("BA_ \"GenMsgCycleTime\" BO_ 2364539904 20;\n");
   has("BA_ \"VFrameFormat\" BO_ 2566844672 3;\n");
   has("VAL_ 2566844672 BrakeSwitch 0 \"Released\" 1 \"Depressed\" 2 \"Error\" 3 \"NotAvailable\" ;\n");
+  // Every J1939 signal names its raw error and not-available codes; the valid range stops below them.
+  has("VAL_ 2364539904 EngineSpeed 65279 \"Error\" 65535 \"NotAvailable\" ;\n");
+  has("VAL_ 2364539904 ActualEnginePercentTorque 254 \"Error\" 255 \"NotAvailable\" ;\n");
+  has("VAL_ 2566844672 WheelBasedVehicleSpeed 65279 \"Error\" 65535 \"NotAvailable\" ;\n");
+  has("VAL_ 2565866755 TransCurrentGear 254 \"Error\" 255 \"NotAvailable\" ;\n");
+  const MessageCatalog& truck = message_catalog("j1939_truck");
+  std::size_t signals = 0;
+  for (const MessageSpec& m : truck.messages()) signals += m.signals.size();
+  std::size_t tables = 0;
+  for (std::size_t at = dbc.find("\nVAL_ "); at != std::string::npos; at = dbc.find("\nVAL_ ", at + 1)) ++tables;
+  CHECK(tables == signals);
 }
 
 TEST_CASE("the shuttle's DBC has standard ids, signed fields and no J1939 attributes", "[can][dbc]") {
@@ -45,6 +56,8 @@ TEST_CASE("the shuttle's DBC has standard ids, signed fields and no J1939 attrib
   has("BA_ \"GenMsgCycleTime\" BO_ 272 10;\n");
   has("BA_ \"VFrameFormat\" BO_ 272 0;\n");
   has("VAL_ 544 BrakePedalSwitch 0 \"Released\" 1 \"Depressed\" ;\n");
+  CHECK(dbc.find("VAL_ 272 MotorTorque") == std::string::npos);  // plain fields: every raw value valid
+  CHECK(dbc.find("NotAvailable") == std::string::npos);
   CHECK(dbc.find("CM_ SG_") == std::string::npos);  // no SPN comments or attributes: not J1939
   CHECK(dbc.find("BA_ \"SPN\"") == std::string::npos);
 }

@@ -1,0 +1,137 @@
+// wb_dbc_decode_fixture DIR: for each message catalog writes DIR/<catalog>.dbc and
+// DIR/<catalog>_decoded.csv, sample frames of every message and what CanDecoder makes of them:
+// catalog,id_hex,extended,data_hex,signal,kind,value
+// one row per signal per frame; kind is what the fixture put in the field (valid, not_available,
+// error, reserved) and value the decoder's output in the DBC's unit (SI / to_si), "nan" when NaN.
+// check_dbc_with_canmatrix.py decodes the same frames with canmatrix through the DBC.
+
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "can/can_decoder.hpp"
+#include "can/dbc_writer.hpp"
+#include "can/j1939_codec.hpp"
+#include "can/message_catalog.hpp"
+
+namespace {
+
+constexpr int kRandomFrames = 20;  // per message, with random valid raw values
+constexpr std::uint64_t kSeed = 0x5EED;
+
+enum class Kind { kValid, kNotAvailable, kError, kReserved };
+
+const char* kind_name(Kind k) {
+  switch (k) {
+    case Kind::kValid: return "valid";
+    case Kind::kNotAvailable: return "not_available";
+    case Kind::kError: return "error";
+    case Kind::kReserved: return "reserved";
+  }
+  return "?";
+}
+
+// A small deterministic generator (the fixture needs no statistics, only varied raw values).
+struct Lcg {
+  std::uint64_t state;
+  std::uint64_t next() {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return state >> 11;
+  }
+};
+
+std::uint64_t field_max(const wb::SignalSpec& s) {
+  return s.coding == wb::SignalCoding::kJ1939 ? wb::raw_valid_max(s.bit_length) : (std::uint64_t{1} << s.bit_length) - 1;
+}
+
+// The raw value of `s` for a frame of the given pattern, and what it is.
+struct Field {
+  std::uint64_t raw;
+  Kind kind;
+};
+
+Field field_for(const wb::SignalSpec& s, std::size_t index, int pattern, Lcg& random) {
+  const bool j1939 = s.coding == wb::SignalCoding::kJ1939;
+  switch (pattern) {
+    case 0: return {0, Kind::kValid};
+    case 1: return {field_max(s), Kind::kValid};
+    case 2: if (j1939) return {wb::raw_not_available(s.bit_length), Kind::kNotAvailable}; break;
+    case 3: if (j1939) return {wb::raw_error(s.bit_length), Kind::kError}; break;
+    case 4:  // a reserved code (whole-byte fields have them: 0xFB, 0xFBxx) or, for states, not available
+      if (j1939 && s.bit_length >= 8) return {wb::raw_valid_max(s.bit_length) + 1, Kind::kReserved};
+      if (j1939) return {wb::raw_not_available(s.bit_length), Kind::kNotAvailable};
+      break;
+    case 5:  // signals alternate between not available and valid within one frame
+      if (j1939 && index % 2 == 0) return {wb::raw_not_available(s.bit_length), Kind::kNotAvailable};
+      break;
+    default: break;
+  }
+  return {random.next() % (field_max(s) + 1), Kind::kValid};
+}
+
+void write_catalog(const std::string& dir, const wb::MessageCatalog& catalog) {
+  std::ofstream dbc(dir + "/" + catalog.name() + ".dbc");
+  wb::write_dbc(dbc, catalog);
+  std::ofstream csv(dir + "/" + catalog.name() + "_decoded.csv");
+  csv << "catalog,id_hex,extended,data_hex,signal,kind,value\n";
+  wb::CanDecoder decoder(catalog);
+  Lcg random{kSeed};
+  constexpr int kPatterns = 6;
+  for (const wb::MessageSpec& message : catalog.messages()) {
+    for (int pattern = 0; pattern < kPatterns + kRandomFrames; ++pattern) {
+      wb::CanFrame frame;
+      frame.id = message.can_id;
+      frame.extended = message.extended;
+      frame.data.fill(0xFF);
+      std::vector<Kind> kinds;
+      for (std::size_t i = 0; i < message.signals.size(); ++i) {
+        const wb::SignalSpec& s = message.signals[i];
+        const Field f = field_for(s, i, pattern, random);
+        wb::pack_bits(frame.data, s.start_bit, s.bit_length, f.raw);
+        kinds.push_back(f.kind);
+      }
+      wb::SignalSnapshot snapshot;
+      decoder.decode(frame, snapshot);
+      char data_hex[17];
+      for (int i = 0; i < 8; ++i) std::snprintf(data_hex + 2 * i, 3, "%02X", frame.data[i]);
+      for (std::size_t i = 0; i < message.signals.size(); ++i) {
+        const wb::SignalSpec& s = message.signals[i];
+        const wb::SignalValue& v = snapshot.get(s.id);
+        if (v.count != 1) throw std::runtime_error("decoder did not store " + s.name);
+        char value[40];
+        if (std::isnan(v.value)) {
+          std::snprintf(value, sizeof value, "nan");
+        } else {
+          std::snprintf(value, sizeof value, "%.17g", v.value / s.to_si);
+        }
+        char row[160];
+        std::snprintf(row, sizeof row, "%s,%X,%d,%s,%s,%s,%s\n", catalog.name().c_str(), frame.id, frame.extended ? 1 : 0,
+                      data_hex, s.name.c_str(), kind_name(kinds[i]), value);
+        csv << row;
+      }
+    }
+  }
+  if (decoder.unknown_frames() != 0 || decoder.other_source_frames() != 0) throw std::runtime_error("frames ignored");
+  if (!dbc || !csv) throw std::runtime_error("write failed in " + dir);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::cerr << "usage: wb_dbc_decode_fixture DIR\n";
+    return 2;
+  }
+  try {
+    for (const std::string& name : wb::catalog_names()) write_catalog(argv[1], wb::message_catalog(name));
+    std::cout << "wrote the DBC and decoded samples of " << wb::catalog_names().size() << " catalogs to " << argv[1] << "\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "wb_dbc_decode_fixture: " << e.what() << "\n";
+    return 3;
+  }
+}
