@@ -84,7 +84,7 @@ void BM_DecodeFrame(benchmark::State& state) {
   std::vector<wb::CanFrame> frames;
   bus.emit(a, b, frames);
   wb::CanDecoder decoder(catalog);
-  wb::SignalSnapshot snapshot;
+  wb::SignalSnapshot snapshot(catalog.signals().size());
   std::size_t i = 0;
   for (auto _ : state) {
     decoder.decode(frames[i++ % frames.size()], snapshot);
@@ -122,7 +122,7 @@ void BM_ReadDecodeLog(benchmark::State& state) {
   const std::string& text = bus_log_text<Writer>();
   const wb::MessageCatalog& catalog = wb::message_catalog(highway().vehicle.catalog);
   wb::CanDecoder decoder(catalog);
-  wb::SignalSnapshot snapshot;
+  wb::SignalSnapshot snapshot(catalog.signals().size());
   std::int64_t frames = 0;
   for (auto _ : state) {
     std::istringstream in(text);
@@ -152,11 +152,12 @@ void BM_RlsMffUpdate(benchmark::State& state) {
   };
   wb::run_closed_loop(s, sinks);
   for (auto& [t, snapshot] : stream) {  // the frame time: the newest receive time in the snapshot
-    for (std::size_t i = 0; i < wb::kSignalCount; ++i) t = std::max(t, snapshot.get(static_cast<wb::SignalId>(i)).t_s);
+    for (std::size_t i = 0; i < snapshot.size(); ++i) t = std::max(t, snapshot.get(i).t_s);
   }
   const wb::EstimatorSpec& e = s.estimators.front();
   const wb::NominalVehicle nominal = wb::nominal_vehicle(s.vehicle);
-  std::unique_ptr<wb::Estimator> estimator = wb::make_estimator(e.type, e.name, e.options, nominal);
+  const wb::SignalSet& signals = wb::message_catalog(s.vehicle.catalog).signals();
+  std::unique_ptr<wb::Estimator> estimator = wb::make_estimator(e.type, e.name, e.options, nominal, signals);
   std::size_t i = 0;
   for (auto _ : state) {
     const auto& [t, snapshot] = stream[i];
@@ -164,7 +165,7 @@ void BM_RlsMffUpdate(benchmark::State& state) {
     benchmark::DoNotOptimize(estimator->estimate());
     if (++i == stream.size()) {  // start the drive again with a fresh estimator
       state.PauseTiming();
-      estimator = wb::make_estimator(e.type, e.name, e.options, nominal);
+      estimator = wb::make_estimator(e.type, e.name, e.options, nominal, signals);
       i = 0;
       state.ResumeTiming();
     }

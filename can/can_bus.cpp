@@ -47,7 +47,7 @@ CanBus::CanBus(const MessageCatalog& catalog, const BusOptions& bus, const Senso
                const SensorCalibration& calibration, std::uint64_t run_seed)
     : catalog_(catalog),
       options_(bus),
-      sensors_(sensors, calibration, run_seed),
+      sensors_(catalog.signals(), sensors, calibration, run_seed),
       schedule_(catalog.messages().size()),
       jitter_(run_seed, "bus.jitter"),
       drop_(run_seed, "bus.drop") {
@@ -96,7 +96,8 @@ void CanBus::encode(std::size_t m, const TruthSample& truth, CanFrame& frame) {
   frame.dlc = kClassicDlc;
   frame.data.fill(kNotAvailableByte);
   for (const SignalSpec& signal : message.signals) {
-    const double physical = sensors_.measure(signal.id, truth) / signal.to_si;
+    if (signal.index == SignalSet::kAbsent) continue;  // nothing measures it: not available
+    const double physical = sensors_.measure(signal.index, truth) / signal.to_si;
     pack_bits(frame.data, signal.start_bit, signal.bit_length, encode_raw(signal, physical));
   }
 }

@@ -22,41 +22,37 @@ bool valid_preference(int p) {
 }  // namespace
 
 void DecoderOptions::validate() const {
-  for (std::size_t i = 0; i < kSignalCount; ++i) {
-    const int p = source_address[i];
-    require_input(valid_preference(p), "decoder source address of signal '" +
-                                           std::string(signal_name(static_cast<SignalId>(i))) + "' is " +
-                                           std::to_string(p) + "; expected an SA 0..253, any, or the catalog's sender");
+  const std::string expected = "; expected an SA 0..253, any, or the catalog's sender";
+  require_input(valid_preference(default_preference),
+                "decoder source address of every signal is " + std::to_string(default_preference) + expected);
+  for (const auto& [name, p] : by_signal) {
+    require_input(valid_preference(p), "decoder source address of signal '" + name + "' is " + std::to_string(p) + expected);
   }
 }
 
-CanDecoder::CanDecoder(const MessageCatalog& catalog, const DecoderOptions& options)
-    : catalog_(catalog), options_(options) {
-  options_.validate();
-  if (!catalog_.j1939()) {
-    for (std::size_t i = 0; i < kSignalCount; ++i) {
-      require_input(options_.source_address[i] == DecoderOptions::kCatalogSender,
-                    "decoder source address of signal '" + std::string(signal_name(static_cast<SignalId>(i))) +
-                        "': catalog '" + catalog_.name() + "' is not J1939 and has no source addresses");
-    }
+CanDecoder::CanDecoder(const MessageCatalog& catalog, const DecoderOptions& options) : catalog_(catalog) {
+  options.validate();
+  const SignalSet& signals = catalog_.signals();
+  for (std::size_t i = 0; i < signals.size(); ++i) {
+    preference_.push_back(options.preference(signals.name(i)));
+    require_input(catalog_.j1939() || preference_.back() == DecoderOptions::kCatalogSender,
+                  "decoder source address of signal '" + signals.name(i) + "': catalog '" + catalog_.name() +
+                      "' is not J1939 and has no source addresses");
   }
-  for (const MessageSpec& m : catalog_.messages()) {
-    for (const SignalSpec& s : m.signals) {
-      WB_CHECK(s.id < SignalId::kCount, "catalog signal '" + s.name + "' feeds no decoded signal");
-    }
-  }
-  last_valid_sa_.fill(kNoSource);
+  ignored_values_.assign(signals.size(), 0);
+  last_valid_sa_.assign(signals.size(), kNoSource);
 }
 
 bool CanDecoder::accepts(const MessageSpec& message, const SignalSpec& signal, int sa, bool valid) const {
-  int preferred = options_.preference(signal.id);
+  int preferred = preference_[signal.index];
   if (preferred == DecoderOptions::kCatalogSender) preferred = static_cast<int>(message.can_id & kSourceAddressMask);
   if (preferred != DecoderOptions::kAnySender) return sa == preferred;
-  const int current = current_source(signal.id);
+  const int current = current_source(signal.index);
   return valid || current == kNoSource || current == sa;
 }
 
 void CanDecoder::decode(const CanFrame& frame, SignalSnapshot& out) {
+  WB_CHECK(out.size() == catalog_.signals().size(), "a snapshot of another catalog's signals");
   const std::size_t m = catalog_.find(frame.id, frame.extended);
   if (m == MessageCatalog::kNone) {
     ++unknown_frames_;
@@ -67,18 +63,19 @@ void CanDecoder::decode(const CanFrame& frame, SignalSnapshot& out) {
   bool stored = false;
   bool refused = false;
   for (const SignalSpec& signal : message.signals) {
+    if (signal.index == SignalSet::kAbsent) continue;  // a field no estimator reads
     if (signal.start_bit + signal.bit_length > kByteBits * frame.dlc) continue;
     const double physical = decode_raw(signal, unpack_bits(frame.data, signal.start_bit, signal.bit_length));
     const bool valid = !std::isnan(physical);
     if (catalog_.j1939()) {
       if (!accepts(message, signal, sa, valid)) {
-        ++ignored_values_[static_cast<std::size_t>(signal.id)];
+        ++ignored_values_[signal.index];
         refused = true;
         continue;
       }
-      if (valid) last_valid_sa_[static_cast<std::size_t>(signal.id)] = sa;
+      if (valid) last_valid_sa_[signal.index] = sa;
     }
-    out.set(signal.id, physical * signal.to_si, frame.t_s);
+    out.set(signal.index, physical * signal.to_si, frame.t_s);
     stored = true;
   }
   if (refused && !stored) ++other_source_frames_;

@@ -25,11 +25,13 @@
 ///
 /// Counters: unknown_frames() are identifiers the catalog does not have; other_source_frames() are
 /// frames of a catalog message that fed none of its signals because of their SA (by either rule);
-/// ignored_values(id) counts, per signal, the values not stored for that reason. Catalogs that are
+/// ignored_values(i) counts, per signal, the values not stored for that reason. Catalogs that are
 /// not J1939 (the shuttle's 11-bit ids) match the identifier exactly and have no SA.
 
-#include <array>
 #include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
 
 #include "can/can_frame.hpp"
 #include "can/message_catalog.hpp"
@@ -47,31 +49,29 @@ struct DecoderOptions {
   /// Largest SA a node may send from (254 is the null address, 255 global).
   static constexpr int kMaxSourceAddress = 253;
 
-  /// Per signal (indexed by SignalId): kCatalogSender, kAnySender or an SA 0..253.
-  std::array<int, kSignalCount> source_address = all(kCatalogSender);
+  /// The preference of every signal not in by_signal: kCatalogSender, kAnySender or an SA 0..253.
+  int default_preference = kCatalogSender;
+  /// Per signal name, its own preference.
+  std::map<std::string, int> by_signal;
 
-  /// Sets the source address preference of `id`; returns *this for chaining.
-  DecoderOptions& set(SignalId id, int preference) {
-    source_address[static_cast<std::size_t>(id)] = preference;
+  /// Sets the source address preference of `signal`; returns *this for chaining.
+  DecoderOptions& set(SignalName signal, int preference) {
+    by_signal[std::string(signal.name)] = preference;
     return *this;
   }
-  /// The preference of `id`.
-  int preference(SignalId id) const { return source_address[static_cast<std::size_t>(id)]; }
+  /// The preference of the signal called `name`.
+  int preference(const std::string& name) const {
+    const auto it = by_signal.find(name);
+    return it == by_signal.end() ? default_preference : it->second;
+  }
   /// Every signal with the same preference.
   static DecoderOptions every_signal(int preference) {
     DecoderOptions options;
-    options.source_address = all(preference);
+    options.default_preference = preference;
     return options;
   }
   /// Throws InputError naming the signal and value when an entry is none of the three kinds.
   void validate() const;
-
- private:
-  static std::array<int, kSignalCount> all(int preference) {
-    std::array<int, kSignalCount> a{};
-    a.fill(preference);
-    return a;
-  }
 };
 
 /// The estimators' side of the bus: frames in, latest signal values out.
@@ -90,10 +90,10 @@ class CanDecoder {
   /// Frames of a catalog message ignored so far because of their source address: none of the
   /// message's signals took a value from them.
   std::uint64_t other_source_frames() const { return other_source_frames_; }
-  /// Values of `id` not stored so far because of their source address.
-  std::uint64_t ignored_values(SignalId id) const { return ignored_values_[static_cast<std::size_t>(id)]; }
-  /// The SA that delivered the last valid value of `id`, or −1 if none has (or the catalog has no SAs).
-  int current_source(SignalId id) const { return last_valid_sa_[static_cast<std::size_t>(id)]; }
+  /// Values of signal i (of the catalog's SignalSet) not stored so far because of their source address.
+  std::uint64_t ignored_values(std::size_t i) const { return ignored_values_[i]; }
+  /// The SA that delivered the last valid value of signal i, or −1 if none has (or the catalog has no SAs).
+  int current_source(std::size_t i) const { return last_valid_sa_[i]; }
 
  private:
   /// Whether a value of `signal` (NaN when not valid) from `sa`, in a frame of `message`, is stored.
@@ -103,8 +103,9 @@ class CanDecoder {
   DecoderOptions options_;
   std::uint64_t unknown_frames_ = 0;
   std::uint64_t other_source_frames_ = 0;
-  std::array<std::uint64_t, kSignalCount> ignored_values_{};
-  std::array<int, kSignalCount> last_valid_sa_{};
+  std::vector<int> preference_;  // per signal of the catalog's set
+  std::vector<std::uint64_t> ignored_values_;
+  std::vector<int> last_valid_sa_;
 };
 
 }  // namespace wb

@@ -28,7 +28,7 @@ constexpr std::uint32_t kPdu1PgnMask = 0x3FF00;  // PDU1: PS is a destination ad
 constexpr std::uint32_t kPdu2FirstPf = 240;
 
 SignalSpec j1939_signal(std::string name, int spn, int start_bit, int bit_length, double factor, double offset,
-                        double max, std::string unit, SignalId id, double to_si) {
+                        double max, std::string unit, SignalName feeds, double to_si) {
   SignalSpec s;
   s.name = std::move(name);
   s.spn = spn;
@@ -39,13 +39,14 @@ SignalSpec j1939_signal(std::string name, int spn, int start_bit, int bit_length
   s.min = offset;
   s.max = max;
   s.unit = std::move(unit);
-  s.id = id;
+  s.signal = feeds.name;
+  s.signal_unit = feeds.unit;
   s.to_si = to_si;
   return s;
 }
 
-SignalSpec j1939_switch(std::string name, int spn, int start_bit, SignalId id) {
-  SignalSpec s = j1939_signal(std::move(name), spn, start_bit, 2, 1.0, 0.0, 1.0, "", id, 1.0);
+SignalSpec j1939_switch(std::string name, int spn, int start_bit, SignalName feeds) {
+  SignalSpec s = j1939_signal(std::move(name), spn, start_bit, 2, 1.0, 0.0, 1.0, "", feeds, 1.0);
   s.state_names = pedal_states();
   return s;
 }
@@ -73,27 +74,27 @@ MessageCatalog make_j1939_truck() {
       "j1939_truck", true,
       {j1939_message("EEC1", "Electronic Engine Controller 1", 61444, 3, 0x00, "Engine", 0.020,
                      {j1939_signal("ActualEnginePercentTorque", 513, 16, 8, 1.0, kPercentOffset,
-                                   kPercentOffset + kByteValidMax, "%", SignalId::kActualEngineTorque, kPercent),
+                                   kPercentOffset + kByteValidMax, "%", bus_signal::kActualEngineTorque, kPercent),
                       j1939_signal("EngineSpeed", 190, 24, 16, kEngineSpeedFactor, 0.0, kEngineSpeedFactor * kWordValidMax,
-                                   "rpm", SignalId::kEngineSpeed, kRpmToRadPerS)}),
+                                   "rpm", bus_signal::kEngineSpeed, kRpmToRadPerS)}),
        j1939_message("EEC2", "Electronic Engine Controller 2", 61443, 3, 0x00, "Engine", 0.050,
                      {j1939_signal("AccelPedalPos1", 91, 8, 8, kPedalFactor, 0.0, kPedalFactor * kByteValidMax, "%",
-                                   SignalId::kAcceleratorPedal, kPercent)}),
+                                   bus_signal::kAcceleratorPedal, kPercent)}),
        j1939_message("EEC3", "Electronic Engine Controller 3", 65247, 6, 0x00, "Engine", 0.250,
                      {j1939_signal("NominalFrictionPercentTorque", 514, 0, 8, 1.0, kPercentOffset,
-                                   kPercentOffset + kByteValidMax, "%", SignalId::kNominalFrictionTorque, kPercent)}),
+                                   kPercentOffset + kByteValidMax, "%", bus_signal::kNominalFrictionTorque, kPercent)}),
        j1939_message("CCVS1", "Cruise Control/Vehicle Speed 1", 65265, 6, 0x00, "Engine", 0.100,
                      {j1939_signal("WheelBasedVehicleSpeed", 84, 8, 16, kWheelSpeedFactor, 0.0,
-                                   kWheelSpeedFactor * kWordValidMax, "km/h", SignalId::kWheelSpeed, kKmhToMps),
-                      j1939_switch("BrakeSwitch", 597, 28, SignalId::kBrakeSwitch),
-                      j1939_switch("ClutchSwitch", 598, 30, SignalId::kClutchSwitch)}),
+                                   kWheelSpeedFactor * kWordValidMax, "km/h", bus_signal::kWheelSpeed, kKmhToMps),
+                      j1939_switch("BrakeSwitch", 597, 28, bus_signal::kBrakeSwitch),
+                      j1939_switch("ClutchSwitch", 598, 30, bus_signal::kClutchSwitch)}),
        j1939_message("ETC2", "Electronic Transmission Controller 2", 61445, 6, 0x03, "Transmission", 0.100,
                      {j1939_signal("TransCurrentGear", 523, 24, 8, 1.0, kGearOffset, kGearOffset + kByteValidMax, "",
-                                   SignalId::kCurrentGear, 1.0)})});
+                                   bus_signal::kCurrentGear, 1.0)})});
 }
 
 SignalSpec plain_signal(std::string name, int start_bit, int bit_length, bool is_signed, double factor, std::string unit,
-                        SignalId id, double to_si) {
+                        SignalName feeds, double to_si) {
   SignalSpec s;
   s.name = std::move(name);
   s.start_bit = start_bit;
@@ -112,7 +113,8 @@ SignalSpec plain_signal(std::string name, int start_bit, int bit_length, bool is
   s.min = is_signed ? decimal(-(top + 1.0) * factor) : 0.0;
   s.max = decimal(top * factor);
   s.unit = std::move(unit);
-  s.id = id;
+  s.signal = feeds.name;
+  s.signal_unit = feeds.unit;
   s.to_si = to_si;
   return s;
 }
@@ -137,31 +139,32 @@ MessageSpec plain_message(std::string name, std::string description, std::uint32
 // the brake pedal its estimators gate on. Identifiers, layout and scaling are this project's (the
 // thesis does not give them): 11-bit ids, Intel fields, resolutions finer than the signals' noise.
 MessageCatalog make_shuttle_ev() {
-  SignalSpec brake = plain_signal("BrakePedalSwitch", 16, 1, false, 1.0, "", SignalId::kBrakeSwitch, 1.0);
+  SignalSpec brake = plain_signal("BrakePedalSwitch", 16, 1, false, 1.0, "", bus_signal::kBrakeSwitch, 1.0);
   brake.state_names = pedal_states();
   return MessageCatalog(
       "shuttle_ev", false,
       {plain_message("INV1", "Inverter: motor torque and speed", 0x110, "Inverter", 0.010,
-                     {plain_signal("MotorTorque", 0, 16, true, 0.1, "Nm", SignalId::kMotorTorque, 1.0),
-                      plain_signal("MotorSpeed", 16, 16, true, 1.0, "rpm", SignalId::kEngineSpeed, kRpmToRadPerS)}),
+                     {plain_signal("MotorTorque", 0, 16, true, 0.1, "Nm", bus_signal::kMotorTorque, 1.0),
+                      plain_signal("MotorSpeed", 16, 16, true, 1.0, "rpm", bus_signal::kEngineSpeed, kRpmToRadPerS)}),
        plain_message("BCU1", "Brake controller: wheel-based speed and brake pedal", 0x220, "BrakeECU", 0.020,
-                     {plain_signal("WheelBasedSpeed", 0, 16, false, 0.01, "km/h", SignalId::kWheelSpeed, kKmhToMps), brake}),
+                     {plain_signal("WheelBasedSpeed", 0, 16, false, 0.01, "km/h", bus_signal::kWheelSpeed, kKmhToMps), brake}),
        plain_message("VCU1", "Vehicle controller: speed from the motor, accelerator pedal", 0x330, "EVCU", 0.100,
-                     {plain_signal("VehicleSpeed", 0, 16, false, 0.01, "km/h", SignalId::kVehicleSpeed, kKmhToMps),
-                      plain_signal("AccelPedal", 16, 8, false, 0.4, "%", SignalId::kAcceleratorPedal, kPercent)}),
+                     {plain_signal("VehicleSpeed", 0, 16, false, 0.01, "km/h", bus_signal::kVehicleSpeed, kKmhToMps),
+                      plain_signal("AccelPedal", 16, 8, false, 0.4, "%", bus_signal::kAcceleratorPedal, kPercent)}),
        plain_message("BCU2", "Brake controller: longitudinal acceleration", 0x340, "BrakeECU", 0.100,
-                     {plain_signal("LongitudinalAccel", 0, 16, true, 0.001, "m/s2", SignalId::kLongitudinalAccel, 1.0)})});
+                     {plain_signal("LongitudinalAccel", 0, 16, true, 0.001, "m/s2", bus_signal::kLongitudinalAccel, 1.0)})});
 }
 
 }  // namespace
 
 MessageCatalog::MessageCatalog(std::string name, bool j1939, std::vector<MessageSpec> messages)
     : name_(std::move(name)), j1939_(j1939), messages_(std::move(messages)) {
-  for (const MessageSpec& m : messages_) {
+  for (MessageSpec& m : messages_) {
     WB_CHECK(m.extended ? m.can_id <= 0x1FFFFFFFu : m.can_id <= 0x7FFu, "message '" + m.name + "': identifier out of range");
     WB_CHECK(!j1939_ || (m.pgn >> 8 & 0xFF) >= kPdu2FirstPf, "message '" + m.name + "': J1939 catalog PGNs are PDU2");
-    for (const SignalSpec& s : m.signals) {
+    for (SignalSpec& s : m.signals) {
       WB_CHECK(s.start_bit >= 0 && s.bit_length > 0 && s.start_bit + s.bit_length <= 64, "signal '" + s.name + "' outside the payload");
+      if (!s.signal.empty()) s.index = signals_.add({s.signal, s.signal_unit});
     }
   }
 }
@@ -183,10 +186,10 @@ std::size_t MessageCatalog::find_key(const std::string& key) const {
   return kNone;
 }
 
-const SignalSpec* MessageCatalog::signal(SignalId id) const {
+const SignalSpec* MessageCatalog::feeding(SignalName signal) const {
   for (const MessageSpec& m : messages_) {
     for (const SignalSpec& s : m.signals) {
-      if (s.id == id) return &s;
+      if (s.signal == signal.name) return &s;
     }
   }
   return nullptr;

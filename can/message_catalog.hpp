@@ -37,8 +37,10 @@ struct SignalSpec {
   double min = 0.0;        ///< smallest valid physical value
   double max = 0.0;        ///< largest valid physical value
   std::string unit;        ///< physical unit as the DBC shows it ("rpm", "km/h", "%", "")
-  SignalId id = SignalId::kCount;  ///< the decoded signal it feeds
+  std::string signal;      ///< name of the decoded signal it feeds (bus_signal), "" for none
+  std::string signal_unit; ///< that signal's SI unit
   double to_si = 1.0;      ///< SI value = physical × to_si (rpm → rad/s, km/h → m/s, % → fraction)
+  std::size_t index = SignalSet::kAbsent;  ///< the signal's index in the catalog's SignalSet (set by the catalog)
   std::array<std::string, 2> state_names{};  ///< names of states 0 and 1 for a state signal
 };
 
@@ -73,13 +75,16 @@ class MessageCatalog {
   std::size_t find(std::uint32_t can_id, bool extended) const;
   /// The message with option key `key`, or kNone.
   std::size_t find_key(const std::string& key) const;
-  /// The signal spec that feeds `id`, or nullptr when the catalog does not carry it.
-  const SignalSpec* signal(SignalId id) const;
+  /// The signals its messages feed, each once.
+  const SignalSet& signals() const { return signals_; }
+  /// The first signal spec that feeds `signal`, or nullptr when the catalog does not carry it.
+  const SignalSpec* feeding(SignalName signal) const;
 
  private:
   std::string name_;
   bool j1939_;
   std::vector<MessageSpec> messages_;
+  SignalSet signals_;
 };
 
 /// The catalog called `name`; throws InputError listing the known names when there is none.

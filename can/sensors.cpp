@@ -1,6 +1,8 @@
 #include "can/sensors.hpp"
 
+#include <algorithm>
 #include <string>
+#include <utility>
 
 #include "core/parameter_check.hpp"
 #include "core/error.hpp"
@@ -11,7 +13,26 @@ namespace {
 
 constexpr double kMaxReferenceTorqueNm = 100000.0;
 
-std::string stream_name(SignalId id) { return "sensor." + std::string(signal_name(id)); }
+std::string stream_name(SignalName signal) { return "sensor." + std::string(signal.name); }
+
+// What each signal of the shipped catalogs measures, by its name.
+const std::array<std::pair<SignalName, Sensors::Quantity>, 11>& quantities() {
+  using Q = Sensors::Quantity;
+  static constexpr std::array<std::pair<SignalName, Q>, 11> table = {{
+      {bus_signal::kWheelSpeed, Q::kWheelSpeed},
+      {bus_signal::kVehicleSpeed, Q::kVehicleSpeed},
+      {bus_signal::kEngineSpeed, Q::kEngineSpeed},
+      {bus_signal::kActualEngineTorque, Q::kActualEngineTorque},
+      {bus_signal::kNominalFrictionTorque, Q::kNominalFrictionTorque},
+      {bus_signal::kMotorTorque, Q::kMotorTorque},
+      {bus_signal::kLongitudinalAccel, Q::kLongitudinalAccel},
+      {bus_signal::kAcceleratorPedal, Q::kAcceleratorPedal},
+      {bus_signal::kBrakeSwitch, Q::kBrakeSwitch},
+      {bus_signal::kClutchSwitch, Q::kClutchSwitch},
+      {bus_signal::kCurrentGear, Q::kCurrentGear},
+  }};
+  return table;
+}
 
 }  // namespace
 
@@ -45,44 +66,50 @@ void SensorCalibration::validate() const {
   require_in("calibration.speed_per_motor_speed", speed_per_motor_speed, Interval::closed(0.0, 10.0));
 }
 
-Sensors::Sensors(const SensorOptions& options, const SensorCalibration& calibration, std::uint64_t run_seed)
+Sensors::Sensors(const SignalSet& signals, const SensorOptions& options, const SensorCalibration& calibration,
+                 std::uint64_t run_seed)
     : options_(options),
       calibration_(calibration),
-      wheel_speed_noise_(run_seed, stream_name(SignalId::kWheelSpeed)),
-      engine_speed_noise_(run_seed, stream_name(SignalId::kEngineSpeed)),
-      actual_torque_noise_(run_seed, stream_name(SignalId::kActualEngineTorque)),
-      accelerator_pedal_noise_(run_seed, stream_name(SignalId::kAcceleratorPedal)),
-      motor_torque_noise_(run_seed, stream_name(SignalId::kMotorTorque)),
-      accel_noise_(run_seed, stream_name(SignalId::kLongitudinalAccel)) {
+      wheel_speed_noise_(run_seed, stream_name(bus_signal::kWheelSpeed)),
+      engine_speed_noise_(run_seed, stream_name(bus_signal::kEngineSpeed)),
+      actual_torque_noise_(run_seed, stream_name(bus_signal::kActualEngineTorque)),
+      accelerator_pedal_noise_(run_seed, stream_name(bus_signal::kAcceleratorPedal)),
+      motor_torque_noise_(run_seed, stream_name(bus_signal::kMotorTorque)),
+      accel_noise_(run_seed, stream_name(bus_signal::kLongitudinalAccel)) {
   options_.validate();
   calibration_.validate();
+  for (std::size_t i = 0; i < signals.size(); ++i) {
+    const auto& table = quantities();
+    const auto it = std::find_if(table.begin(), table.end(), [&](const auto& q) { return q.first.name == signals.name(i); });
+    WB_CHECK(it != table.end(), "no sensor measures signal '" + signals.name(i) + "'");
+    quantity_.push_back(it->second);
+  }
 }
 
-double Sensors::measure(SignalId id, const TruthSample& truth) {
-  switch (id) {
-    case SignalId::kWheelSpeed:
+double Sensors::measure(std::size_t signal, const TruthSample& truth) {
+  switch (quantity_[signal]) {
+    case Quantity::kWheelSpeed:
       return truth.wheel_speed_radps * calibration_.wheel_radius_m + options_.wheel_speed_bias_mps +
              wheel_speed_noise_.normal(options_.wheel_speed_sigma_mps);
-    case SignalId::kVehicleSpeed: return truth.engine_speed_radps * calibration_.speed_per_motor_speed;
-    case SignalId::kEngineSpeed:
+    case Quantity::kVehicleSpeed: return truth.engine_speed_radps * calibration_.speed_per_motor_speed;
+    case Quantity::kEngineSpeed:
       return truth.engine_speed_radps + engine_speed_noise_.normal(options_.engine_speed_sigma_radps);
-    case SignalId::kActualEngineTorque:
+    case Quantity::kActualEngineTorque:
       return (truth.engine_torque_nm + truth.engine_friction_torque_nm) / calibration_.reference_torque_nm +
              options_.actual_torque_bias + actual_torque_noise_.normal(options_.actual_torque_sigma);
-    case SignalId::kNominalFrictionTorque:
+    case Quantity::kNominalFrictionTorque:
       return truth.engine_friction_torque_nm / calibration_.reference_torque_nm;
-    case SignalId::kMotorTorque:
+    case Quantity::kMotorTorque:
       return truth.engine_torque_nm + truth.engine_friction_torque_nm + motor_torque_noise_.normal(options_.motor_torque_sigma_nm);
-    case SignalId::kLongitudinalAccel:
+    case Quantity::kLongitudinalAccel:
       return truth.specific_force_mps2 + accel_noise_.normal(options_.longitudinal_accel_sigma_mps2);
-    case SignalId::kAcceleratorPedal:
+    case Quantity::kAcceleratorPedal:
       return truth.accelerator_pedal + accelerator_pedal_noise_.normal(options_.accelerator_pedal_sigma);
-    case SignalId::kBrakeSwitch: return truth.brake_applied ? 1.0 : 0.0;
-    case SignalId::kClutchSwitch: return truth.clutch_depressed ? 1.0 : 0.0;
-    case SignalId::kCurrentGear: return static_cast<double>(truth.gear);
-    case SignalId::kCount: break;
+    case Quantity::kBrakeSwitch: return truth.brake_applied ? 1.0 : 0.0;
+    case Quantity::kClutchSwitch: return truth.clutch_depressed ? 1.0 : 0.0;
+    case Quantity::kCurrentGear: return static_cast<double>(truth.gear);
   }
-  WB_CHECK(false, "signal id out of range");
+  WB_CHECK(false, "sensor quantity out of range");
 }
 
 }  // namespace wb

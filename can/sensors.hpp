@@ -4,7 +4,7 @@
 /// one bus signal, with Gaussian noise and a constant bias (quantisation and range limits are the
 /// codec's, applied when the value is encoded).
 ///
-/// Inputs: a TruthSample (SI). Output: the measured value of a SignalId, in SI (fractions for
+/// Inputs: a TruthSample (SI). Output: the measured value of a catalog signal, in SI (fractions for
 /// J1939 percentages). Parameters: SensorOptions and the ECUs' calibration: the engine reference
 /// torque (SPN 544) [N·m], the wheel radius and the motor-speed factor they compute speeds with.
 /// Measurements:
@@ -23,7 +23,9 @@
 /// Each noisy signal has its own random stream "sensor.<signal_name>", one draw per measurement.
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "core/random_stream.hpp"
 #include "core/signal_snapshot.hpp"
@@ -77,11 +79,19 @@ struct SensorCalibration {
 /// Samples the truth into measured signal values.
 class Sensors {
  public:
-  /// Validates options and calibration; streams from run_seed.
-  Sensors(const SensorOptions& options, const SensorCalibration& calibration, std::uint64_t run_seed);
+  /// What a sensor measures.
+  enum class Quantity {
+    kWheelSpeed, kVehicleSpeed, kEngineSpeed, kActualEngineTorque, kNominalFrictionTorque, kMotorTorque,
+    kLongitudinalAccel, kAcceleratorPedal, kBrakeSwitch, kClutchSwitch, kCurrentGear,
+  };
 
-  /// The measured SI value of signal id at the truth; draws fresh noise for noisy signals.
-  double measure(SignalId id, const TruthSample& truth);
+  /// Sensors for every signal of `signals` (an InternalError names one no sensor measures);
+  /// validates options and calibration; streams from run_seed.
+  Sensors(const SignalSet& signals, const SensorOptions& options, const SensorCalibration& calibration,
+          std::uint64_t run_seed);
+
+  /// The measured SI value of signal i of the set at the truth; draws fresh noise for noisy signals.
+  double measure(std::size_t signal, const TruthSample& truth);
 
   /// The options in use.
   const SensorOptions& options() const { return options_; }
@@ -91,6 +101,7 @@ class Sensors {
  private:
   SensorOptions options_;
   SensorCalibration calibration_;
+  std::vector<Quantity> quantity_;  // per signal of the set
   RandomStream wheel_speed_noise_;
   RandomStream engine_speed_noise_;
   RandomStream actual_torque_noise_;

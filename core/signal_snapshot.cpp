@@ -4,22 +4,27 @@
 
 namespace wb {
 
-std::string_view signal_name(SignalId id) {
-  switch (id) {
-    case SignalId::kWheelSpeed: return "wheel_speed";
-    case SignalId::kEngineSpeed: return "engine_speed";
-    case SignalId::kActualEngineTorque: return "actual_engine_torque";
-    case SignalId::kNominalFrictionTorque: return "nominal_friction_torque";
-    case SignalId::kAcceleratorPedal: return "accelerator_pedal";
-    case SignalId::kBrakeSwitch: return "brake_switch";
-    case SignalId::kClutchSwitch: return "clutch_switch";
-    case SignalId::kCurrentGear: return "current_gear";
-    case SignalId::kMotorTorque: return "motor_torque";
-    case SignalId::kVehicleSpeed: return "vehicle_speed";
-    case SignalId::kLongitudinalAccel: return "longitudinal_accel";
-    case SignalId::kCount: break;
+const SignalValue SignalSnapshot::kNeverReceived{};
+
+std::size_t SignalSet::add(SignalName signal) {
+  for (std::size_t i = 0; i < names_.size(); ++i) {
+    if (names_[i] != signal.name) continue;
+    WB_CHECK(units_[i] == signal.unit, "signal '" + names_[i] + "' in " + units_[i] + " and in " + std::string(signal.unit));
+    return i;
   }
-  WB_CHECK(false, "signal id out of range");
+  names_.emplace_back(signal.name);
+  units_.emplace_back(signal.unit);
+  return names_.size() - 1;
+}
+
+std::size_t SignalSet::find(SignalName signal) const {
+  for (std::size_t i = 0; i < names_.size(); ++i) {
+    if (names_[i] != signal.name) continue;
+    require_input(units_[i] == signal.unit, "signal '" + names_[i] + "' is carried in " + units_[i] + ", not in " +
+                                                std::string(signal.unit));
+    return i;
+  }
+  return kAbsent;
 }
 
 }  // namespace wb

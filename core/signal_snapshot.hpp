@@ -1,37 +1,71 @@
 #pragma once
 /// @file
-/// The decoded bus as an estimator sees it: the latest value of every signal it may read, with the
-/// time of the frame that carried it. SI units (fractions for percentages); a signal the bus reported
-/// as "not available" or "error" holds NaN.
+/// The decoded bus as an estimator sees it: the signals a bus carries, by name and SI unit, and the
+/// latest value of each with the time of the frame that carried it. A signal the bus reported as
+/// "not available" or "error" holds NaN.
+///
+/// Signals are data, not a fixed list: a catalog (or a replay map file) says which it carries, and
+/// an estimator asks for the ones it reads by name and unit when it is built, learning then whether
+/// the bus has them. bus_signal names those the shipped catalogs carry.
 
-#include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <string>
 #include <string_view>
+#include <vector>
 
 namespace wb {
 
-/// Every signal a decoder can deliver. Units are SI; J1939 percentages arrive as fractions.
-enum class SignalId : std::uint8_t {
-  kWheelSpeed,             ///< wheel-based vehicle speed [m/s] (J1939 SPN 84)
-  kEngineSpeed,            ///< engine speed [rad/s] (SPN 190)
-  kActualEngineTorque,     ///< actual engine torque, indicated, fraction of reference torque (SPN 513)
-  kNominalFrictionTorque,  ///< nominal friction torque, fraction of reference torque (SPN 514)
-  kAcceleratorPedal,       ///< accelerator pedal position [0, 1] (SPN 91)
-  kBrakeSwitch,            ///< service brake switch, 1 = depressed (SPN 597)
-  kClutchSwitch,           ///< clutch switch, 1 = depressed (SPN 598)
-  kCurrentGear,            ///< transmission current gear, 0 = neutral, < 0 reverse (SPN 523)
-  kMotorTorque,            ///< traction motor torque as the inverter reports it [N·m]
-  kVehicleSpeed,           ///< vehicle speed computed from the motor speed [m/s]
-  kLongitudinalAccel,      ///< longitudinal acceleration from the brake ECU: specific force [m/s²]
-  kCount                   ///< number of signals, not a signal
+/// A signal as an estimator asks for it: its name and its SI unit ("1" for a fraction, a state or
+/// a count).
+struct SignalName {
+  std::string_view name;  ///< snake_case, e.g. "wheel_speed"
+  std::string_view unit;  ///< e.g. "m/s", "rad/s", "N*m", "m/s^2", "1"
 };
 
-/// Number of signals in SignalId.
-inline constexpr std::size_t kSignalCount = static_cast<std::size_t>(SignalId::kCount);
+/// The signals of the shipped catalogs (docs/can_bus.md lists which message carries each).
+namespace bus_signal {
+inline constexpr SignalName kWheelSpeed{"wheel_speed", "m/s"};     ///< wheel-based vehicle speed (J1939 SPN 84)
+inline constexpr SignalName kEngineSpeed{"engine_speed", "rad/s"};  ///< engine or motor speed (SPN 190)
+/// actual engine torque, indicated, fraction of the reference torque (SPN 513)
+inline constexpr SignalName kActualEngineTorque{"actual_engine_torque", "1"};
+/// nominal friction torque, fraction of the reference torque (SPN 514)
+inline constexpr SignalName kNominalFrictionTorque{"nominal_friction_torque", "1"};
+inline constexpr SignalName kAcceleratorPedal{"accelerator_pedal", "1"};  ///< pedal position [0, 1] (SPN 91)
+inline constexpr SignalName kBrakeSwitch{"brake_switch", "1"};            ///< service brake switch, 1 = depressed (SPN 597)
+inline constexpr SignalName kClutchSwitch{"clutch_switch", "1"};          ///< clutch switch, 1 = depressed (SPN 598)
+/// transmission current gear, 0 = neutral, < 0 reverse (SPN 523)
+inline constexpr SignalName kCurrentGear{"current_gear", "1"};
+inline constexpr SignalName kMotorTorque{"motor_torque", "N*m"};        ///< traction motor torque as the inverter reports it
+inline constexpr SignalName kVehicleSpeed{"vehicle_speed", "m/s"};      ///< vehicle speed computed from the motor speed
+/// longitudinal acceleration from the brake ECU: specific force along the body [m/s²]
+inline constexpr SignalName kLongitudinalAccel{"longitudinal_accel", "m/s^2"};
+}  // namespace bus_signal
 
-/// Short snake_case name of a signal, as used in files and messages.
-std::string_view signal_name(SignalId id);
+/// The signals one bus carries, numbered in the order they were added.
+class SignalSet {
+ public:
+  /// The index of a signal the set does not carry.
+  static constexpr std::size_t kAbsent = static_cast<std::size_t>(-1);
+
+  /// Adds `signal` and returns its index, or the index it already has. A second unit for a name
+  /// already present is an InternalError: one name, one quantity.
+  std::size_t add(SignalName signal);
+  /// The index of `signal`, or kAbsent when the set does not carry it. Throws InputError when the
+  /// set carries the name in another unit.
+  std::size_t find(SignalName signal) const;
+  /// Number of signals.
+  std::size_t size() const { return names_.size(); }
+  /// Name of signal i.
+  const std::string& name(std::size_t i) const { return names_[i]; }
+  /// SI unit of signal i.
+  const std::string& unit(std::size_t i) const { return units_[i]; }
+
+ private:
+  std::vector<std::string> names_;
+  std::vector<std::string> units_;
+};
 
 /// One decoded signal: its value, when the carrying frame was received, and how many frames have
 /// carried it so far (so an estimator can tell new data from held data).
@@ -41,23 +75,28 @@ struct SignalValue {
   std::uint64_t count = 0;      ///< frames received carrying this signal
 };
 
-/// The latest value of every signal.
+/// The latest value of every signal of a SignalSet.
 class SignalSnapshot {
  public:
-  /// The latest value of `id`.
-  const SignalValue& get(SignalId id) const { return values_[static_cast<std::size_t>(id)]; }
-  /// The value of `id` (NaN if never received or not available).
-  double value(SignalId id) const { return get(id).value; }
-  /// Stores a newly decoded value of `id` received at t_s.
-  void set(SignalId id, double value, double t_s) {
-    SignalValue& v = values_[static_cast<std::size_t>(id)];
+  /// Values for `count` signals, none received yet.
+  explicit SignalSnapshot(std::size_t count = 0) : values_(count) {}
+  /// The latest value of signal i; for SignalSet::kAbsent, a value never received.
+  const SignalValue& get(std::size_t i) const { return i < values_.size() ? values_[i] : kNeverReceived; }
+  /// The value of signal i (NaN if never received, not available, or absent).
+  double value(std::size_t i) const { return get(i).value; }
+  /// Stores a newly decoded value of signal i (< the set's size) received at t_s.
+  void set(std::size_t i, double value, double t_s) {
+    SignalValue& v = values_[i];
     v.value = value;
     v.t_s = t_s;
     ++v.count;
   }
+  /// Number of signals.
+  std::size_t size() const { return values_.size(); }
 
  private:
-  std::array<SignalValue, kSignalCount> values_{};
+  static const SignalValue kNeverReceived;
+  std::vector<SignalValue> values_;
 };
 
 }  // namespace wb

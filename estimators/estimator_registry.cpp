@@ -63,7 +63,8 @@ double option(const EstimatorInfo& info, const EstimatorOptionValues& values, co
 }
 
 std::unique_ptr<Estimator> make_rls_mff(const std::string& name, const EstimatorInfo& info,
-                                        const EstimatorOptionValues& v, const NominalVehicle& vehicle) {
+                                        const EstimatorOptionValues& v, const NominalVehicle& vehicle,
+                                        const SignalSet& signals) {
   RlsMffOptions o;
   o.lambda_mass = option(info, v, "lambda_mass");
   o.lambda_grade = option(info, v, "lambda_grade");
@@ -84,7 +85,7 @@ std::unique_ptr<Estimator> make_rls_mff(const std::string& name, const Estimator
   const double n = option(info, v, "min_excited_updates");
   require_input(n == std::floor(n), "rls_mff: min_excited_updates = " + std::to_string(n) + " must be an integer");
   o.min_excited_updates = static_cast<std::uint32_t>(n);
-  return std::make_unique<RlsMff>(name, vehicle, o);
+  return std::make_unique<RlsMff>(name, vehicle, signals, o);
 }
 
 }  // namespace
@@ -102,7 +103,8 @@ const EstimatorInfo* find_estimator(const std::string& type) {
 }
 
 std::unique_ptr<Estimator> make_estimator(const std::string& type, const std::string& name,
-                                          const EstimatorOptionValues& options, const NominalVehicle& vehicle) {
+                                          const EstimatorOptionValues& options, const NominalVehicle& vehicle,
+                                          const SignalSet& signals) {
   const EstimatorInfo* info = find_estimator(type);
   WB_CHECK(info != nullptr, "unknown estimator type '" + type + "'");
   for (const auto& [key, value] : options) {
@@ -115,7 +117,7 @@ std::unique_ptr<Estimator> make_estimator(const std::string& type, const std::st
              "estimator '" + type + "': option '" + key + "' = " + std::to_string(value) + " is outside [" +
                  std::to_string(found->min) + ", " + std::to_string(found->max) + "]");
   }
-  if (type == "rls_mff") return make_rls_mff(name, *info, options, vehicle);
+  if (type == "rls_mff") return make_rls_mff(name, *info, options, vehicle, signals);
   WB_CHECK(false, "estimator type '" + type + "' is in the catalog but has no factory");
 }
 

@@ -38,10 +38,12 @@ const std::vector<EstimatorInfo>& estimator_catalog();
 /// The catalog entry of `type`, or nullptr if there is none.
 const EstimatorInfo* find_estimator(const std::string& type);
 
-/// Builds an estimator of `type` called `name`. `options` must hold only keys of that type, within
-/// range (the loader has checked them; InternalError otherwise); missing keys take defaults.
-/// Throws InputError for a combination the ranges cannot express (e.g. p0 above its clamp).
+/// Builds an estimator of `type` called `name` for `vehicle`, reading the bus that carries
+/// `signals`. `options` must hold only keys of that type, within range (the loader has checked
+/// them; InternalError otherwise); missing keys take defaults. Throws InputError for a combination
+/// the ranges cannot express (e.g. p0 above its clamp) and for a bus without a signal it needs.
 std::unique_ptr<Estimator> make_estimator(const std::string& type, const std::string& name,
-                                          const EstimatorOptionValues& options, const NominalVehicle& vehicle);
+                                          const EstimatorOptionValues& options, const NominalVehicle& vehicle,
+                                          const SignalSet& signals);
 
 }  // namespace wb

@@ -8,6 +8,18 @@
 
 namespace wb {
 
+namespace {
+
+// The index of a signal the regression cannot do without.
+std::size_t required(const SignalSet& signals, SignalName signal) {
+  const std::size_t i = signals.find(signal);
+  require_input(i != SignalSet::kAbsent, "the estimator needs the signal " + std::string(signal.name) + " [" +
+                                             std::string(signal.unit) + "], which the bus does not carry");
+  return i;
+}
+
+}  // namespace
+
 void LongitudinalRegression::Options::validate() const {
   require_input(std::isfinite(speed_period_s) && speed_period_s > 0.0,
            "longitudinal regression: speed_period_s = " + std::to_string(speed_period_s) + " must be > 0");
@@ -19,17 +31,30 @@ void LongitudinalRegression::Options::validate() const {
   UpdateGate::Options{shift_hold_s, settle_s}.validate();
 }
 
-LongitudinalRegression::LongitudinalRegression(const NominalVehicle& vehicle, const Options& options)
+LongitudinalRegression::LongitudinalRegression(const NominalVehicle& vehicle, const SignalSet& signals, const Options& options)
     : options_((options.validate(), options)),
       air_coeff_(0.5 * vehicle.air_density_kgpm3 * vehicle.drag_area_m2),
       reference_torque_nm_(vehicle.reference_torque_nm),
-      torque_report_(vehicle.torque_report),
-      has_gear_signal_(vehicle.has_gear_signal),
-      has_clutch_switch_(vehicle.has_clutch_switch),
+      speed_(required(signals, bus_signal::kWheelSpeed)),
+      torque_(signals.find(bus_signal::kMotorTorque)),
+      friction_(signals.find(bus_signal::kNominalFrictionTorque)),
+      gear_(signals.find(bus_signal::kCurrentGear)),
+      brake_(signals.find(bus_signal::kBrakeSwitch)),
+      clutch_(signals.find(bus_signal::kClutchSwitch)),
+      newton_metres_(torque_ != SignalSet::kAbsent),
+      has_gear_signal_(gear_ != SignalSet::kAbsent),
+      has_clutch_switch_(clutch_ != SignalSet::kAbsent),
       accel_filter_(options.filter_cutoff_hz, options.speed_period_s),
       force_filter_(options.filter_cutoff_hz, options.speed_period_s),
       gate_(UpdateGate::Options{options.shift_hold_s, options.settle_s}) {
   vehicle.validate();
+  if (!newton_metres_) {
+    torque_ = required(signals, bus_signal::kActualEngineTorque);
+    require_input(vehicle.reference_torque_nm > 0.0, "the bus reports the torque in percent of the reference torque, "
+                                                      "and the vehicle has none (reference_torque_nm)");
+  }
+  require_input(has_gear_signal_ || vehicle.gear_count() == 1,
+                "the bus carries no current_gear and the vehicle has " + std::to_string(vehicle.gear_count()) + " gears");
   const auto n = static_cast<std::size_t>(vehicle.gear_count()) + 1;
   force_per_nm_pos_.assign(n, 0.0);
   force_per_nm_neg_.assign(n, 0.0);
@@ -54,11 +79,11 @@ int LongitudinalRegression::valid_gear(double value) const {
 }
 
 bool LongitudinalRegression::update(double /*t_s*/, const SignalSnapshot& signals) {
-  const SignalValue& speed = signals.get(SignalId::kWheelSpeed);
-  const SignalValue& torque = signals.get(torque_id());
-  const SignalValue& gear = signals.get(SignalId::kCurrentGear);
-  const SignalValue& brake = signals.get(SignalId::kBrakeSwitch);
-  const SignalValue& clutch = signals.get(SignalId::kClutchSwitch);
+  const SignalValue& speed = signals.get(speed_);
+  const SignalValue& torque = signals.get(torque_);
+  const SignalValue& gear = signals.get(gear_);
+  const SignalValue& brake = signals.get(brake_);
+  const SignalValue& clutch = signals.get(clutch_);
   if (speed.count == n_speed_ && torque.count == n_torque_ && gear.count == n_gear_ && brake.count == n_brake_ &&
       clutch.count == n_clutch_) {
     return false;  // the common tick: nothing new
@@ -105,13 +130,11 @@ void LongitudinalRegression::on_brake(double value) {
   if (brake_pressed_) interval_disturbed_ = true;
 }
 
-SignalId LongitudinalRegression::torque_id() const {
-  return torque_report_ == TorqueReport::kNewtonMetres ? SignalId::kMotorTorque : SignalId::kActualEngineTorque;
-}
-
 double LongitudinalRegression::net_torque_nm(const SignalSnapshot& signals) const {
-  if (torque_report_ == TorqueReport::kNewtonMetres) return signals.value(SignalId::kMotorTorque);
-  return (signals.value(SignalId::kActualEngineTorque) - signals.value(SignalId::kNominalFrictionTorque)) * reference_torque_nm_;
+  if (newton_metres_) return signals.value(torque_);
+  // without SPN 514 on the bus, the friction is taken as zero: the torque is then the indicated one
+  const double friction = friction_ == SignalSet::kAbsent ? 0.0 : signals.value(friction_);
+  return (signals.value(torque_) - friction) * reference_torque_nm_;
 }
 
 void LongitudinalRegression::on_torque(double t_s, const SignalSnapshot& signals) {

@@ -4,11 +4,12 @@
 /// into regression samples of the longitudinal equation, pre-filtered and gated.
 ///
 /// @system LongitudinalRegression
-///   inputs (SignalSnapshot, SI):  kWheelSpeed v [m/s]; the torque: kActualEngineTorque,
-///            kNominalFrictionTorque [fraction of reference torque] (J1939) or kMotorTorque [N·m]
-///            (NominalVehicle::torque_report); kCurrentGear [-] (0 neutral; none for a single
-///            reduction); kBrakeSwitch, kClutchSwitch [0/1] (none without a pedal). Any may be NaN
-///            or never received.
+///   inputs (SignalSnapshot, SI, by name, found in the bus's SignalSet when it is built):
+///            wheel_speed v [m/s]; the torque: motor_torque [N·m] when the bus carries it, else
+///            actual_engine_torque and nominal_friction_torque [fraction of the reference torque]
+///            (J1939; without the friction signal it is taken as zero); current_gear [-] (0 neutral;
+///            a bus without it has a single reduction); brake_switch, clutch_switch [0/1] (a bus
+///            without them has no pedal). Any may be NaN or never received.
 ///   output  one RegressionSample per new wheel-speed frame (SignalValue::count changed)
 ///   state   the two pre-filters, the force integral over the current speed interval, the gate
 ///   parameters  Options below; NominalVehicle (r_w, i_g, i_0, η_g, η_0, J_e, J_gb, J_w, C_dA, ρ, T_ref)
@@ -76,8 +77,11 @@ class LongitudinalRegression {
     void validate() const;
   };
 
-  /// A model of `vehicle` (validated) with `options` (validated).
-  LongitudinalRegression(const NominalVehicle& vehicle, const Options& options);
+  /// A model of `vehicle` (validated) with `options` (validated), reading a bus that carries
+  /// `signals`: the wheel speed, and the motor torque or the percent torques (with the reference
+  /// torque of the vehicle) are needed, InputError without them; the gear, brake and clutch
+  /// switches are read when the bus has them (without a gear signal the vehicle must have one gear).
+  LongitudinalRegression(const NominalVehicle& vehicle, const SignalSet& signals, const Options& options);
 
   /// Reads the snapshot at tick t_s. Returns true when a new wheel-speed frame produced a filtered
   /// sample (then sample() holds it; sample().accept says whether to use it). Cheap when nothing
@@ -101,12 +105,13 @@ class LongitudinalRegression {
   int valid_gear(double value) const;
 
   Options options_;
-  SignalId torque_id() const;
   double net_torque_nm(const SignalSnapshot& signals) const;
 
   double air_coeff_;                          // ½·ρ·C_dA [kg/m]
   double reference_torque_nm_;
-  TorqueReport torque_report_;
+  // the signals it reads, by their index in the bus's set (SignalSet::kAbsent: not carried)
+  std::size_t speed_, torque_, friction_, gear_, brake_, clutch_;
+  bool newton_metres_;                        // the torque is a motor's in N·m, not a percent of the reference
   bool has_gear_signal_;
   bool has_clutch_switch_;
   std::vector<double> force_per_nm_pos_;      // index gear: i_g·i_0·η/r_w [N/(N·m)], index 0 unused

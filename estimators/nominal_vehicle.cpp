@@ -36,10 +36,7 @@ void NominalVehicle::validate() const {
   require(non_negative(prime_mover_inertia_kgm2), "prime_mover_inertia_kgm2", prime_mover_inertia_kgm2, "[0, inf)");
   require(non_negative(gearbox_inertia_kgm2), "gearbox_inertia_kgm2", gearbox_inertia_kgm2, "[0, inf)");
   require(non_negative(wheel_inertia_kgm2), "wheel_inertia_kgm2", wheel_inertia_kgm2, "[0, inf)");
-  if (torque_report == TorqueReport::kPercentOfReference) {
-    require(positive(reference_torque_nm), "reference_torque_nm", reference_torque_nm, "(0, inf)");
-  }
-  WB_CHECK(has_gear_signal || gear_count() == 1, "nominal vehicle: without a gear signal there is one gear");
+  require(non_negative(reference_torque_nm), "reference_torque_nm", reference_torque_nm, "[0, inf)");
 }
 
 double NominalVehicle::overall_ratio(int gear) const {

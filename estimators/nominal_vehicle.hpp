@@ -7,12 +7,6 @@
 
 namespace wb {
 
-/// How the bus reports the prime mover's torque.
-enum class TorqueReport {
-  kPercentOfReference,  ///< J1939: actual and friction torque in % of the reference torque (SPN 513, 514, 544)
-  kNewtonMetres,        ///< an inverter's motor torque in N·m
-};
-
 /// Nominal parameters of a vehicle, from the parts of its vehicle file: running gear (wheels or
 /// sprockets), prime mover, gearbox (one ratio for a single reduction), final drive. SI units.
 struct NominalVehicle {
@@ -29,10 +23,7 @@ struct NominalVehicle {
   double prime_mover_inertia_kgm2 = 0.0; ///< engine, flywheel and clutch at the crank, or the motor's rotor [kg·m²]
   double gearbox_inertia_kgm2 = 0.0;      ///< gearbox referred to its input shaft [kg·m²]
   double wheel_inertia_kgm2 = 0.0;        ///< all wheels, tyres and axles, a trailer's too (or the track system) [kg·m²]
-  double reference_torque_nm = 0.0;       ///< J1939 engine reference torque, SPN 544 [N·m] (percent reports only)
-  TorqueReport torque_report = TorqueReport::kPercentOfReference;  ///< how the bus carries the torque
-  bool has_gear_signal = true;            ///< the bus reports the gear (no: a single reduction, always "first")
-  bool has_clutch_switch = true;          ///< the bus reports a clutch pedal (no: never pressed)
+  double reference_torque_nm = 0.0;       ///< J1939 engine reference torque, SPN 544 [N·m] (0: an electric motor's none)
 
   /// Throws InternalError naming the first parameter that is NaN or outside its domain.
   void validate() const;

@@ -53,13 +53,13 @@ RlsMff::Rls::Options RlsMff::rls_options(const NominalVehicle& vehicle, const Rl
   return r;
 }
 
-RlsMff::RlsMff(std::string name, const NominalVehicle& vehicle, const RlsMffOptions& options)
+RlsMff::RlsMff(std::string name, const NominalVehicle& vehicle, const SignalSet& signals, const RlsMffOptions& options)
     : name_(std::move(name)),
       options_(options),
       rolling_resistance_(vehicle.rolling_resistance_coeff),
       grade_norm_(std::sqrt(1.0 + vehicle.rolling_resistance_coeff * vehicle.rolling_resistance_coeff)),
       grade_offset_rad_(std::atan(vehicle.rolling_resistance_coeff)),
-      regression_(vehicle, options.regression),
+      regression_(vehicle, signals, options.regression),
       rls_(rls_options(vehicle, options), Rls::Vector::Zero()) {
   if (options_.initial_mass_kg == 0.0) options_.initial_mass_kg = 0.5 * (vehicle.unladen_mass_kg + vehicle.max_mass_kg);
   Rls::Vector theta0;

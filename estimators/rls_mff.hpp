@@ -119,8 +119,9 @@ struct RlsMffDiagnostics {
 /// Mass and grade by joint multiple-forgetting RLS (see file comment).
 class RlsMff final : public Estimator {
  public:
-  /// An estimator called `name` for `vehicle` (validated) with `options` (validated).
-  RlsMff(std::string name, const NominalVehicle& vehicle, const RlsMffOptions& options);
+  /// An estimator called `name` for `vehicle` (validated), reading a bus that carries `signals`,
+  /// with `options` (validated).
+  RlsMff(std::string name, const NominalVehicle& vehicle, const SignalSet& signals, const RlsMffOptions& options);
 
   /// Reads the bus at tick t_s; updates θ when a new, accepted wheel-speed sample arrived.
   void update(double t_s, const SignalSnapshot& signals) override;

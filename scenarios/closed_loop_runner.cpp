@@ -59,7 +59,7 @@ std::string estimates_csv_header() { return "t_s,estimator,mass_kg,grade_rad,val
 
 SensorCalibration sensor_calibration(const NominalVehicle& nominal) {
   SensorCalibration c;
-  c.reference_torque_nm = nominal.torque_report == TorqueReport::kPercentOfReference ? nominal.reference_torque_nm : 0.0;
+  c.reference_torque_nm = nominal.reference_torque_nm;
   c.wheel_radius_m = nominal.wheel_radius_m;
   c.speed_per_motor_speed = nominal.wheel_radius_m / nominal.overall_ratio(1);
   return c;
@@ -95,13 +95,13 @@ RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
   const MessageCatalog& catalog = message_catalog(scenario.vehicle.catalog);
   CanBus bus(catalog, scenario.bus, scenario.sensors, sensor_calibration(nominal), scenario.seed);
   CanDecoder decoder(catalog);
-  SignalSnapshot snapshot;
+  SignalSnapshot snapshot(catalog.signals().size());
   std::vector<std::unique_ptr<Estimator>> estimators;
   std::vector<MetricsAccumulator> accumulators;
   RunResult result;
   result.true_mass_kg = truth_params.total_mass_kg();
   for (const EstimatorSpec& e : scenario.estimators) {
-    estimators.push_back(make_estimator(e.type, e.name, e.options, nominal));
+    estimators.push_back(make_estimator(e.type, e.name, e.options, nominal, catalog.signals()));
     accumulators.emplace_back(scenario.metrics);
     result.estimator_names.push_back(e.name);
   }

@@ -80,14 +80,9 @@ NominalVehicle nominal_vehicle(const VehicleModel& v) {
   n.gear_efficiencies = d.gearbox.efficiencies;
   n.gearbox_inertia_kgm2 = d.gearbox.inertia_kgm2;
   n.prime_mover_inertia_kgm2 = make_prime_mover(d.prime_mover)->inertia_kgm2();
-  std::visit(Overloaded{[&](const DieselEngineParams& e) {
-                          n.torque_report = TorqueReport::kPercentOfReference;
-                          n.reference_torque_nm = e.reference_torque_nm;
-                        },
-                        [&](const ElectricMotorParams&) { n.torque_report = TorqueReport::kNewtonMetres; }},
+  std::visit(Overloaded{[&](const DieselEngineParams& e) { n.reference_torque_nm = e.reference_torque_nm; },
+                        [&](const ElectricMotorParams&) { n.reference_torque_nm = 0.0; }},
              d.prime_mover);
-  n.has_gear_signal = d.gearbox.kind != GearboxKind::kSingleReduction;
-  n.has_clutch_switch = d.clutch.has_value() && d.clutch->pedal_operated;
   return n;
 }
 

@@ -401,7 +401,7 @@ EstimatorSpec read_estimator(TomlTable& t, const VehicleModel& vehicle) {
   // Build it once: combinations the per-key ranges cannot express (p0 above its clamp, a cut-off
   // above Nyquist, a fraction where an integer is due) are reported here, at the table.
   try {
-    make_estimator(e.type, e.name, e.options, nominal_vehicle(vehicle));
+    make_estimator(e.type, e.name, e.options, nominal_vehicle(vehicle), message_catalog(vehicle.catalog).signals());
   } catch (const InputError& error) {
     throw InputError(t.where(""), error.what());
   }

@@ -25,6 +25,24 @@ inline CanBus truck_bus(const BusOptions& options, const SensorOptions& sensors,
   return CanBus(truck_catalog(), options, sensors, SensorCalibration{reference_torque_nm, kWheelRadiusM, 0.0}, seed);
 }
 
+/// The index of a truck catalog signal in its SignalSet.
+inline std::size_t truck_index(SignalName signal) { return truck_catalog().signals().find(signal); }
+
+/// A snapshot of a catalog's signals, read by name: what the decoder tests look at.
+class NamedSnapshot {
+ public:
+  explicit NamedSnapshot(const MessageCatalog& catalog = truck_catalog())
+      : catalog_(&catalog), values_(catalog.signals().size()) {}
+  const SignalValue& get(SignalName signal) const { return values_.get(catalog_->signals().find(signal)); }
+  double value(SignalName signal) const { return get(signal).value; }
+  /// The snapshot itself, for the decoder to fill.
+  operator SignalSnapshot&() { return values_; }
+
+ private:
+  const MessageCatalog* catalog_;
+  SignalSnapshot values_;
+};
+
 /// A truck accelerating gently: every continuous quantity linear in time, so interpolation is exact.
 /// Sensor options with every noise off (biases stay 0): values are exact up to quantisation.
 inline SensorOptions noise_free() {

@@ -94,13 +94,13 @@ void write_catalog(const std::string& dir, const wb::MessageCatalog& catalog) {
         wb::pack_bits(frame.data, s.start_bit, s.bit_length, f.raw);
         kinds.push_back(f.kind);
       }
-      wb::SignalSnapshot snapshot;
+      wb::SignalSnapshot snapshot(catalog.signals().size());
       decoder.decode(frame, snapshot);
       char data_hex[17];
       for (int i = 0; i < 8; ++i) std::snprintf(data_hex + 2 * i, 3, "%02X", frame.data[i]);
       for (std::size_t i = 0; i < message.signals.size(); ++i) {
         const wb::SignalSpec& s = message.signals[i];
-        const wb::SignalValue& v = snapshot.get(s.id);
+        const wb::SignalValue& v = snapshot.get(s.index);
         if (v.count != 1) throw std::runtime_error("decoder did not store " + s.name);
         char value[40];
         if (std::isnan(v.value)) {

@@ -24,7 +24,7 @@ void for_each_signal(F f, const SignalCoding* only = nullptr) {
 constexpr SignalCoding kJ1939 = SignalCoding::kJ1939;
 constexpr SignalCoding kPlain = SignalCoding::kPlain;
 
-const SignalSpec& engine_speed() { return *message_catalog("j1939_truck").signal(SignalId::kEngineSpeed); }
+const SignalSpec& engine_speed() { return *message_catalog("j1939_truck").feeding(bus_signal::kEngineSpeed); }
 
 TEST_CASE("J1939-71 raw codes by field length", "[can][codec]") {
   CHECK(raw_valid_max(/* bit_length = */ 8) == 0xFAu);
@@ -50,7 +50,7 @@ TEST_CASE("every signal round-trips within half its resolution", "[can][codec]")
 }
 
 TEST_CASE("plain signed fields are two's complement", "[can][codec]") {
-  const SignalSpec& torque = *message_catalog("shuttle_ev").signal(SignalId::kMotorTorque);  // 16 bits, 0.1 N·m
+  const SignalSpec& torque = *message_catalog("shuttle_ev").feeding(bus_signal::kMotorTorque);  // 16 bits, 0.1 N·m
   CHECK(encode_raw(torque, -0.1) == 0xFFFFu);
   CHECK(encode_raw(torque, -3276.8) == 0x8000u);
   CHECK(encode_raw(torque, 3276.7) == 0x7FFFu);

@@ -48,7 +48,7 @@ TEST_CASE("an unknown catalog is named with the known ones", "[can][catalog]") {
 TEST_CASE("every catalog's signals are consistent with their raw fields", "[can][catalog]") {
   for (const std::string& name : catalog_names()) {
     const MessageCatalog& catalog = message_catalog(name);
-    std::set<SignalId> carried;
+    std::set<std::string> carried;
     for (const MessageSpec& message : catalog.messages()) {
       std::uint64_t used_bits = 0;
       for (const SignalSpec& s : message.signals) {
@@ -67,7 +67,8 @@ TEST_CASE("every catalog's signals are consistent with their raw fields", "[can]
           CHECK(s.min == Approx(s.is_signed ? -steps * s.factor : 0.0));
         }
         CHECK(s.to_si > 0.0);
-        CHECK(carried.insert(s.id).second);  // each signal carried once
+        CHECK(carried.insert(s.signal).second);  // each signal carried once
+        CHECK(s.index == catalog.signals().find({s.signal, s.signal_unit}));
       }
     }
   }
@@ -76,21 +77,21 @@ TEST_CASE("every catalog's signals are consistent with their raw fields", "[can]
 TEST_CASE("the shuttle catalog carries the thesis' signals at its rates", "[can][catalog]") {
   // [Shuttle 2024] Table 2.4: motor torque 10 ms, wheel-based speed 20 ms, vehicle speed and
   // longitudinal acceleration 100 ms; all 11-bit.
-  const auto period = [](SignalId id) {
+  const auto period = [](SignalName signal) {
     for (const MessageSpec& m : shuttle().messages()) {
       for (const SignalSpec& s : m.signals) {
-        if (s.id == id) return m.period_s;
+        if (s.signal == signal.name) return m.period_s;
       }
     }
     return 0.0;
   };
-  CHECK(period(SignalId::kMotorTorque) == 0.010);
-  CHECK(period(SignalId::kWheelSpeed) == 0.020);
-  CHECK(period(SignalId::kVehicleSpeed) == 0.100);
-  CHECK(period(SignalId::kLongitudinalAccel) == 0.100);
+  CHECK(period(bus_signal::kMotorTorque) == 0.010);
+  CHECK(period(bus_signal::kWheelSpeed) == 0.020);
+  CHECK(period(bus_signal::kVehicleSpeed) == 0.100);
+  CHECK(period(bus_signal::kLongitudinalAccel) == 0.100);
   for (const MessageSpec& m : shuttle().messages()) CHECK_FALSE(m.extended);
-  CHECK(shuttle().signal(SignalId::kActualEngineTorque) == nullptr);
-  CHECK(j1939().signal(SignalId::kMotorTorque) == nullptr);
+  CHECK(shuttle().feeding(bus_signal::kActualEngineTorque) == nullptr);
+  CHECK(j1939().feeding(bus_signal::kMotorTorque) == nullptr);
 }
 
 }  // namespace

@@ -16,6 +16,28 @@ constexpr std::uint64_t kSeed = 42;
 // The ECUs' constants: wheel-based speed from a 0.5 m radius, vehicle speed from a 10:1 motor drive.
 const SensorCalibration kCalibration{kReferenceTorqueNm, 0.5, 0.05};
 
+// Every sensor the shipped catalogs use, measured by signal name.
+class AllSensors {
+ public:
+  AllSensors(const SensorOptions& options, const SensorCalibration& calibration, std::uint64_t seed)
+      : sensors_(signals(), options, calibration, seed) {}
+  double measure(SignalName signal, const TruthSample& truth) { return sensors_.measure(signals().find(signal), truth); }
+  static const SignalSet& signals() {
+    static const SignalSet set = [] {
+      SignalSet all;
+      for (const std::string& name : catalog_names()) {
+        const SignalSet& carried = message_catalog(name).signals();
+        for (std::size_t i = 0; i < carried.size(); ++i) all.add({carried.name(i), carried.unit(i)});
+      }
+      return all;
+    }();
+    return set;
+  }
+
+ private:
+  Sensors sensors_;
+};
+
 TruthSample cruising_truth() {
   TruthSample truth;
   truth.t_s = 3.0;
@@ -45,38 +67,38 @@ TEST_CASE("sensor defaults", "[can][sensors]") {
 }
 
 TEST_CASE("zero noise measures the truth exactly", "[can][sensors]") {
-  Sensors sensors(test::noise_free(), kCalibration, kSeed);
+  AllSensors sensors(test::noise_free(), kCalibration, kSeed);
   const TruthSample truth = cruising_truth();
-  CHECK(sensors.measure(SignalId::kWheelSpeed, truth) == 20.0);
-  CHECK(sensors.measure(SignalId::kEngineSpeed, truth) == 150.0);
+  CHECK(sensors.measure(bus_signal::kWheelSpeed, truth) == 20.0);
+  CHECK(sensors.measure(bus_signal::kEngineSpeed, truth) == 150.0);
   // indicated torque = (brake + friction) / reference = 700 / 2000
-  CHECK(sensors.measure(SignalId::kActualEngineTorque, truth) == 0.35);
-  CHECK(sensors.measure(SignalId::kNominalFrictionTorque, truth) == 0.05);
-  CHECK(sensors.measure(SignalId::kAcceleratorPedal, truth) == 0.45);
-  CHECK(sensors.measure(SignalId::kBrakeSwitch, truth) == 1.0);
-  CHECK(sensors.measure(SignalId::kClutchSwitch, truth) == 0.0);
-  CHECK(sensors.measure(SignalId::kCurrentGear, truth) == 9.0);
-  CHECK(sensors.measure(SignalId::kMotorTorque, truth) == 700.0);  // the inverter's electromagnetic torque
-  CHECK(sensors.measure(SignalId::kLongitudinalAccel, truth) == 0.3);
-  CHECK(sensors.measure(SignalId::kVehicleSpeed, truth) == Approx(150.0 * 0.05));
+  CHECK(sensors.measure(bus_signal::kActualEngineTorque, truth) == 0.35);
+  CHECK(sensors.measure(bus_signal::kNominalFrictionTorque, truth) == 0.05);
+  CHECK(sensors.measure(bus_signal::kAcceleratorPedal, truth) == 0.45);
+  CHECK(sensors.measure(bus_signal::kBrakeSwitch, truth) == 1.0);
+  CHECK(sensors.measure(bus_signal::kClutchSwitch, truth) == 0.0);
+  CHECK(sensors.measure(bus_signal::kCurrentGear, truth) == 9.0);
+  CHECK(sensors.measure(bus_signal::kMotorTorque, truth) == 700.0);  // the inverter's electromagnetic torque
+  CHECK(sensors.measure(bus_signal::kLongitudinalAccel, truth) == 0.3);
+  CHECK(sensors.measure(bus_signal::kVehicleSpeed, truth) == Approx(150.0 * 0.05));
 }
 
 TEST_CASE("the wheel-based speed is what the wheels turn times the calibrated radius", "[can][sensors]") {
   // Slip or a true radius off the calibrated one shows: the vehicle moves at 20 m/s, the wheels
   // turn at 42 rad/s (2 % slip on 0.5 m, or a 0.476 m tyre), the ECU reports 21 m/s.
-  Sensors sensors(test::noise_free(), kCalibration, kSeed);
+  AllSensors sensors(test::noise_free(), kCalibration, kSeed);
   TruthSample truth = cruising_truth();
   truth.wheel_speed_radps = 42.0;
-  CHECK(sensors.measure(SignalId::kWheelSpeed, truth) == Approx(21.0));
+  CHECK(sensors.measure(bus_signal::kWheelSpeed, truth) == Approx(21.0));
 }
 
 TEST_CASE("biases add to the truth", "[can][sensors]") {
   SensorOptions options = test::noise_free();
   options.wheel_speed_bias_mps = 0.1;
   options.actual_torque_bias = -0.02;
-  Sensors sensors(options, kCalibration, kSeed);
-  CHECK(sensors.measure(SignalId::kWheelSpeed, cruising_truth()) == Approx(20.1));
-  CHECK(sensors.measure(SignalId::kActualEngineTorque, cruising_truth()) == Approx(0.33));
+  AllSensors sensors(options, kCalibration, kSeed);
+  CHECK(sensors.measure(bus_signal::kWheelSpeed, cruising_truth()) == Approx(20.1));
+  CHECK(sensors.measure(bus_signal::kActualEngineTorque, cruising_truth()) == Approx(0.33));
 }
 
 // The sample std s of n normal draws has relative standard error ≈ 1/sqrt(2(n − 1)) (the
@@ -89,19 +111,19 @@ TEST_CASE("noise has the configured standard deviation", "[can][sensors]") {
   options.engine_speed_sigma_radps = 2.0;
   options.actual_torque_sigma = 0.01;
   options.accelerator_pedal_sigma = 0.004;
-  Sensors sensors(options, kCalibration, kSeed);
+  AllSensors sensors(options, kCalibration, kSeed);
   const TruthSample truth = cruising_truth();
   const struct {
-    SignalId id;
+    SignalName id;
     double truth;
     double sigma;
-  } cases[] = {{SignalId::kWheelSpeed, 20.0, 0.05},
-               {SignalId::kEngineSpeed, 150.0, 2.0},
-               {SignalId::kActualEngineTorque, 0.35, 0.01},
-               {SignalId::kAcceleratorPedal, 0.45, 0.004}};
+  } cases[] = {{bus_signal::kWheelSpeed, 20.0, 0.05},
+               {bus_signal::kEngineSpeed, 150.0, 2.0},
+               {bus_signal::kActualEngineTorque, 0.35, 0.01},
+               {bus_signal::kAcceleratorPedal, 0.45, 0.004}};
   const double n = kDraws;
   for (const auto& c : cases) {
-    INFO(signal_name(c.id));
+    INFO(c.id.name);
     double sum = 0.0;
     double sum_sq = 0.0;
     for (int i = 0; i < kDraws; ++i) {
@@ -117,16 +139,16 @@ TEST_CASE("noise has the configured standard deviation", "[can][sensors]") {
 }
 
 TEST_CASE("sensor noise is deterministic per seed and stream", "[can][sensors]") {
-  Sensors a(SensorOptions{}, kCalibration, kSeed);
-  Sensors b(SensorOptions{}, kCalibration, kSeed);
-  Sensors c(SensorOptions{}, kCalibration, kSeed + 1);
+  AllSensors a(SensorOptions{}, kCalibration, kSeed);
+  AllSensors b(SensorOptions{}, kCalibration, kSeed);
+  AllSensors c(SensorOptions{}, kCalibration, kSeed + 1);
   const TruthSample truth = cruising_truth();
-  const double first = a.measure(SignalId::kWheelSpeed, truth);
-  CHECK(first == b.measure(SignalId::kWheelSpeed, truth));
-  CHECK(first != c.measure(SignalId::kWheelSpeed, truth));
+  const double first = a.measure(bus_signal::kWheelSpeed, truth);
+  CHECK(first == b.measure(bus_signal::kWheelSpeed, truth));
+  CHECK(first != c.measure(bus_signal::kWheelSpeed, truth));
   // Draws on one signal do not move another's stream.
-  a.measure(SignalId::kEngineSpeed, truth);
-  CHECK(a.measure(SignalId::kWheelSpeed, truth) == b.measure(SignalId::kWheelSpeed, truth));
+  a.measure(bus_signal::kEngineSpeed, truth);
+  CHECK(a.measure(bus_signal::kWheelSpeed, truth) == b.measure(bus_signal::kWheelSpeed, truth));
 }
 
 TEST_CASE("invalid sensor options throw naming the option, value and range", "[can][sensors]") {
@@ -140,7 +162,7 @@ TEST_CASE("invalid sensor options throw naming the option, value and range", "[c
   options = SensorOptions{};
   options.actual_torque_bias = std::nan("");
   CHECK_THROWS_AS(options.validate(), InputError);
-  CHECK_THROWS_WITH(Sensors(SensorOptions{}, SensorCalibration{2000.0, 0.0, 0.0}, kSeed),
+  CHECK_THROWS_WITH(AllSensors(SensorOptions{}, SensorCalibration{2000.0, 0.0, 0.0}, kSeed),
                     "calibration.wheel_radius_m = 0 is outside (0, 10]");
 }
 

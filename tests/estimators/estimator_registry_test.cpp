@@ -44,7 +44,8 @@ TEST_CASE("estimator registry: catalog lists rls_mff with every option", "[estim
 
 TEST_CASE("estimator registry: make_estimator applies defaults and checks keys", "[estimator_registry]") {
   const wb::NominalVehicle truck = wb::test::truck_4x2_19t();
-  auto est = wb::make_estimator("rls_mff", "mff", {}, truck);
+  const wb::SignalSet& signals = wb::test::TruckSignalSimulator::signals();
+  auto est = wb::make_estimator("rls_mff", "mff", {}, truck, signals);
   REQUIRE(est);
   CHECK(est->name() == "mff");
   const wb::Estimate e = est->estimate();
@@ -52,19 +53,19 @@ TEST_CASE("estimator registry: make_estimator applies defaults and checks keys",
   CHECK(e.grade_rad == Approx(0.0).margin(1e-15));
   CHECK_FALSE(e.valid);
 
-  auto custom = wb::make_estimator("rls_mff", "m2", {{"initial_mass_kg", 15000.0}, {"initial_grade_deg", 2.0}}, truck);
+  auto custom = wb::make_estimator("rls_mff", "m2", {{"initial_mass_kg", 15000.0}, {"initial_grade_deg", 2.0}}, truck, signals);
   CHECK(custom->estimate().mass_kg == Approx(15000.0));
   CHECK(custom->estimate().grade_rad == Approx(2.0 * wb::kDegToRad).epsilon(1e-12));
-  auto projected = wb::make_estimator("rls_mff", "m3", {{"initial_mass_kg", 100.0}}, truck);
+  auto projected = wb::make_estimator("rls_mff", "m3", {{"initial_mass_kg", 100.0}}, truck, signals);
   CHECK(projected->estimate().mass_kg == Approx(0.5 * 7500.0));  // onto the plausible band
 
-  CHECK_THROWS_AS(wb::make_estimator("rls_mff", "x", {{"lambda", 0.99}}, truck), wb::InternalError);
-  CHECK_THROWS_AS(wb::make_estimator("rls_mff", "x", {{"lambda_mass", 1.5}}, truck), wb::InternalError);
-  CHECK_THROWS_AS(wb::make_estimator("rls_mff", "x", {{"min_excited_updates", 2.5}}, truck), wb::InputError);
-  CHECK_THROWS_AS(wb::make_estimator("rls_mff", "x", {{"p0_inv_mass_per_n2", 1e-6}}, truck),
+  CHECK_THROWS_AS(wb::make_estimator("rls_mff", "x", {{"lambda", 0.99}}, truck, signals), wb::InternalError);
+  CHECK_THROWS_AS(wb::make_estimator("rls_mff", "x", {{"lambda_mass", 1.5}}, truck, signals), wb::InternalError);
+  CHECK_THROWS_AS(wb::make_estimator("rls_mff", "x", {{"min_excited_updates", 2.5}}, truck, signals), wb::InputError);
+  CHECK_THROWS_AS(wb::make_estimator("rls_mff", "x", {{"p0_inv_mass_per_n2", 1e-6}}, truck, signals),
                   wb::InputError);  // p0 above the default p_max
-  CHECK_THROWS_AS(wb::make_estimator("kalman", "x", {}, truck), wb::InternalError);
+  CHECK_THROWS_AS(wb::make_estimator("kalman", "x", {}, truck, signals), wb::InternalError);
   wb::NominalVehicle broken = truck;
   broken.wheel_radius_m = 0.0;
-  CHECK_THROWS_AS(wb::make_estimator("rls_mff", "x", {}, broken), wb::InternalError);
+  CHECK_THROWS_AS(wb::make_estimator("rls_mff", "x", {}, broken, signals), wb::InternalError);
 }

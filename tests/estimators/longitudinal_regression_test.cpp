@@ -9,6 +9,7 @@
 
 using wb::LongitudinalRegression;
 using wb::SignalSnapshot;
+using wb::test::TruckSignalSimulator;
 
 namespace {
 
@@ -18,18 +19,18 @@ LongitudinalRegression::Options defaults() { return LongitudinalRegression::Opti
 
 TEST_CASE("LongitudinalRegression: construction and invalid options", "[longitudinal_regression]") {
   const wb::NominalVehicle truck = wb::test::truck_4x2_19t();
-  LongitudinalRegression model(truck, defaults());
+  LongitudinalRegression model(truck, TruckSignalSimulator::signals(), defaults());
   CHECK(model.options().filter_cutoff_hz == 1.0);
-  CHECK_FALSE(model.update(0.01, SignalSnapshot{}));  // nothing ever received: no sample, no crash
+  CHECK_FALSE(model.update(0.01, TruckSignalSimulator::snapshot()));  // nothing ever received: no sample, no crash
   auto bad = defaults();
   bad.filter_cutoff_hz = 5.0;  // Nyquist of 0.1 s
-  CHECK_THROWS_AS(LongitudinalRegression(truck, bad), wb::InputError);
+  CHECK_THROWS_AS(LongitudinalRegression(truck, TruckSignalSimulator::signals(), bad), wb::InputError);
   bad = defaults();
   bad.min_speed_mps = -1.0;
-  CHECK_THROWS_AS(LongitudinalRegression(truck, bad), wb::InputError);
+  CHECK_THROWS_AS(LongitudinalRegression(truck, TruckSignalSimulator::signals(), bad), wb::InputError);
   bad = defaults();
   bad.settle_s = -1.0;
-  CHECK_THROWS_AS(LongitudinalRegression(truck, bad), wb::InputError);
+  CHECK_THROWS_AS(LongitudinalRegression(truck, TruckSignalSimulator::signals(), bad), wb::InputError);
 }
 
 TEST_CASE("LongitudinalRegression: steady climb matches the hand calculation", "[longitudinal_regression]") {
@@ -48,8 +49,8 @@ TEST_CASE("LongitudinalRegression: steady climb matches the hand calculation", "
   const double v_eq = std::sqrt((torque * force_per_nm - resist) / (0.5 * 1.2 * 5.25));
   script.initial_speed_mps = v_eq;
   wb::test::TruckSignalSimulator sim(truck, script, wb::test::BusNoise{});
-  LongitudinalRegression model(truck, defaults());
-  SignalSnapshot bus;
+  LongitudinalRegression model(truck, TruckSignalSimulator::signals(), defaults());
+  SignalSnapshot bus = TruckSignalSimulator::snapshot();
   int accepted = 0;
   for (std::int64_t k = 10; k <= 20000; k += 10) {
     sim.advance_to(k, bus);
@@ -75,8 +76,8 @@ TEST_CASE("LongitudinalRegression: filtered samples obey the plant equation", "[
   const double force_per_nm = truck.overall_ratio(4) * truck.driveline_efficiency(4) / truck.wheel_radius_m;
   script.net_torque_nm = [=](double t) { return 275.0 + 300.0 * std::sin(2.0 * wb::kPi * 0.25 * t); };
   wb::test::TruckSignalSimulator sim(truck, script, wb::test::BusNoise{});
-  LongitudinalRegression model(truck, defaults());
-  SignalSnapshot bus;
+  LongitudinalRegression model(truck, TruckSignalSimulator::signals(), defaults());
+  SignalSnapshot bus = TruckSignalSimulator::snapshot();
   const double theta2 = 0.0065 * std::cos(script.grade_rad) + std::sin(script.grade_rad);
   double sum_r2 = 0.0, sum_f2 = 0.0;
   int n = 0;
@@ -102,13 +103,13 @@ TEST_CASE("LongitudinalRegression: braking, NaN and missing signals", "[longitud
   wb::test::TruckScript script;
   script.net_torque_nm = [](double) { return 250.0; };
   script.brake_force_n = [](double t) { return t > 10.0 && t < 12.0 ? 10000.0 : 0.0; };
-  script.nan_frame = [](wb::SignalId id, double t) {
-    return (id == wb::SignalId::kWheelSpeed && t > 20.0 && t < 20.5) ||
-           (id == wb::SignalId::kActualEngineTorque && t > 30.0 && t < 30.2);
+  script.nan_frame = [](std::string_view name, double t) {
+    return (name == wb::bus_signal::kWheelSpeed.name && t > 20.0 && t < 20.5) ||
+           (name == wb::bus_signal::kActualEngineTorque.name && t > 30.0 && t < 30.2);
   };
   wb::test::TruckSignalSimulator sim(truck, script, wb::test::BusNoise{});
-  LongitudinalRegression model(truck, defaults());
-  SignalSnapshot bus;
+  LongitudinalRegression model(truck, TruckSignalSimulator::signals(), defaults());
+  SignalSnapshot bus = TruckSignalSimulator::snapshot();
   for (std::int64_t k = 10; k <= 40000; k += 10) {
     sim.advance_to(k, bus);
     const double t = static_cast<double>(k) * 1e-3;
@@ -129,4 +130,33 @@ TEST_CASE("LongitudinalRegression: braking, NaN and missing signals", "[longitud
     }
   }
   CHECK(model.invalid_interval_count() > 0);
+}
+
+TEST_CASE("LongitudinalRegression: it reads what the bus carries, and says what it cannot do without",
+          "[longitudinal_regression]") {
+  const wb::NominalVehicle truck = wb::test::truck_4x2_19t();
+  const auto bus = [](std::initializer_list<wb::SignalName> names) {
+    wb::SignalSet set;
+    for (const wb::SignalName n : names) set.add(n);
+    return set;
+  };
+  using namespace wb::bus_signal;
+  CHECK_THROWS_WITH(LongitudinalRegression(truck, bus({kActualEngineTorque, kCurrentGear}), defaults()),
+                    "the estimator needs the signal wheel_speed [m/s], which the bus does not carry");
+  CHECK_THROWS_WITH(LongitudinalRegression(truck, bus({kWheelSpeed, kCurrentGear}), defaults()),
+                    "the estimator needs the signal actual_engine_torque [1], which the bus does not carry");
+  CHECK_THROWS_WITH(LongitudinalRegression(truck, bus({kWheelSpeed, kActualEngineTorque}), defaults()),
+                    "the bus carries no current_gear and the vehicle has 6 gears");
+  wb::NominalVehicle electric = truck;
+  electric.reference_torque_nm = 0.0;
+  CHECK_THROWS_WITH(LongitudinalRegression(electric, bus({kWheelSpeed, kActualEngineTorque, kCurrentGear}), defaults()),
+                    Catch::Contains("the vehicle has none (reference_torque_nm)"));
+  // a motor's torque in N·m needs no reference torque; a single reduction needs no gear signal
+  electric.gear_ratios = {8.0};
+  electric.gear_efficiencies = {0.97};
+  CHECK_NOTHROW(LongitudinalRegression(electric, bus({kWheelSpeed, kMotorTorque}), defaults()));
+  // a signal in another unit than the one asked for is refused, not converted
+  wb::SignalSet kmh;
+  kmh.add({"wheel_speed", "km/h"});
+  CHECK_THROWS_WITH(LongitudinalRegression(truck, kmh, defaults()), "signal 'wheel_speed' is carried in km/h, not in m/s");
 }

@@ -13,13 +13,17 @@
 
 using wb::RlsMff;
 using wb::RlsMffOptions;
-using wb::SignalId;
 using wb::SignalSnapshot;
 using wb::test::BusNoise;
 using wb::test::TruckScript;
 using wb::test::TruckSignalSimulator;
 
 namespace {
+
+// The signals rls_mff reads on a J1939 truck's bus.
+const wb::SignalName kReadSignals[] = {wb::bus_signal::kWheelSpeed,  wb::bus_signal::kActualEngineTorque,
+                                       wb::bus_signal::kNominalFrictionTorque, wb::bus_signal::kCurrentGear,
+                                       wb::bus_signal::kBrakeSwitch, wb::bus_signal::kClutchSwitch};
 
 constexpr double kMass = 19000.0;          // true mass [kg], the laden 4x2 truck
 constexpr double kGradePct = 1.0;          // constant grade of the excitation run [%]
@@ -137,7 +141,7 @@ Errors excitation_run(RlsMff& est, const BusNoise& noise, double duration_s, dou
   const wb::NominalVehicle truck = wb::test::truck_4x2_19t();
   const TruckScript script = excitation_script(truck);
   TruckSignalSimulator sim(truck, script, noise);
-  SignalSnapshot bus;
+  SignalSnapshot bus = TruckSignalSimulator::snapshot();
   Errors e;
   double sum2 = 0.0;
   int n = 0;
@@ -218,7 +222,7 @@ Prediction predict(const wb::NominalVehicle& truck, const RlsMffOptions& options
 
 TEST_CASE("RlsMff: construction and defaults", "[rls_mff]") {
   const wb::NominalVehicle truck = wb::test::truck_4x2_19t();
-  RlsMff est("mff", truck, RlsMffOptions{});
+  RlsMff est("mff", truck, TruckSignalSimulator::signals(), RlsMffOptions{});
   CHECK(est.name() == "mff");
   CHECK(est.estimate().mass_kg == Approx(13250.0));
   CHECK(est.estimate().grade_rad == Approx(0.0).margin(1e-15));
@@ -232,7 +236,7 @@ TEST_CASE("RlsMff: invalid options throw", "[rls_mff]") {
   const auto make = [&](auto edit) {
     RlsMffOptions o;
     edit(o);
-    return RlsMff("x", truck, o);
+    return RlsMff("x", truck, TruckSignalSimulator::signals(), o);
   };
   CHECK_THROWS_AS(make([](RlsMffOptions& o) { o.lambda_mass = 0.0; }), wb::InputError);
   CHECK_THROWS_AS(make([](RlsMffOptions& o) { o.lambda_grade = 1.1; }), wb::InputError);
@@ -246,7 +250,7 @@ TEST_CASE("RlsMff: noise-free bus recovers mass and grade", "[rls_mff]") {
   // Quantisation only (1/256 km/h, 1 % torque). Issue requirement: mass within 0.5 %, grade 0.05°.
   const wb::NominalVehicle truck = wb::test::truck_4x2_19t();
   const RlsMffOptions options;
-  RlsMff est("mff", truck, options);
+  RlsMff est("mff", truck, TruckSignalSimulator::signals(), options);
   const Errors e = excitation_run(est, BusNoise{}, /* duration_s = */ 900.0, /* window_s = */ 60.0);
   INFO("mass error " << 100.0 * e.max_mass_rel << " %, grade error " << e.max_grade_rad / wb::kDegToRad << " deg");
   CHECK(e.max_mass_rel < 0.005);
@@ -305,9 +309,9 @@ TEST_CASE("RlsMff: error with the default bus noise stays within the derived bou
   const BusNoise noise{/* speed_sigma_mps = */ 0.02, /* torque_sigma = */ 0.01, /* seed = */ 2024};
   constexpr double kDuration = 900.0, kWindow = 60.0;
 
-  RlsMff clean_est("clean", truck, options);
+  RlsMff clean_est("clean", truck, TruckSignalSimulator::signals(), options);
   const Errors floor = excitation_run(clean_est, BusNoise{}, kDuration, kWindow);
-  RlsMff noisy_est("noisy", truck, options);
+  RlsMff noisy_est("noisy", truck, TruckSignalSimulator::signals(), options);
   const Errors noisy = excitation_run(noisy_est, noise, kDuration, kWindow);
 
   const Prediction pred = predict(truck, options, noise, noisy_est.diagnostics().p_inv_mass);
@@ -335,13 +339,13 @@ TEST_CASE("RlsMff: the noise prediction against an ensemble of seeds", "[validat
   // Checks the derivation itself: the RMS over 24 seeds against the prediction (about 8 s).
   const wb::NominalVehicle truck = wb::test::truck_4x2_19t();
   const RlsMffOptions options;
-  RlsMff clean("clean", truck, options);
+  RlsMff clean("clean", truck, TruckSignalSimulator::signals(), options);
   const Errors floor = excitation_run(clean, BusNoise{}, 900.0, 60.0);
   const double clean_mass = clean.estimate().mass_kg;
   double sum_m2 = 0.0, sum_g2 = 0.0, p1 = 0.0, bias_sum = 0.0;
   constexpr int kSeeds = 24;
   for (int seed = 1; seed <= kSeeds; ++seed) {
-    RlsMff est("noisy", truck, options);
+    RlsMff est("noisy", truck, TruckSignalSimulator::signals(), options);
     const Errors e = excitation_run(est, BusNoise{0.02, 0.01, static_cast<std::uint64_t>(seed)}, 900.0, 60.0);
     sum_m2 += std::pow((est.estimate().mass_kg - clean_mass) / kMass, 2);
     bias_sum += (est.estimate().mass_kg - clean_mass) / kMass;
@@ -373,8 +377,8 @@ TEST_CASE("RlsMff: stop-and-go city driving converges from the default start mas
       INFO("mass " << mass << " kg, grade " << grade_pct << " %");
       const TruckScript script = city_script(truck, mass, grade_pct);
       TruckSignalSimulator sim(truck, script, BusNoise{});
-      SignalSnapshot bus;
-      RlsMff est("mff", truck, RlsMffOptions{});
+      SignalSnapshot bus = TruckSignalSimulator::snapshot();
+      RlsMff est("mff", truck, TruckSignalSimulator::signals(), RlsMffOptions{});
       double max_err = 0.0, max_torque = 0.0;
       bool always_valid = true;
       run(est, sim, bus, 0.0, 900.0, [&](double t) {
@@ -407,8 +411,8 @@ TEST_CASE("RlsMff: braking, clutch and neutral hold the estimate", "[rls_mff]") 
   script.clutch = [in](double t) { return in(t, 320.004, 323.004); };
   script.gear = [in](double t) { return in(t, 340.004, 341.504) ? 0 : kGear; };
   TruckSignalSimulator sim(truck, script, BusNoise{});
-  SignalSnapshot bus;
-  RlsMff est("mff", truck, RlsMffOptions{});
+  SignalSnapshot bus = TruckSignalSimulator::snapshot();
+  RlsMff est("mff", truck, TruckSignalSimulator::signals(), RlsMffOptions{});
   run(est, sim, bus, 0.0, 300.0);
   const double hold_settle = est.options().regression.shift_hold_s + est.options().regression.settle_s;
   struct Window {
@@ -442,16 +446,14 @@ TEST_CASE("RlsMff: NaN and missing signals do not corrupt the estimate", "[rls_m
   const wb::NominalVehicle truck = wb::test::truck_4x2_19t();
   SECTION("NaN frames of every signal the estimator reads") {
     TruckScript script = excitation_script(truck);
-    script.nan_frame = [](SignalId id, double t) {
+    script.nan_frame = [](std::string_view name, double t) {
       const double phase = std::fmod(t, 50.0);  // every 50 s one signal goes NaN for 1.5 s
-      const auto i = static_cast<int>(std::fmod(std::floor(t / 50.0), 6.0));
-      const SignalId ids[] = {SignalId::kWheelSpeed,  SignalId::kActualEngineTorque, SignalId::kNominalFrictionTorque,
-                              SignalId::kCurrentGear, SignalId::kBrakeSwitch,        SignalId::kClutchSwitch};
-      return t > 100.0 && phase > 20.0 && phase < 21.5 && id == ids[i];
+      const auto i = static_cast<std::size_t>(std::fmod(std::floor(t / 50.0), 6.0));
+      return t > 100.0 && phase > 20.0 && phase < 21.5 && name == kReadSignals[i].name;
     };
     TruckSignalSimulator sim(truck, script, BusNoise{});
-    SignalSnapshot bus;
-    RlsMff est("mff", truck, RlsMffOptions{});
+    SignalSnapshot bus = TruckSignalSimulator::snapshot();
+    RlsMff est("mff", truck, TruckSignalSimulator::signals(), RlsMffOptions{});
     run(est, sim, bus, 0.0, 900.0, [&](double) {
       REQUIRE(std::isfinite(est.estimate().mass_kg));
       REQUIRE(std::isfinite(est.estimate().grade_rad));
@@ -460,14 +462,13 @@ TEST_CASE("RlsMff: NaN and missing signals do not corrupt the estimate", "[rls_m
     CHECK(est.estimate().valid);
   }
   SECTION("a signal that is never received: no update, the initial estimate stays") {
-    for (const SignalId missing : {SignalId::kWheelSpeed, SignalId::kActualEngineTorque, SignalId::kNominalFrictionTorque,
-                                   SignalId::kCurrentGear, SignalId::kBrakeSwitch, SignalId::kClutchSwitch}) {
-      INFO("missing " << wb::signal_name(missing));
+    for (const wb::SignalName missing : kReadSignals) {
+      INFO("missing " << missing.name);
       TruckScript script = excitation_script(truck);
-      script.drop_frame = [missing](SignalId id, double) { return id == missing; };
+      script.drop_frame = [missing](std::string_view name, double) { return name == missing.name; };
       TruckSignalSimulator sim(truck, script, BusNoise{});
-      SignalSnapshot bus;
-      RlsMff est("mff", truck, RlsMffOptions{});
+      SignalSnapshot bus = TruckSignalSimulator::snapshot();
+      RlsMff est("mff", truck, TruckSignalSimulator::signals(), RlsMffOptions{});
       run(est, sim, bus, 0.0, 60.0);
       CHECK(est.diagnostics().accepted_updates == 0);
       CHECK(est.estimate().mass_kg == Approx(13250.0));
@@ -475,8 +476,8 @@ TEST_CASE("RlsMff: NaN and missing signals do not corrupt the estimate", "[rls_m
     }
   }
   SECTION("an empty bus") {
-    RlsMff est("mff", truck, RlsMffOptions{});
-    const SignalSnapshot empty;
+    RlsMff est("mff", truck, TruckSignalSimulator::signals(), RlsMffOptions{});
+    const SignalSnapshot empty = TruckSignalSimulator::snapshot();
     for (int k = 1; k <= 1000; ++k) est.update(0.01 * k, empty);
     CHECK(est.estimate().mass_kg == Approx(13250.0));
     CHECK(est.diagnostics().samples == 0);

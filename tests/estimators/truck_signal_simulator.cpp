@@ -30,9 +30,22 @@ double TruckSignalSimulator::accel(double t_s, double v, int gear, bool clutch) 
   return (f_t - f_grade - f_aero - script_.brake_force_n(t_s)) / (script_.mass_kg + m_rot);
 }
 
-void TruckSignalSimulator::send(SignalSnapshot& bus, SignalId id, double value, double t_s) {
-  if (script_.drop_frame(id, t_s)) return;
-  bus.set(id, script_.nan_frame(id, t_s) ? std::nan("") : value, t_s);
+const SignalSet& TruckSignalSimulator::signals() {
+  static const SignalSet set = [] {
+    SignalSet s;
+    for (const SignalName n : {bus_signal::kWheelSpeed, bus_signal::kActualEngineTorque, bus_signal::kEngineSpeed,
+                               bus_signal::kNominalFrictionTorque, bus_signal::kAcceleratorPedal, bus_signal::kBrakeSwitch,
+                               bus_signal::kClutchSwitch, bus_signal::kCurrentGear}) {
+      s.add(n);
+    }
+    return s;
+  }();
+  return set;
+}
+
+void TruckSignalSimulator::send(SignalSnapshot& bus, SignalName signal, double value, double t_s) {
+  if (script_.drop_frame(signal.name, t_s)) return;
+  bus.set(signals().find(signal), script_.nan_frame(signal.name, t_s) ? std::nan("") : value, t_s);
 }
 
 void TruckSignalSimulator::emit(std::int64_t t_ms, SignalSnapshot& bus) {
@@ -42,21 +55,21 @@ void TruckSignalSimulator::emit(std::int64_t t_ms, SignalSnapshot& bus) {
   const bool clutch = script_.clutch(t);
   if (due(100, 3)) {
     const double v_kmh = (v_ + noise_.speed_sigma_mps * normal_(rng_)) / kKmhToMps;
-    send(bus, SignalId::kWheelSpeed, std::round(v_kmh * 256.0) / 256.0 * kKmhToMps, t);
+    send(bus, bus_signal::kWheelSpeed, std::round(v_kmh * 256.0) / 256.0 * kKmhToMps, t);
   }
   if (due(20, 7)) {
     const double frac = script_.net_torque_nm(t) / vehicle_.reference_torque_nm + script_.friction_fraction +
                         noise_.torque_sigma * normal_(rng_);
-    send(bus, SignalId::kActualEngineTorque, std::round(frac * 100.0) / 100.0, t);
+    send(bus, bus_signal::kActualEngineTorque, std::round(frac * 100.0) / 100.0, t);
     const double ratio = gear > 0 ? vehicle_.overall_ratio(gear) : 0.0;
-    send(bus, SignalId::kEngineSpeed, v_ * ratio / vehicle_.wheel_radius_m, t);
+    send(bus, bus_signal::kEngineSpeed, v_ * ratio / vehicle_.wheel_radius_m, t);
   }
-  if (due(250, 11)) send(bus, SignalId::kNominalFrictionTorque, std::round(script_.friction_fraction * 100.0) / 100.0, t);
-  if (due(50, 9)) send(bus, SignalId::kAcceleratorPedal, 0.5, t);
+  if (due(250, 11)) send(bus, bus_signal::kNominalFrictionTorque, std::round(script_.friction_fraction * 100.0) / 100.0, t);
+  if (due(50, 9)) send(bus, bus_signal::kAcceleratorPedal, 0.5, t);
   if (due(100, 5)) {
-    send(bus, SignalId::kBrakeSwitch, script_.brake_force_n(t) > 0.0 ? 1.0 : 0.0, t);
-    send(bus, SignalId::kClutchSwitch, clutch ? 1.0 : 0.0, t);
-    send(bus, SignalId::kCurrentGear, static_cast<double>(gear), t);
+    send(bus, bus_signal::kBrakeSwitch, script_.brake_force_n(t) > 0.0 ? 1.0 : 0.0, t);
+    send(bus, bus_signal::kClutchSwitch, clutch ? 1.0 : 0.0, t);
+    send(bus, bus_signal::kCurrentGear, static_cast<double>(gear), t);
   }
 }
 

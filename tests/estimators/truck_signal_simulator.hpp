@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <functional>
 #include <random>
+#include <string_view>
 
 #include "core/signal_snapshot.hpp"
 #include "estimators/nominal_vehicle.hpp"
@@ -35,10 +36,10 @@ struct TruckScript {
   /// Clamp v ≥ 0: a vehicle that comes to rest stays there (brakes or static friction hold it)
   /// instead of rolling backwards; for stop-and-go scripts.
   bool hold_at_standstill = false;
-  /// Optional fault: returns true when the frame of `id` at t should carry NaN.
-  std::function<bool(SignalId, double)> nan_frame = [](SignalId, double) { return false; };
-  /// Optional fault: returns true when the frame of `id` at t should not be sent at all.
-  std::function<bool(SignalId, double)> drop_frame = [](SignalId, double) { return false; };
+  /// Optional fault: returns true when the frame of the signal named so at t should carry NaN.
+  std::function<bool(std::string_view, double)> nan_frame = [](std::string_view, double) { return false; };
+  /// Optional fault: returns true when the frame of the signal named so at t should not be sent at all.
+  std::function<bool(std::string_view, double)> drop_frame = [](std::string_view, double) { return false; };
 };
 
 /// Sensor noise on the bus.
@@ -53,6 +54,10 @@ class TruckSignalSimulator {
  public:
   /// A simulator of `vehicle` driven by `script`, with `noise` on the bus.
   TruckSignalSimulator(const NominalVehicle& vehicle, TruckScript script, BusNoise noise);
+  /// The signals its bus carries: a J1939 truck's.
+  static const SignalSet& signals();
+  /// A snapshot of those signals, none received yet.
+  static SignalSnapshot snapshot() { return SignalSnapshot(signals().size()); }
   /// Integrates to t_ms and writes every frame due in (now, t_ms] into `bus`.
   void advance_to(std::int64_t t_ms, SignalSnapshot& bus);
   /// True speed now [m/s].
@@ -65,7 +70,7 @@ class TruckSignalSimulator {
  private:
   double accel(double t_s, double v, int gear, bool clutch) const;
   void emit(std::int64_t t_ms, SignalSnapshot& bus);
-  void send(SignalSnapshot& bus, SignalId id, double value, double t_s);
+  void send(SignalSnapshot& bus, SignalName signal, double value, double t_s);
 
   NominalVehicle vehicle_;
   TruckScript script_;

@@ -29,7 +29,7 @@ int read_log(const std::uint8_t* data, std::size_t size) {
     last = frame.t_s;
     for (const std::string& catalog : catalog_names()) {
       CanDecoder decoder(message_catalog(catalog));
-      SignalSnapshot snapshot;
+      SignalSnapshot snapshot(message_catalog(catalog).signals().size());
       decoder.decode(frame, snapshot);
     }
   }

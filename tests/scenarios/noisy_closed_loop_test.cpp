@@ -46,6 +46,7 @@ RecordedRun run_recorded(const ScenarioSpec& scenario) {
   REQUIRE(scenario.estimators.size() == 1);
   RecordedRun run;
   std::uint64_t seen = 0;
+  const std::size_t gear = message_catalog(scenario.vehicle.catalog).signals().find(bus_signal::kCurrentGear);
   RunSinks sinks;
   sinks.after_update = [&](std::size_t, const Estimator& estimator, const SignalSnapshot& snapshot) {
     const auto& mff = dynamic_cast<const RlsMff&>(estimator);
@@ -61,7 +62,7 @@ RecordedRun run_recorded(const ScenarioSpec& scenario) {
     u.phi1 = d.phi_inv_mass;
     const double p12 = d.p_correlation * std::sqrt(d.p_inv_mass * d.p_grade_term);
     u.p << d.p_inv_mass, p12, p12, d.p_grade_term;
-    u.gear = static_cast<int>(std::lround(snapshot.value(SignalId::kCurrentGear)));
+    u.gear = static_cast<int>(std::lround(snapshot.value(gear)));
     run.updates.push_back(u);
   };
   const RunResult result = run_closed_loop(scenario, sinks);
