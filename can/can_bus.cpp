@@ -48,6 +48,7 @@ CanBus::CanBus(const MessageCatalog& catalog, const BusOptions& bus, const Senso
     : catalog_(catalog),
       options_(bus),
       sensors_(catalog.signals(), sensors, calibration, run_seed),
+      history_(sensors_.horizon_s()),
       schedule_(catalog.messages().size()),
       jitter_(run_seed, "bus.jitter"),
       drop_(run_seed, "bus.drop") {
@@ -64,6 +65,8 @@ void CanBus::schedule(std::size_t m) {
 }
 
 void CanBus::emit(const TruthSample& before, const TruthSample& after, std::vector<CanFrame>& out) {
+  if (first_interval_) history_.push(before);
+  history_.push(after);
   for (;;) {
     std::size_t m = 0;
     for (std::size_t i = 1; i < schedule_.size(); ++i) {
@@ -80,7 +83,7 @@ void CanBus::emit(const TruthSample& before, const TruthSample& after, std::vect
         ++dropped_frames_;
       } else {
         out.emplace_back();
-        encode(m, interpolate_truth(before, after, t_s), out.back());
+        encode(m, t_s, out.back());
       }
     }
     ++schedule_[m].next_k;
@@ -88,16 +91,16 @@ void CanBus::emit(const TruthSample& before, const TruthSample& after, std::vect
   }
 }
 
-void CanBus::encode(std::size_t m, const TruthSample& truth, CanFrame& frame) {
+void CanBus::encode(std::size_t m, double t_s, CanFrame& frame) {
   const MessageSpec& message = catalog_.messages()[m];
-  frame.t_s = truth.t_s;
+  frame.t_s = t_s;
   frame.id = message.can_id;
   frame.extended = message.extended;
   frame.dlc = kClassicDlc;
   frame.data.fill(kNotAvailableByte);
   for (const SignalSpec& signal : message.signals) {
     if (signal.index == SignalSet::kAbsent) continue;  // nothing measures it: not available
-    const double physical = sensors_.measure(signal.index, truth) / signal.to_si;
+    const double physical = sensors_.measure(signal.index, t_s, history_) / signal.to_si;
     pack_bits(frame.data, signal.start_bit, signal.bit_length, encode_raw(signal, physical));
   }
 }

@@ -67,11 +67,12 @@ class CanBus {
   };
 
   void schedule(std::size_t m);  // sets next_t_s of message m from its next_k
-  void encode(std::size_t m, const TruthSample& truth, CanFrame& frame);
+  void encode(std::size_t m, double t_s, CanFrame& frame);
 
   const MessageCatalog& catalog_;
   BusOptions options_;
   Sensors sensors_;
+  TruthHistory history_;  // what the sensors look back on
   std::vector<Schedule> schedule_;
   RandomStream jitter_;
   RandomStream drop_;

@@ -1,62 +1,186 @@
 #include "can/sensors.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <string>
 #include <utility>
 
-#include "core/parameter_check.hpp"
 #include "core/error.hpp"
+#include "core/parameter_check.hpp"
 
 namespace wb {
 
 namespace {
 
 constexpr double kMaxReferenceTorqueNm = 100000.0;
+constexpr double kEarthRadiusM = 6371000.0;  // mean radius: GNSS errors of metres in degrees
+constexpr double kMsPerS = 1000.0;
+constexpr double kSPerHour = 3600.0;
+using Q = SensorQuantity;
 
-std::string stream_name(SignalName signal) { return "sensor." + std::string(signal.name); }
+// One sensor as the files name it: the key prefix, the signal it feeds, the unit of its file
+// values and the span of its errors there (σ, |b|, q and r up to it).
+struct SensorChannel {
+  const char* prefix;
+  Q quantity;
+  SignalName signal;
+  const char* unit;     // as the keys end
+  const char* display;  // as messages show it
+  double si_per_unit;
+  double span;
+  bool analog;  // has an error model (the switches and the gear do not)
+};
 
-// What each signal of the shipped catalogs measures, by its name.
-const std::array<std::pair<SignalName, Sensors::Quantity>, 11>& quantities() {
-  using Q = Sensors::Quantity;
-  static constexpr std::array<std::pair<SignalName, Q>, 11> table = {{
-      {bus_signal::kWheelSpeed, Q::kWheelSpeed},
-      {bus_signal::kVehicleSpeed, Q::kVehicleSpeed},
-      {bus_signal::kEngineSpeed, Q::kEngineSpeed},
-      {bus_signal::kActualEngineTorque, Q::kActualEngineTorque},
-      {bus_signal::kNominalFrictionTorque, Q::kNominalFrictionTorque},
-      {bus_signal::kMotorTorque, Q::kMotorTorque},
-      {bus_signal::kLongitudinalAccel, Q::kLongitudinalAccel},
-      {bus_signal::kAcceleratorPedal, Q::kAcceleratorPedal},
-      {bus_signal::kBrakeSwitch, Q::kBrakeSwitch},
-      {bus_signal::kClutchSwitch, Q::kClutchSwitch},
-      {bus_signal::kCurrentGear, Q::kCurrentGear},
+// Errors of a GNSS position are metres; its signals are degrees (converted at the sample).
+constexpr double kMetrePerMetre = 1.0;
+
+const std::array<SensorChannel, kSensorQuantities>& channels() {
+  static const std::array<SensorChannel, kSensorQuantities> table = {{
+      {"wheel_speed", Q::kWheelSpeed, bus_signal::kWheelSpeed, "kmh", "km/h", kKmhToMps, 36.0, true},
+      {"vehicle_speed", Q::kVehicleSpeed, bus_signal::kVehicleSpeed, "kmh", "km/h", kKmhToMps, 36.0, true},
+      {"engine_speed", Q::kEngineSpeed, bus_signal::kEngineSpeed, "rpm", "rpm", kRpmToRadPerS, 1000.0, true},
+      {"actual_torque", Q::kActualEngineTorque, bus_signal::kActualEngineTorque, "pct", "%", kPercent, 50.0, true},
+      {"friction_torque", Q::kNominalFrictionTorque, bus_signal::kNominalFrictionTorque, "pct", "%", kPercent, 50.0, true},
+      {"motor_torque", Q::kMotorTorque, bus_signal::kMotorTorque, "nm", "N·m", 1.0, 1000.0, true},
+      {"longitudinal_accel", Q::kLongitudinalAccel, bus_signal::kLongitudinalAccel, "mps2", "m/s²", 1.0, 10.0, true},
+      {"accelerator_pedal", Q::kAcceleratorPedal, bus_signal::kAcceleratorPedal, "pct", "%", kPercent, 50.0, true},
+      {"brake_switch", Q::kBrakeSwitch, bus_signal::kBrakeSwitch, "", "", 1.0, 0.0, false},
+      {"clutch_switch", Q::kClutchSwitch, bus_signal::kClutchSwitch, "", "", 1.0, 0.0, false},
+      {"current_gear", Q::kCurrentGear, bus_signal::kCurrentGear, "", "", 1.0, 0.0, false},
+      {"gnss_altitude", Q::kGnssAltitude, bus_signal::kGnssAltitude, "m", "m", 1.0, 1000.0, true},
+      {"gnss_latitude", Q::kGnssLatitude, bus_signal::kGnssLatitude, "m", "m", kMetrePerMetre, 1000.0, true},
+      {"gnss_longitude", Q::kGnssLongitude, bus_signal::kGnssLongitude, "m", "m", kMetrePerMetre, 1000.0, true},
+      {"gnss_speed", Q::kGnssSpeed, bus_signal::kGnssSpeed, "kmh", "km/h", kKmhToMps, 36.0, true},
   }};
   return table;
 }
 
+bool is_gnss(Q q) { return q == Q::kGnssAltitude || q == Q::kGnssLatitude || q == Q::kGnssLongitude || q == Q::kGnssSpeed; }
+
+// The kinds of error every analog sensor has, each with its key, unit and range (the span's
+// multiple for the unit-bearing ones).
+std::vector<SensorOptionField> build_fields() {
+  std::vector<SensorOptionField> fields;
+  for (const SensorChannel& c : channels()) {
+    if (!c.analog) continue;
+    const std::string p = c.prefix, u = c.unit, shown = c.display;
+    const auto add = [&](std::string key, double SensorModel::*member, double si_per_unit, double lo, double hi,
+                         std::string unit) {
+      fields.push_back({p + "_" + key, c.quantity, member, si_per_unit, lo, hi, std::move(unit)});
+    };
+    add("sigma_" + u, &SensorModel::sigma, c.si_per_unit, 0.0, c.span, shown);
+    add("bias_" + u, &SensorModel::bias, c.si_per_unit, -c.span, c.span, shown);
+    add("drift_" + u + "_per_sqrt_s", &SensorModel::drift_per_sqrt_s, c.si_per_unit, 0.0, c.span, shown + "/√s");
+    add("scale_error_pct", &SensorModel::scale_error, kPercent, -50.0, 50.0, "%");
+    add("resolution_" + u, &SensorModel::resolution, c.si_per_unit, 0.0, c.span, shown);
+    add("latency_ms", &SensorModel::latency_s, 1.0 / kMsPerS, 0.0, 2000.0, "ms");
+    add("period_ms", &SensorModel::period_s, 1.0 / kMsPerS, 0.0, 10000.0, "ms");
+    add("outage_rate_per_h", &SensorModel::outage_rate_per_s, 1.0 / kSPerHour, 0.0, 3600.0, "1/h");
+    add("outage_mean_s", &SensorModel::outage_mean_s, 1.0, 0.0, 3600.0, "s");
+    if (c.quantity == Q::kLongitudinalAccel) add("misalignment_deg", &SensorModel::misalignment_rad, kDegToRad, -10.0, 10.0, "deg");
+  }
+  return fields;
+}
+
+// The presets. baseline: what the studies so far assumed, white noise at the level of series
+// sensors (0.02 m/s wheel speed, 1 rpm, 1 % torque, 1 N·m, 0.02 m/s² acceleration). production
+// and degraded add what series and worn or badly fitted sensors add; the values and their sources
+// are tabled in docs/can_bus.md.
+SensorOptions baseline() {
+  SensorOptions o = SensorOptions::preset("ideal");
+  o.preset_name = "baseline";
+  o.model(Q::kWheelSpeed).sigma = 0.02;
+  o.model(Q::kEngineSpeed).sigma = 1.0 * kRpmToRadPerS;
+  o.model(Q::kActualEngineTorque).sigma = 0.01;
+  o.model(Q::kMotorTorque).sigma = 1.0;
+  o.model(Q::kLongitudinalAccel).sigma = 0.02;
+  o.model(Q::kGnssAltitude).sigma = 2.0;
+  o.model(Q::kGnssLatitude).sigma = 2.0;
+  o.model(Q::kGnssLongitude).sigma = 2.0;
+  o.model(Q::kGnssSpeed).sigma = 0.1 * kKmhToMps;
+  for (const Q q : {Q::kGnssAltitude, Q::kGnssLatitude, Q::kGnssLongitude, Q::kGnssSpeed}) o.model(q).period_s = 1.0;
+  return o;
+}
+
+// Worse by `factor`: production's errors scaled, as a sensor with wear and a poor fit has them.
+SensorOptions field_sensors(const std::string& name, double factor) {
+  SensorOptions o = baseline();
+  o.preset_name = name;
+  const auto set = [&](Q q, SensorModel m) {
+    m.sigma *= factor;
+    m.bias *= factor;
+    m.drift_per_sqrt_s *= factor;
+    m.scale_error *= factor;
+    m.misalignment_rad *= factor;
+    m.outage_rate_per_s *= factor;
+    o.model(q) = m;
+  };
+  //   sigma, bias, drift, scale, resolution, latency, period, misalignment, outage rate, outage mean
+  set(Q::kWheelSpeed, {0.02, 0.0, 0.0, 0.01, 0.0, 0.02, 0.0, 0.0, 0.0, 0.0});
+  set(Q::kVehicleSpeed, {0.0, 0.0, 0.0, 0.01, 0.0, 0.02, 0.0, 0.0, 0.0, 0.0});
+  set(Q::kEngineSpeed, {1.0 * kRpmToRadPerS, 0.0, 0.0, 0.0, 0.0, 0.01, 0.0, 0.0, 0.0, 0.0});
+  set(Q::kActualEngineTorque, {0.01, 0.01, 0.0005, 0.03, 0.0, 0.02, 0.0, 0.0, 0.0, 0.0});
+  set(Q::kNominalFrictionTorque, {0.0, 0.01, 0.0, 0.05, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0});
+  set(Q::kMotorTorque, {1.0, 0.0, 0.0, 0.02, 0.0, 0.005, 0.0, 0.0, 0.0, 0.0});
+  set(Q::kLongitudinalAccel, {0.02, 0.02, 0.0005, 0.01, 0.0, 0.01, 0.0, 0.25 * kDegToRad, 0.0, 0.0});
+  set(Q::kAcceleratorPedal, {0.0, 0.0, 0.0, 0.0, 0.0, 0.01, 0.0, 0.0, 0.0, 0.0});
+  const double outage_rate = 2.0 / kSPerHour, outage_mean = 30.0;
+  set(Q::kGnssAltitude, {3.0, 0.0, 0.3, 0.0, 0.0, 0.1, 1.0, 0.0, outage_rate, outage_mean});
+  set(Q::kGnssLatitude, {2.0, 0.0, 0.1, 0.0, 0.0, 0.1, 1.0, 0.0, outage_rate, outage_mean});
+  set(Q::kGnssLongitude, {2.0, 0.0, 0.1, 0.0, 0.0, 0.1, 1.0, 0.0, outage_rate, outage_mean});
+  set(Q::kGnssSpeed, {0.2 * kKmhToMps, 0.0, 0.0, 0.0, 0.0, 0.1, 1.0, 0.0, outage_rate, outage_mean});
+  return o;
+}
+
+// A GNSS error of e metres in the units of the signal at the truth: degrees for latitude and
+// longitude, as given for the rest.
+double error_in_signal_units(Q q, double error, const TruthSample& truth) {
+  if (q == Q::kGnssLatitude) return error / kEarthRadiusM / kDegToRad;
+  if (q == Q::kGnssLongitude) return error / (kEarthRadiusM * std::cos(truth.latitude_deg * kDegToRad)) / kDegToRad;
+  return error;
+}
+
+double quantised(double x, double step) { return step > 0.0 ? step * std::round(x / step) : x; }
+
+// The device whose outages a sensor shares: one receiver for every GNSS signal.
+std::string outage_stream(Q q, SignalName signal) {
+  return is_gnss(q) ? std::string("sensor.gnss.outage") : "sensor." + std::string(signal.name) + ".outage";
+}
+
 }  // namespace
 
-const std::array<SensorOptionField, 8>& sensor_option_fields() {
-  static const std::array<SensorOptionField, 8> fields = {{
-      {"wheel_speed_sigma_kmh", &SensorOptions::wheel_speed_sigma_mps, kKmhToMps, 0.0, 36.0, "km/h"},
-      {"wheel_speed_bias_kmh", &SensorOptions::wheel_speed_bias_mps, kKmhToMps, -36.0, 36.0, "km/h"},
-      {"engine_speed_sigma_rpm", &SensorOptions::engine_speed_sigma_radps, kRpmToRadPerS, 0.0, 1000.0, "rpm"},
-      {"actual_torque_sigma_pct", &SensorOptions::actual_torque_sigma, kPercent, 0.0, 50.0, "%"},
-      {"actual_torque_bias_pct", &SensorOptions::actual_torque_bias, kPercent, -50.0, 50.0, "%"},
-      {"accelerator_pedal_sigma_pct", &SensorOptions::accelerator_pedal_sigma, kPercent, 0.0, 50.0, "%"},
-      {"motor_torque_sigma_nm", &SensorOptions::motor_torque_sigma_nm, 1.0, 0.0, 1000.0, "N·m"},
-      {"longitudinal_accel_sigma_mps2", &SensorOptions::longitudinal_accel_sigma_mps2, 1.0, 0.0, 10.0, "m/s²"},
-  }};
+const std::vector<std::string>& SensorOptions::preset_names() {
+  static const std::vector<std::string> names = {"baseline", "ideal", "production", "degraded"};
+  return names;
+}
+
+SensorOptions SensorOptions::preset(const std::string& name) {
+  if (name == "ideal") {
+    SensorOptions o{Empty{}};
+    o.preset_name = "ideal";
+    return o;
+  }
+  if (name == "baseline") return baseline();
+  if (name == "production") return field_sensors("production", 1.0);
+  if (name == "degraded") return field_sensors("degraded", 3.0);
+  std::string known;
+  for (const std::string& n : preset_names()) known += (known.empty() ? "" : ", ") + n;
+  throw InputError("unknown sensor preset '" + name + "'; known presets: " + known);
+}
+
+const std::vector<SensorOptionField>& sensor_option_fields() {
+  static const std::vector<SensorOptionField> fields = build_fields();
   return fields;
 }
 
 double sensor_option_file_value(const SensorOptions& options, const SensorOptionField& field) {
-  return exact_in_units(options.*field.member, field.si_per_unit);
+  return exact_in_units(options.model(field.quantity).*field.member, field.si_per_unit);
 }
 
 void SensorOptions::validate() const {
   for (const SensorOptionField& f : sensor_option_fields()) {
-    require_in(std::string("sensors.") + f.key, sensor_option_file_value(*this, f), Interval::closed(f.lo, f.hi));
+    require_in("sensors." + f.key, sensor_option_file_value(*this, f), Interval::closed(f.lo, f.hi));
   }
 }
 
@@ -66,50 +190,116 @@ void SensorCalibration::validate() const {
   require_in("calibration.speed_per_motor_speed", speed_per_motor_speed, Interval::closed(0.0, 10.0));
 }
 
+void TruthHistory::push(const TruthSample& truth) {
+  WB_CHECK(samples_.empty() || truth.t_s >= samples_.back().t_s, "truth pushed out of time order");
+  samples_.push_back(truth);
+  // keep one sample at or before the horizon, so that every time within it interpolates
+  while (samples_.size() > 2 && samples_[1].t_s <= truth.t_s - horizon_s_) samples_.pop_front();
+}
+
+TruthSample TruthHistory::at(double t_s) const {
+  WB_CHECK(!samples_.empty(), "no truth recorded yet");
+  if (t_s <= samples_.front().t_s) return interpolate_truth(samples_.front(), samples_.front(), t_s);
+  // the newest sample at or after t: frames are asked for near the end, so search from there
+  std::size_t i = samples_.size() - 1;
+  while (i > 0 && samples_[i - 1].t_s >= t_s) --i;
+  if (i == 0 || samples_[i].t_s < t_s) return interpolate_truth(samples_[i], samples_[i], t_s);
+  return interpolate_truth(samples_[i - 1], samples_[i], t_s);
+}
+
 Sensors::Sensors(const SignalSet& signals, const SensorOptions& options, const SensorCalibration& calibration,
                  std::uint64_t run_seed)
-    : options_(options),
-      calibration_(calibration),
-      wheel_speed_noise_(run_seed, stream_name(bus_signal::kWheelSpeed)),
-      engine_speed_noise_(run_seed, stream_name(bus_signal::kEngineSpeed)),
-      actual_torque_noise_(run_seed, stream_name(bus_signal::kActualEngineTorque)),
-      accelerator_pedal_noise_(run_seed, stream_name(bus_signal::kAcceleratorPedal)),
-      motor_torque_noise_(run_seed, stream_name(bus_signal::kMotorTorque)),
-      accel_noise_(run_seed, stream_name(bus_signal::kLongitudinalAccel)) {
+    : options_(options), calibration_(calibration) {
   options_.validate();
   calibration_.validate();
   for (std::size_t i = 0; i < signals.size(); ++i) {
-    const auto& table = quantities();
-    const auto it = std::find_if(table.begin(), table.end(), [&](const auto& q) { return q.first.name == signals.name(i); });
+    const auto& table = channels();
+    const auto it = std::find_if(table.begin(), table.end(), [&](const SensorChannel& c) { return c.signal.name == signals.name(i); });
     WB_CHECK(it != table.end(), "no sensor measures signal '" + signals.name(i) + "'");
-    quantity_.push_back(it->second);
+    WB_CHECK(it->quantity != Q::kActualEngineTorque || calibration_.reference_torque_nm > 0.0,
+             "a percent torque signal needs a reference torque");
+    const std::string stream = "sensor." + signals.name(i);
+    Channel c{it->quantity,
+              options_.model(it->quantity),
+              RandomStream(run_seed, stream),
+              RandomStream(run_seed, stream + ".drift"),
+              RandomStream(run_seed, outage_stream(it->quantity, it->signal))};
+    c.outage_start_s = c.outage_end_s = -1.0;  // the first outage is drawn at the first sample
+    channels_.push_back(std::move(c));
   }
 }
 
-double Sensors::measure(std::size_t signal, const TruthSample& truth) {
-  switch (quantity_[signal]) {
-    case Quantity::kWheelSpeed:
-      return truth.wheel_speed_radps * calibration_.wheel_radius_m + options_.wheel_speed_bias_mps +
-             wheel_speed_noise_.normal(options_.wheel_speed_sigma_mps);
-    case Quantity::kVehicleSpeed: return truth.engine_speed_radps * calibration_.speed_per_motor_speed;
-    case Quantity::kEngineSpeed:
-      return truth.engine_speed_radps + engine_speed_noise_.normal(options_.engine_speed_sigma_radps);
-    case Quantity::kActualEngineTorque:
-      return (truth.engine_torque_nm + truth.engine_friction_torque_nm) / calibration_.reference_torque_nm +
-             options_.actual_torque_bias + actual_torque_noise_.normal(options_.actual_torque_sigma);
-    case Quantity::kNominalFrictionTorque:
-      return truth.engine_friction_torque_nm / calibration_.reference_torque_nm;
-    case Quantity::kMotorTorque:
-      return truth.engine_torque_nm + truth.engine_friction_torque_nm + motor_torque_noise_.normal(options_.motor_torque_sigma_nm);
-    case Quantity::kLongitudinalAccel:
-      return truth.specific_force_mps2 + accel_noise_.normal(options_.longitudinal_accel_sigma_mps2);
-    case Quantity::kAcceleratorPedal:
-      return truth.accelerator_pedal + accelerator_pedal_noise_.normal(options_.accelerator_pedal_sigma);
-    case Quantity::kBrakeSwitch: return truth.brake_applied ? 1.0 : 0.0;
-    case Quantity::kClutchSwitch: return truth.clutch_depressed ? 1.0 : 0.0;
-    case Quantity::kCurrentGear: return static_cast<double>(truth.gear);
+double Sensors::horizon_s() const {
+  double h = 0.0;
+  for (const Channel& c : channels_) h = std::max(h, c.model.latency_s + c.model.period_s);
+  return h;
+}
+
+double Sensors::ideal(SensorQuantity q, const TruthSample& truth, const SensorModel& model) const {
+  switch (q) {
+    case Q::kWheelSpeed: return truth.wheel_speed_radps * calibration_.wheel_radius_m;
+    case Q::kVehicleSpeed: return truth.engine_speed_radps * calibration_.speed_per_motor_speed;
+    case Q::kEngineSpeed: return truth.engine_speed_radps;
+    case Q::kActualEngineTorque:
+      return (truth.engine_torque_nm + truth.engine_friction_torque_nm) / calibration_.reference_torque_nm;
+    case Q::kNominalFrictionTorque: return truth.engine_friction_torque_nm / calibration_.reference_torque_nm;
+    case Q::kMotorTorque: return truth.engine_torque_nm + truth.engine_friction_torque_nm;
+    case Q::kLongitudinalAccel:
+      if (model.misalignment_rad == 0.0) return truth.specific_force_mps2;
+      return truth.specific_force_mps2 * std::cos(model.misalignment_rad) +
+             kGravity * std::cos(truth.grade_rad) * std::sin(model.misalignment_rad);
+    case Q::kAcceleratorPedal: return truth.accelerator_pedal;
+    case Q::kBrakeSwitch: return truth.brake_applied ? 1.0 : 0.0;
+    case Q::kClutchSwitch: return truth.clutch_depressed ? 1.0 : 0.0;
+    case Q::kCurrentGear: return static_cast<double>(truth.gear);
+    case Q::kGnssAltitude: return truth.elevation_m;
+    case Q::kGnssLatitude: return truth.latitude_deg;
+    case Q::kGnssLongitude: return truth.longitude_deg;
+    case Q::kGnssSpeed: return truth.speed_mps;
   }
   WB_CHECK(false, "sensor quantity out of range");
+}
+
+bool Sensors::in_outage(Channel& c, double t_s) {
+  const SensorModel& m = c.model;
+  if (m.outage_rate_per_s <= 0.0 || m.outage_mean_s <= 0.0) return false;
+  const auto exponential = [&](double mean) { return -mean * std::log1p(-c.outage.uniform()); };
+  if (c.outage_start_s < 0.0) {
+    c.outage_start_s = t_s + exponential(1.0 / m.outage_rate_per_s);
+    c.outage_end_s = c.outage_start_s + exponential(m.outage_mean_s);
+  }
+  while (t_s >= c.outage_end_s) {  // past that outage: draw the next
+    c.outage_start_s = c.outage_end_s + exponential(1.0 / m.outage_rate_per_s);
+    c.outage_end_s = c.outage_start_s + exponential(m.outage_mean_s);
+  }
+  return t_s >= c.outage_start_s;
+}
+
+double Sensors::sample(Channel& c, double t_s, const TruthHistory& history) {
+  const SensorModel& m = c.model;
+  const TruthSample truth = history.at(t_s);
+  if (m.drift_per_sqrt_s > 0.0) {
+    if (c.drift_t_s >= 0.0) c.drift_value += m.drift_per_sqrt_s * std::sqrt(t_s - c.drift_t_s) * c.drift.normal();
+    c.drift_t_s = t_s;
+  }
+  const double x = ideal(c.quantity, truth, m);
+  const double scaled = m.scale_error == 0.0 ? x : (1.0 + m.scale_error) * x;
+  const double error = m.bias + c.drift_value + c.noise.normal(m.sigma);
+  return quantised(scaled + error_in_signal_units(c.quantity, error, truth), m.resolution);
+}
+
+double Sensors::measure(std::size_t signal, double t_s, const TruthHistory& truth) {
+  Channel& c = channels_[signal];
+  const SensorModel& m = c.model;
+  const double seen_s = t_s - m.latency_s;
+  if (in_outage(c, seen_s)) return std::numeric_limits<double>::quiet_NaN();
+  if (m.period_s <= 0.0) return sample(c, seen_s, truth);
+  const auto k = static_cast<long long>(std::floor(seen_s / m.period_s));
+  if (k != c.sample_k) {
+    c.sample_k = k;
+    c.held = sample(c, std::max(0.0, static_cast<double>(k) * m.period_s), truth);
+  }
+  return c.held;
 }
 
 }  // namespace wb

@@ -41,6 +41,10 @@ inline constexpr SignalName kMotorTorque{"motor_torque", "N*m"};        ///< tra
 inline constexpr SignalName kVehicleSpeed{"vehicle_speed", "m/s"};      ///< vehicle speed computed from the motor speed
 /// longitudinal acceleration from the brake ECU: specific force along the body [m/s²]
 inline constexpr SignalName kLongitudinalAccel{"longitudinal_accel", "m/s^2"};
+inline constexpr SignalName kGnssAltitude{"gnss_altitude", "m"};     ///< GNSS altitude (SPN 580)
+inline constexpr SignalName kGnssLatitude{"gnss_latitude", "deg"};   ///< GNSS latitude, north positive (SPN 584)
+inline constexpr SignalName kGnssLongitude{"gnss_longitude", "deg"}; ///< GNSS longitude, east positive (SPN 585)
+inline constexpr SignalName kGnssSpeed{"gnss_speed", "m/s"};         ///< navigation-based vehicle speed (SPN 517)
 }  // namespace bus_signal
 
 /// The signals one bus carries, numbered in the order they were added.

@@ -15,6 +15,9 @@ TruthSample interpolate_truth(const TruthSample& a, const TruthSample& b, double
   out.wheel_speed_radps = lerp(a.wheel_speed_radps, b.wheel_speed_radps);
   out.mass_kg = lerp(a.mass_kg, b.mass_kg);
   out.grade_rad = lerp(a.grade_rad, b.grade_rad);
+  out.elevation_m = lerp(a.elevation_m, b.elevation_m);
+  out.latitude_deg = lerp(a.latitude_deg, b.latitude_deg);
+  out.longitude_deg = lerp(a.longitude_deg, b.longitude_deg);
   out.engine_speed_radps = lerp(a.engine_speed_radps, b.engine_speed_radps);
   out.engine_torque_nm = lerp(a.engine_torque_nm, b.engine_torque_nm);
   out.engine_friction_torque_nm = lerp(a.engine_friction_torque_nm, b.engine_friction_torque_nm);

@@ -21,6 +21,9 @@ struct TruthSample {
   double wheel_speed_radps = 0.0;       ///< driven wheels' (or sprockets') angular speed [rad/s]
   double mass_kg = 0.0;                 ///< true total vehicle mass [kg]
   double grade_rad = 0.0;               ///< road grade angle at the vehicle, positive uphill [rad]
+  double elevation_m = 0.0;             ///< height of the road under the vehicle above its start [m]
+  double latitude_deg = 0.0;            ///< where the vehicle is on the earth [deg], north positive
+  double longitude_deg = 0.0;           ///< [deg], east positive
   double engine_speed_radps = 0.0;      ///< crankshaft or rotor speed [rad/s]
   double engine_torque_nm = 0.0;        ///< net torque at the crank or rotor shaft, before accessories [N·m]
   double engine_friction_torque_nm = 0.0;  ///< what its controller adds when it reports (engine friction, motor losses) [N·m] ≥ 0

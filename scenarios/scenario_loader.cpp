@@ -357,9 +357,17 @@ void read_driver(TomlTable& t, ScenarioSpec& s) {
   d.hold_brake_demand = t.number_or("hold_brake_demand", d.hold_brake_demand, 0.0, 1.0, "");
 }
 
+// A preset (baseline unless named), then each key given overrides its value.
 void read_sensors(TomlTable& t, SensorOptions& o) {
+  if (t.has("preset")) {
+    try {
+      o = SensorOptions::preset(t.string("preset"));
+    } catch (const InputError& e) {
+      throw InputError(t.where("preset"), e.what());
+    }
+  }
   for (const SensorOptionField& f : sensor_option_fields()) {
-    if (t.has(f.key)) o.*f.member = t.number(f.key, f.lo, f.hi, f.unit) * f.si_per_unit;
+    if (t.has(f.key)) o.model(f.quantity).*f.member = t.number(f.key, f.lo, f.hi, f.unit) * f.si_per_unit;
   }
 }
 

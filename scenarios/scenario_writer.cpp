@@ -300,7 +300,7 @@ void write_resolved_scenario(std::ostream& out, const ScenarioSpec& s) {
   if (d.transmission != Transmission::kSingleSpeed) {
     for (auto&& [key, value] : shift_table(d.shifting)) driver.insert(key, value);
   }
-  toml::table sensors;
+  toml::table sensors{{"preset", s.sensors.preset_name}};
   for (const SensorOptionField& f : sensor_option_fields()) sensors.insert(f.key, sensor_option_file_value(s.sensors, f));
   const toml::table doc{
       {"scenario", toml::table{{"name", s.name},

@@ -43,19 +43,10 @@ class NamedSnapshot {
   SignalSnapshot values_;
 };
 
-/// A truck accelerating gently: every continuous quantity linear in time, so interpolation is exact.
-/// Sensor options with every noise off (biases stay 0): values are exact up to quantisation.
-inline SensorOptions noise_free() {
-  SensorOptions options;
-  options.wheel_speed_sigma_mps = 0.0;
-  options.engine_speed_sigma_radps = 0.0;
-  options.actual_torque_sigma = 0.0;
-  options.accelerator_pedal_sigma = 0.0;
-  options.motor_torque_sigma_nm = 0.0;
-  options.longitudinal_accel_sigma_mps2 = 0.0;
-  return options;
-}
+/// Sensors without any error: values are exact up to quantisation.
+inline SensorOptions noise_free() { return SensorOptions::preset("ideal"); }
 
+/// A truck accelerating gently: every continuous quantity linear in time, so interpolation is exact.
 inline TruthSample ramp_truth(double t_s) {
   TruthSample truth;
   truth.t_s = t_s;

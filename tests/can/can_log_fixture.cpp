@@ -39,11 +39,7 @@ int main(int argc, char** argv) {
   }
   try {
     const std::string dir = argv[1];
-    wb::SensorOptions sensors;
-    sensors.wheel_speed_sigma_mps = 0.0;
-    sensors.engine_speed_sigma_radps = 0.0;
-    sensors.actual_torque_sigma = 0.0;
-    sensors.accelerator_pedal_sigma = 0.0;
+    const wb::SensorOptions sensors = wb::test::noise_free();
     wb::BusOptions options = wb::test::truck_bus_options();
     for (wb::MessageTiming& t : options.messages) t.jitter_s = kJitterFraction * t.period_s;
     wb::CanBus bus = wb::test::truck_bus(options, sensors, kReferenceTorqueNm, kSeed);

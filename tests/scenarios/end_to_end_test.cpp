@@ -17,9 +17,9 @@ namespace wb {
 TEST_CASE("noise-free closed loop: rls_mff recovers mass within 0.5 % and grade within 0.05 degrees", "[end_to_end]") {
   ScenarioSpec s = load_scenario(test::library_dir() + "/truck_udds_hdv_textbook.toml");
   s.sensors = SensorOptions{};
-  s.sensors.wheel_speed_sigma_mps = 0.0;
-  s.sensors.engine_speed_sigma_radps = 0.0;
-  s.sensors.actual_torque_sigma = 0.0;
+  s.sensors.model(SensorQuantity::kWheelSpeed).sigma = 0.0;
+  s.sensors.model(SensorQuantity::kEngineSpeed).sigma = 0.0;
+  s.sensors.model(SensorQuantity::kActualEngineTorque).sigma = 0.0;
   s.metrics.score_after_s = 300.0;  // after five minutes of the heavy-duty UDDS (persistent excitation)
   for (const double payload : {0.0, 11000.0}) {
     for (const double grade_pct : {0.0, 4.0}) {

@@ -88,8 +88,8 @@ class EquationNoise {
       : vehicle_(vehicle), theta1_(1.0 / mass_kg) {
     const double T = options.regression.speed_period_s;
     const double q_v = 1.0 / 256.0 * kKmhToMps;
-    var_v_ = sensors.wheel_speed_sigma_mps * sensors.wheel_speed_sigma_mps + q_v * q_v / 12.0;
-    var_torque_ = sensors.actual_torque_sigma * sensors.actual_torque_sigma + 0.01 * 0.01 / 12.0;
+    var_v_ = sensors.model(SensorQuantity::kWheelSpeed).sigma * sensors.model(SensorQuantity::kWheelSpeed).sigma + q_v * q_v / 12.0;
+    var_torque_ = sensors.model(SensorQuantity::kActualEngineTorque).sigma * sensors.model(SensorQuantity::kActualEngineTorque).sigma + 0.01 * 0.01 / 12.0;
     LowPassFilter h(options.regression.filter_cutoff_hz, T), hd(options.regression.filter_cutoff_hz, T);
     h.reset(0.0);
     hd.reset(0.0);
@@ -200,13 +200,13 @@ TEST_CASE("rls_mff on the UDDS closed loop: the mass error spread over seeds mat
   ScenarioSpec scenario = load_scenario(test::library_dir() + "/truck_udds_hdv_textbook.toml");
   const NominalVehicle nominal = nominal_vehicle(scenario.vehicle);
   const SensorOptions noisy_sensors = scenario.sensors;
-  REQUIRE(noisy_sensors.wheel_speed_sigma_mps == 0.02);  // the defaults the derivation is about
-  REQUIRE(noisy_sensors.actual_torque_sigma == 0.01);
+  REQUIRE(noisy_sensors.model(SensorQuantity::kWheelSpeed).sigma == 0.02);  // the defaults the derivation is about
+  REQUIRE(noisy_sensors.model(SensorQuantity::kActualEngineTorque).sigma == 0.01);
 
   ScenarioSpec clean = scenario;
-  clean.sensors.wheel_speed_sigma_mps = 0.0;
-  clean.sensors.engine_speed_sigma_radps = 0.0;
-  clean.sensors.actual_torque_sigma = 0.0;
+  clean.sensors.model(SensorQuantity::kWheelSpeed).sigma = 0.0;
+  clean.sensors.model(SensorQuantity::kEngineSpeed).sigma = 0.0;
+  clean.sensors.model(SensorQuantity::kActualEngineTorque).sigma = 0.0;
   const RecordedRun floor_run = run_recorded(clean);
   const double m = floor_run.true_mass_kg;
   const EquationNoise noise(nominal, floor_run.options, noisy_sensors, m);

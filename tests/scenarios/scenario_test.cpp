@@ -82,9 +82,9 @@ TEST_CASE("an unmodelled accessory load reaches the estimator as a grade error",
   // gear for 40 N·m, i.e. 0.1° of grade for 18.5 t), which the fast grade term of rls_mff absorbs.
   // Both runs are noise-free on the textbook plant, so the difference is the mismatch alone.
   ScenarioSpec s = load_scenario(test::library_dir() + "/truck_udds_hdv_textbook.toml");
-  s.sensors.wheel_speed_sigma_mps = 0.0;
-  s.sensors.engine_speed_sigma_radps = 0.0;
-  s.sensors.actual_torque_sigma = 0.0;
+  s.sensors.model(SensorQuantity::kWheelSpeed).sigma = 0.0;
+  s.sensors.model(SensorQuantity::kEngineSpeed).sigma = 0.0;
+  s.sensors.model(SensorQuantity::kActualEngineTorque).sigma = 0.0;
   s.metrics.score_after_s = 300.0;
   const RunResult matched = run_closed_loop(s);
   s.truth.accessory_torque_nm = 40.0;

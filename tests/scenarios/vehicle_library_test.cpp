@@ -368,11 +368,11 @@ class MassBiasFromSamples {
 
 SensorOptions without_noise() {
   SensorOptions o;
-  o.wheel_speed_sigma_mps = 0.0;
-  o.engine_speed_sigma_radps = 0.0;
-  o.actual_torque_sigma = 0.0;
-  o.motor_torque_sigma_nm = 0.0;
-  o.longitudinal_accel_sigma_mps2 = 0.0;
+  o.model(SensorQuantity::kWheelSpeed).sigma = 0.0;
+  o.model(SensorQuantity::kEngineSpeed).sigma = 0.0;
+  o.model(SensorQuantity::kActualEngineTorque).sigma = 0.0;
+  o.model(SensorQuantity::kMotorTorque).sigma = 0.0;
+  o.model(SensorQuantity::kLongitudinalAccel).sigma = 0.0;
   return o;
 }
 
