@@ -15,8 +15,12 @@
 #include <thread>
 
 #include "apps/progress_printer.hpp"
+#include "can/dbc_reader.hpp"
+#include "can/log_file.hpp"
+#include "can/signal_table.hpp"
 #include "core/error.hpp"
 #include "core/interrupt.hpp"
+#include "core/staged_file.hpp"
 #include "estimators/estimator_registry.hpp"
 #include "montecarlo/study_directory.hpp"
 #include "scenarios/run_directory.hpp"
@@ -30,7 +34,7 @@ constexpr int kExitInput = 2;
 constexpr int kExitRuntime = 3;
 constexpr int kExitSignalBase = 128;  // the shell's convention: 130 for SIGINT, 143 for SIGTERM
 
-const std::vector<std::string> kCommands = {"run", "sweep", "list", "bench"};
+const std::vector<std::string> kCommands = {"run", "sweep", "list", "bench", "decode"};
 
 // The shipped library: WEIGHBRIDGE_LIBRARY if set, else the source tree's scenarios/library.
 std::string library_dir() {
@@ -152,6 +156,29 @@ int bench_command(const std::string& scenario_path, int repeats) {
   return kExitOk;
 }
 
+// The log's signals as CSV on stdout or in out_path (written whole or not at all); the log's bad
+// lines and their count on stderr.
+int decode_command(const std::string& log_path, const std::string& dbc_path, const std::string& source_address,
+                   const std::vector<std::string>& signals, const std::string& out_path) {
+  const wb::MessageCatalog catalog = wb::read_dbc_file(dbc_path);
+  const int sa = source_address.empty() ? wb::SignalTable::kAnySource : wb::parse_source_address(source_address);
+  wb::SignalTable table(catalog, signals, sa, dbc_path);
+  wb::LogFile log(log_path);
+  std::uint64_t rows = 0;
+  if (out_path.empty()) {
+    rows = wb::write_signal_csv(log, table, std::cout);
+    std::cout.flush();
+  } else {
+    wb::StagedFile out(out_path);
+    rows = wb::write_signal_csv(log, table, out.stream());
+    out.commit();
+  }
+  for (const wb::InputError& bad : log.reader().bad_lines()) fmt::print(stderr, "weighbridge: {}\n", bad.what());
+  if (!log.reader().skipped_summary().empty()) fmt::print(stderr, "weighbridge: {}\n", log.reader().skipped_summary());
+  if (!out_path.empty()) fmt::print("{} frames, {} rows -> {}\n", log.reader().frames(), rows, out_path);
+  return kExitOk;
+}
+
 // CLI11 answers an unknown word with "A subcommand is required": name the word and the commands.
 bool is_unknown_command(int argc, char** argv) {
   if (argc < 2 || argv[1][0] == '-') return false;
@@ -169,6 +196,8 @@ int main(int argc, char** argv) {
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   int repeats = 3;
   std::string bench_scenario = library_dir() + "/truck_highway_30min.toml";
+  std::string log_path, dbc_path, source_address, csv_path;
+  std::vector<std::string> signals;
 
   CLI::App* run = app.add_subcommand("run", "one closed-loop run of a scenario, with its traces");
   run->add_option("scenario", scenario_path, "scenario file (TOML)")->required();
@@ -187,6 +216,13 @@ int main(int argc, char** argv) {
   bench->add_option("scenario", bench_scenario, "scenario to time (default: the 30-minute loaded highway drive)");
   bench->add_option("--repeat", repeats, "timed runs")->check(CLI::Range(1, 1000));
 
+  CLI::App* decode = app.add_subcommand("decode", "a CAN log's signals through a DBC, as CSV (t_s, then one column per signal)");
+  decode->add_option("log", log_path, "candump or Vector ASC (.asc) log")->required();
+  decode->add_option("--dbc", dbc_path, "DBC file that describes the log's messages")->required();
+  decode->add_option("--source-address", source_address, "J1939 only: frames from this source address (decimal or 0x hex)");
+  decode->add_option("--signals", signals, "signals to show, by name or MESSAGE.SIGNAL (default: all)")->delimiter(',');
+  decode->add_option("-o,--output", csv_path, "CSV file (default: standard output)");
+
   if (is_unknown_command(argc, argv)) {
     fmt::print(stderr, "weighbridge: unknown command '{}'; the commands are {} (weighbridge --help)\n", argv[1],
                fmt::join(kCommands, ", "));
@@ -202,6 +238,7 @@ int main(int argc, char** argv) {
     if (*run) return run_command(scenario_path, out_dir);
     if (*sweep) return sweep_command(study_path, out_dir, threads);
     if (*list) return list_command(what);
+    if (*decode) return decode_command(log_path, dbc_path, source_address, signals, csv_path);
     return bench_command(bench_scenario, repeats);
   } catch (const wb::Interrupted& e) {
     fmt::print(stderr, "weighbridge: {}; nothing was written\n", e.what());

@@ -6,6 +6,8 @@ wb_library(wb_can
     can_bus.cpp
     can_decoder.cpp
     dbc_writer.cpp
+    dbc_reader.cpp
+    signal_table.cpp
     candump_log.cpp
     log_reader.cpp
     asc_log.cpp

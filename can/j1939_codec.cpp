@@ -1,8 +1,9 @@
 #include "can/j1939_codec.hpp"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
-
+#include <cstring>
 #include <string>
 
 #include "core/error.hpp"
@@ -34,6 +35,58 @@ std::uint64_t load(const std::array<std::uint8_t, 8>& data) {
   return word;
 }
 
+// The payload as one big-endian word: byte 0 is the most significant.
+std::uint64_t load_big_endian(const std::array<std::uint8_t, 8>& data) {
+  std::uint64_t word = 0;
+  for (const std::uint8_t byte : data) word = word << kByteBits | byte;
+  return word;
+}
+
+// A Motorola field's MSB as a bit index from the MSB of the big-endian word (byte 0's bit 7 is 0).
+int big_endian_index(int msb_bit) { return msb_bit / kByteBits * kByteBits + (kByteBits - 1 - msb_bit % kByteBits); }
+
+void check_motorola_field(int msb_bit, int bit_length) {
+  WB_CHECK(msb_bit >= 0 && msb_bit < kPayloadBits && bit_length > 0 &&
+               big_endian_index(msb_bit) + bit_length <= kPayloadBits,
+           "field outside the 8-byte payload");
+}
+
+// A plain integer field's raw value for a number of steps: saturated to what the field holds.
+std::uint64_t integer_raw(const SignalSpec& signal, double steps) {
+  const int n = signal.bit_length;
+  const double lowest = signal.is_signed ? -std::ldexp(1.0, n - 1) : 0.0;
+  const double beyond = std::ldexp(1.0, signal.is_signed ? n - 1 : n);  // first value it cannot hold
+  const double held = std::clamp(steps, lowest, std::nextafter(beyond, 0.0));
+  const std::uint64_t raw = signal.is_signed ? static_cast<std::uint64_t>(static_cast<std::int64_t>(held))
+                                             : static_cast<std::uint64_t>(held);
+  return raw & all_ones(n);  // two's complement in the field
+}
+
+// A float field's raw bits for a value: a double, or a single saturated to the largest finite one.
+std::uint64_t float_raw(ValueType type, double value) {
+  if (type == ValueType::kFloat64) {
+    std::uint64_t raw = 0;
+    std::memcpy(&raw, &value, sizeof raw);
+    return raw;
+  }
+  const float single = static_cast<float>(std::isfinite(value) ? std::clamp(value, -double{FLT_MAX}, double{FLT_MAX}) : value);
+  std::uint32_t raw = 0;
+  std::memcpy(&raw, &single, sizeof raw);
+  return raw;
+}
+
+double float_value(ValueType type, std::uint64_t raw) {
+  if (type == ValueType::kFloat64) {
+    double value = 0.0;
+    std::memcpy(&value, &raw, sizeof value);
+    return value;
+  }
+  const auto bits = static_cast<std::uint32_t>(raw);
+  float single = 0.0f;
+  std::memcpy(&single, &bits, sizeof single);
+  return single;
+}
+
 }  // namespace
 
 std::uint64_t raw_valid_max(int bit_length) {
@@ -57,10 +110,10 @@ std::uint64_t raw_error(int bit_length) {
 
 std::uint64_t encode_raw(const SignalSpec& signal, double physical) {
   if (signal.coding == SignalCoding::kPlain) {
+    const double ranged = signal.min < signal.max ? std::clamp(physical, signal.min, signal.max) : physical;
+    if (signal.value_type != ValueType::kInteger) return float_raw(signal.value_type, (ranged - signal.offset) / signal.factor);
     WB_CHECK(!std::isnan(physical), "plain signal '" + signal.name + "' has no not-available code");
-    const double steps = std::floor((std::clamp(physical, signal.min, signal.max) - signal.offset) / signal.factor + 0.5);
-    const auto value = static_cast<std::int64_t>(steps);
-    return static_cast<std::uint64_t>(value) & all_ones(signal.bit_length);  // two's complement in the field
+    return integer_raw(signal, std::floor((ranged - signal.offset) / signal.factor + 0.5));
   }
   if (std::isnan(physical)) return raw_not_available(signal.bit_length);
   const double clamped = std::clamp(physical, signal.min, signal.max);
@@ -71,10 +124,9 @@ std::uint64_t encode_raw(const SignalSpec& signal, double physical) {
 
 double decode_raw(const SignalSpec& signal, std::uint64_t raw) {
   if (signal.coding == SignalCoding::kPlain) {
-    const std::uint64_t sign_bit = std::uint64_t{1} << (signal.bit_length - 1);
-    const double value = signal.is_signed && (raw & sign_bit) != 0
-                             ? -static_cast<double>((~raw & all_ones(signal.bit_length)) + 1)
-                             : static_cast<double>(raw);
+    const double value = signal.value_type != ValueType::kInteger ? float_value(signal.value_type, raw)
+                         : signal.is_signed                       ? static_cast<double>(sign_extend(raw, signal.bit_length))
+                                                                  : static_cast<double>(raw);
     return signal.offset + signal.factor * value;
   }
   if (raw > raw_valid_max(signal.bit_length)) return std::nan("");
@@ -97,6 +149,51 @@ std::uint64_t unpack_bits(const std::array<std::uint8_t, 8>& data, int start_bit
   WB_CHECK(start_bit >= 0 && bit_length > 0 && start_bit + bit_length <= kPayloadBits,
            "field outside the 8-byte payload");
   return load(data) >> start_bit & all_ones(bit_length);
+}
+
+void pack_bits_motorola(std::array<std::uint8_t, 8>& data, int msb_bit, int bit_length, std::uint64_t raw) {
+  check_motorola_field(msb_bit, bit_length);
+  const std::uint64_t mask = all_ones(bit_length);
+  WB_CHECK((raw & ~mask) == 0, "raw value wider than its field");
+  const int shift = kPayloadBits - big_endian_index(msb_bit) - bit_length;
+  std::uint64_t word = load_big_endian(data);
+  word = (word & ~(mask << shift)) | raw << shift;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    data[i] = static_cast<std::uint8_t>(word >> (kByteBits * (data.size() - 1 - i)));
+  }
+}
+
+std::uint64_t unpack_bits_motorola(const std::array<std::uint8_t, 8>& data, int msb_bit, int bit_length) {
+  check_motorola_field(msb_bit, bit_length);
+  return load_big_endian(data) >> (kPayloadBits - big_endian_index(msb_bit) - bit_length) & all_ones(bit_length);
+}
+
+bool field_fits(const SignalSpec& signal, int payload_bytes) {
+  const int payload_bits = payload_bytes * kByteBits;
+  if (signal.bit_length <= 0 || signal.start_bit < 0 || signal.start_bit >= kPayloadBits) return false;
+  const int first = signal.byte_order == ByteOrder::kIntel ? signal.start_bit : big_endian_index(signal.start_bit);
+  return first + signal.bit_length <= payload_bits;
+}
+
+void pack_signal(std::array<std::uint8_t, 8>& data, const SignalSpec& signal, std::uint64_t raw) {
+  if (signal.byte_order == ByteOrder::kIntel) {
+    pack_bits(data, signal.start_bit, signal.bit_length, raw);
+  } else {
+    pack_bits_motorola(data, signal.start_bit, signal.bit_length, raw);
+  }
+}
+
+std::uint64_t unpack_signal(const std::array<std::uint8_t, 8>& data, const SignalSpec& signal) {
+  return signal.byte_order == ByteOrder::kIntel ? unpack_bits(data, signal.start_bit, signal.bit_length)
+                                                : unpack_bits_motorola(data, signal.start_bit, signal.bit_length);
+}
+
+std::int64_t sign_extend(std::uint64_t raw, int bit_length) {
+  WB_CHECK(bit_length > 0 && bit_length <= kPayloadBits, "a field is 1 to 64 bits");
+  const std::uint64_t sign_bit = std::uint64_t{1} << (bit_length - 1);
+  const std::uint64_t field = raw & all_ones(bit_length);
+  // (field ^ sign) − sign is the two's complement value without a signed shift or overflow.
+  return static_cast<std::int64_t>((field ^ sign_bit) - sign_bit);
 }
 
 }  // namespace wb

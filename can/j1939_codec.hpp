@@ -1,9 +1,11 @@
 #pragma once
 /// @file
-/// Encoding of one signal's field, J1939-71 or plain, and Intel (little-endian) bit packing in an
-/// 8-byte payload. Physical values are in the catalog's unit; the callers convert to and from SI.
-/// A plain field (SignalCoding::kPlain) takes every raw value, two's complement when signed: the
-/// physical value is saturated to [min, max] and rounded; there is no not-available code.
+/// Encoding of one signal's field, J1939-71 or plain, and bit packing in an 8-byte payload, Intel
+/// (little-endian) or Motorola (big-endian, with a DBC's start-bit convention). Physical values are
+/// in the catalog's unit; the callers convert to and from SI.
+/// A plain field (SignalCoding::kPlain) takes every raw value, two's complement when signed, or an
+/// IEEE float (ValueType): the physical value is saturated to [min, max] when min < max (a DBC's
+/// [0|0] gives no range) and to what the field holds, and rounded; there is no not-available code.
 ///
 /// Raw codes (J1939-71 §5.1.4), for a field of n bits:
 /// - n a multiple of 8: valid 0 .. 0xFA then all 0xFF bytes (1 byte 0..0xFA, 2 bytes 0..0xFAFF);
@@ -41,5 +43,25 @@ void pack_bits(std::array<std::uint8_t, 8>& data, int start_bit, int bit_length,
 
 /// Reads bits [start_bit, start_bit + bit_length) of data, Intel order.
 std::uint64_t unpack_bits(const std::array<std::uint8_t, 8>& data, int start_bit, int bit_length);
+
+/// Writes raw into a Motorola field whose most significant bit is DBC bit msb_bit (bit b of byte
+/// k is 8k + b); the field runs from there towards bit 0 of that byte and on into the next byte's
+/// bit 7. Bits of raw above bit_length must be zero.
+void pack_bits_motorola(std::array<std::uint8_t, 8>& data, int msb_bit, int bit_length, std::uint64_t raw);
+
+/// Reads the Motorola field whose most significant bit is DBC bit msb_bit.
+std::uint64_t unpack_bits_motorola(const std::array<std::uint8_t, 8>& data, int msb_bit, int bit_length);
+
+/// True when the signal's field, in its byte order, lies inside the first payload_bytes bytes.
+bool field_fits(const SignalSpec& signal, int payload_bytes);
+
+/// Writes the raw field of `signal` into data, in the signal's byte order.
+void pack_signal(std::array<std::uint8_t, 8>& data, const SignalSpec& signal, std::uint64_t raw);
+
+/// Reads the raw field of `signal` from data, in the signal's byte order.
+std::uint64_t unpack_signal(const std::array<std::uint8_t, 8>& data, const SignalSpec& signal);
+
+/// The low bit_length bits of raw as a two's complement number.
+std::int64_t sign_extend(std::uint64_t raw, int bit_length);
 
 }  // namespace wb

@@ -6,6 +6,7 @@
 #include <map>
 #include <utility>
 
+#include "can/j1939_codec.hpp"
 #include "core/error.hpp"
 #include "core/units.hpp"
 
@@ -159,9 +160,11 @@ MessageCatalog::MessageCatalog(std::string name, bool j1939, std::vector<Message
     : name_(std::move(name)), j1939_(j1939), messages_(std::move(messages)) {
   for (const MessageSpec& m : messages_) {
     WB_CHECK(m.extended ? m.can_id <= 0x1FFFFFFFu : m.can_id <= 0x7FFu, "message '" + m.name + "': identifier out of range");
-    WB_CHECK(!j1939_ || (m.pgn >> 8 & 0xFF) >= kPdu2FirstPf, "message '" + m.name + "': J1939 catalog PGNs are PDU2");
+    // PDU1 messages (a DBC's) match by the PGN without their destination byte, as pgn_of_can_id gives it.
+    WB_CHECK(!j1939_ || !m.extended || m.pgn == pgn_of_can_id(m.can_id), "message '" + m.name + "': PGN is not its identifier's");
+    WB_CHECK(m.dlc >= 0 && m.dlc <= 8, "message '" + m.name + "': DLC outside 0..8");
     for (const SignalSpec& s : m.signals) {
-      WB_CHECK(s.start_bit >= 0 && s.bit_length > 0 && s.start_bit + s.bit_length <= 64, "signal '" + s.name + "' outside the payload");
+      WB_CHECK(s.bit_length <= 64 && field_fits(s, m.dlc), "signal '" + s.name + "' outside the payload");
     }
   }
 }
@@ -170,8 +173,9 @@ std::size_t MessageCatalog::find(std::uint32_t can_id, bool extended) const {
   for (std::size_t i = 0; i < messages_.size(); ++i) {
     const MessageSpec& m = messages_[i];
     if (m.extended != extended) continue;
-    // J1939: the same PGN from any source address (and any destination, for PDU1).
-    if (j1939_ ? pgn_of_can_id(can_id) == m.pgn : can_id == m.can_id) return i;
+    // J1939: the same PGN from any source address (and any destination, for PDU1); an 11-bit
+    // message in a J1939 DBC has no PGN and matches its identifier.
+    if (j1939_ && extended ? pgn_of_can_id(can_id) == m.pgn : can_id == m.can_id) return i;
   }
   return kNone;
 }

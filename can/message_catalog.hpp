@@ -11,6 +11,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,26 @@ namespace wb {
 enum class SignalCoding {
   kJ1939,  ///< unsigned, valid up to 0xFA.. (0xFE.. error, 0xFF.. not available), J1939-71 §5.1.4
   kPlain,  ///< every raw value valid, two's complement when signed; no not-available code
+};
+
+/// The order of a field's bits in the payload, as a DBC's `@1` and `@0` say.
+enum class ByteOrder {
+  kIntel,     ///< little-endian (`@1`): start_bit is the field's LSB, bits counted up from byte 0's bit 0
+  kMotorola,  ///< big-endian (`@0`): start_bit is the field's MSB in DBC numbering (bit b of byte k is 8k + b)
+};
+
+/// What a field's raw bits hold, as a DBC's SIG_VALTYPE_ says.
+enum class ValueType {
+  kInteger,  ///< an integer, two's complement when signed
+  kFloat32,  ///< an IEEE 754 single (SIG_VALTYPE_ 1, 32 bits)
+  kFloat64,  ///< an IEEE 754 double (SIG_VALTYPE_ 2, 64 bits)
+};
+
+/// A signal's part in a multiplexed message (DBC `M` and `m<n>`).
+enum class Multiplexing {
+  kNone,         ///< always present
+  kMultiplexor,  ///< `M`: its value says which multiplexed signals the frame carries
+  kMultiplexed,  ///< `m<n>`: present only when the multiplexor's raw value is multiplexer_value
 };
 
 /// One signal inside a message.
@@ -40,6 +61,12 @@ struct SignalSpec {
   SignalId id = SignalId::kCount;  ///< the decoded signal it feeds
   double to_si = 1.0;      ///< SI value = physical × to_si (rpm → rad/s, km/h → m/s, % → fraction)
   std::array<std::string, 2> state_names{};  ///< names of states 0 and 1 for a state signal
+  ByteOrder byte_order = ByteOrder::kIntel;  ///< how start_bit and the field's bits are counted
+  ValueType value_type = ValueType::kInteger;  ///< integer or IEEE float raw bits
+  Multiplexing multiplexing = Multiplexing::kNone;  ///< its part in a multiplexed message
+  std::int64_t multiplexer_value = 0;  ///< the multiplexor's raw value that carries it (kMultiplexed only)
+  std::map<std::int64_t, std::string> value_names;  ///< a DBC's VAL_: raw value → its name
+  std::vector<std::string> receivers;  ///< DBC nodes that read it (none for Vector__XXX)
 };
 
 /// One message and how it is sent by default.
@@ -51,8 +78,9 @@ struct MessageSpec {
   bool extended = true;      ///< 29-bit identifier
   std::uint32_t pgn = 0;     ///< J1939 parameter group number (0 for a proprietary message)
   std::string transmitter;   ///< DBC node name of the sending ECU
-  double period_s = 0.1;     ///< default transmission period [s]
+  double period_s = 0.1;     ///< default transmission period [s]; 0 when a DBC gives no GenMsgCycleTime
   std::vector<SignalSpec> signals;  ///< its signals
+  int dlc = 8;               ///< payload bytes, as a DBC's BO_ line gives them
 };
 
 /// A vehicle's message catalog.

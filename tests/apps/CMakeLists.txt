@@ -16,3 +16,8 @@ add_test(NAME python_yardstick_is_the_same_model
          COMMAND sh -c "\"$1\" run \"$2\" -o \"$3\" && /usr/bin/python3 \"$4\" \"$2\" --against \"$3\"" check
                  $<TARGET_FILE:weighbridge> ${PROJECT_SOURCE_DIR}/scenarios/library/truck_udds_hdv_textbook.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/yardstick_run ${PROJECT_SOURCE_DIR}/bench/python/yardstick.py)
+# `weighbridge decode` of a small log through the hand-written DBC (big-endian, multiplexed, float,
+# value tables), every value against canmatrix's decoding of the same frames.
+add_test(NAME decode_cross_checked_by_canmatrix
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_decode_with_canmatrix.py $<TARGET_FILE:weighbridge>
+                 ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/fuzz_dbc/user_features.dbc ${CMAKE_CURRENT_BINARY_DIR}/decode_work)

@@ -63,7 +63,17 @@ def study(pattern, replacement):
     return {"study.toml": sub(STUDY, pattern, replacement)}
 
 
+# A log and a DBC for `decode` (given only to its cases).
+DBC = 'VERSION ""\n\nBO_ 100 ENGINE: 8 ECU1\n SG_ Speed : 0|16@1+ (0.125,0) [0|8191.875] "rpm" Vector__XXX\n'
+LOG = "(0.000000) can0 064#401F000000000000\n"
+
+
+def decode_files(dbc_pattern=None, replacement=None):
+    return {"bus.log": LOG, "bus.dbc": sub(DBC, dbc_pattern, replacement) if dbc_pattern else DBC}
+
+
 RUN = ["run", "scenario.toml", "-o", "out"]
+DECODE = ["decode", "bus.log", "--dbc", "bus.dbc"]
 SWEEP = ["sweep", "study.toml", "-o", "out"]
 S, V, C, T = r"scenario\.toml:\d+:\d+: ", r"vehicle\.toml:\d+:\d+: ", r"cycle\.csv:\d+:\d+: ", r"study\.toml:\d+:\d+: "
 
@@ -199,7 +209,25 @@ CASES = [
     ("a scenario given to sweep", {}, ["sweep", "scenario.toml", "-o", "out"], S + r"key 'study'|missing key 'study'"),
     ("a bad base scenario of a study", scenario(r"^grade_pct = 2.0", "grade_pct = 99"), SWEEP, S + r"key 'road\.grade_pct': 99 is outside"),
     # --- the command line
-    ("unknown command", {}, ["fly"], r"unknown command 'fly'; the commands are run, sweep, list, bench"),
+    # --- decode: the DBC, the log and the options
+    ("decode with a missing DBC", {"bus.log": LOG}, DECODE, r"cannot open the DBC file 'bus\.dbc'"),
+    ("decode with a DBC syntax error", decode_files(r"ENGINE: 8", "ENGINE 8"), DECODE, r"bus\.dbc:3:16: expected ':', found '8'"),
+    ("decode with a signal outside the DLC", decode_files(r"0\|16@1\+", "56|16@1+"), DECODE,
+     r"bus\.dbc:4:14: signal 'Speed': bits 56\|16@1 lie outside message 'ENGINE''s 8 bytes"),
+    ("decode with binary garbage for a DBC", {"bus.log": LOG, "bus.dbc": "\x00\x01BO_"}, DECODE,
+     r"bus\.dbc:1:1: expected a DBC keyword .*, found '\\x00'"),
+    ("decode of a missing log", decode_files(), ["decode", "none.log", "--dbc", "bus.dbc"], r"none\.log: cannot open the log for reading"),
+    ("decode of an unknown signal", decode_files(), DECODE + ["--signals", "Sped"],
+     r"--signals: 'bus\.dbc' has no signal 'Sped'; the nearest are Speed"),
+    ("decode from a bad source address", decode_files(), DECODE + ["--source-address", "0x1FF"],
+     r"--source-address: expected a J1939 source address 0\.\.253 \(decimal or 0x hex\), found '0x1FF'"),
+    ("decode from a source address of a DBC that is not J1939", decode_files(), DECODE + ["--source-address", "3"],
+     r"--source-address: 'bus\.dbc' is not a J1939 DBC"),
+    ("decode into a directory", decode_files(), DECODE + ["-o", "."], r"output path '\.' is a directory; expected a file name"),
+    ("decode into a missing folder", decode_files(), DECODE + ["-o", "no/such.csv"], r"cannot write the output file 'no/such\.csv'"),
+    ("decode without a DBC", decode_files(), ["decode", "bus.log"], r"--dbc is required", False),
+    # --- the command line
+    ("unknown command", {}, ["fly"], r"unknown command 'fly'; the commands are run, sweep, list, bench, decode"),
     ("run without -o", {}, ["run", "scenario.toml"], r"--output is required", False),
     ("run without a scenario", {}, ["run", "-o", "out"], r"scenario is required", False),
     ("zero threads", {}, ["sweep", "study.toml", "-o", "out", "--threads", "0"], r"--threads: Value 0 not in range", False),

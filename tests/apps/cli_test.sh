@@ -47,6 +47,11 @@ cmp -s "$work/sweep1/runs.csv" "$work/sweep2/runs.csv" || fail "runs.csv differs
 cmp -s "$work/sweep1/summary.csv" "$work/sweep2/summary.csv" || fail "summary.csv differs between 1 and 2 threads"
 [ "$(wc -l < "$work/sweep1/runs.csv")" -eq 28 ] || fail "runs.csv should have 27 rows and a header"
 
+# decode reads a run's own log through its own DBC: one row per EEC1 frame, from the engine (SA 0).
+expect_exit 0 "decode" "$wb" decode "$work/run/bus.log" --dbc "$work/run/bus.dbc" --signals EngineSpeed --source-address 0x00 -o "$work/speed.csv"
+[ "$(head -1 "$work/speed.csv")" = "t_s,EEC1.EngineSpeed [rpm]" ] || fail "decode header: $(head -1 "$work/speed.csv")"
+[ "$(grep -c " 0CF00400#" "$work/run/bus.log")" -eq "$(($(wc -l < "$work/speed.csv") - 1))" ] || fail "decode: not one row per EEC1 frame"
+
 # (Bad input of every kind is the catalogue's job: tests/apps/bad_inputs.py.)
 expect_exit 0 "run into an earlier run" "$wb" run "$lib/truck_udds_hdv.toml" -o "$work/run"
 
