@@ -10,7 +10,6 @@ namespace wb {
 
 namespace {
 
-constexpr int kByteBits = 8;
 constexpr std::uint32_t kSourceAddressMask = 0xFF;  // low byte of a 29-bit J1939 identifier
 constexpr int kNoSource = -1;
 
@@ -64,8 +63,8 @@ void CanDecoder::decode(const CanFrame& frame, SignalSnapshot& out) {
   bool refused = false;
   for (const SignalSpec& signal : message.signals) {
     if (signal.index == SignalSet::kAbsent) continue;  // a field no estimator reads
-    if (signal.start_bit + signal.bit_length > kByteBits * frame.dlc) continue;
-    const double physical = decode_raw(signal, unpack_bits(frame.data, signal.start_bit, signal.bit_length));
+    if (!frame_carries(frame, message, signal)) continue;
+    const double physical = decode_raw(signal, unpack_signal(frame.data, signal));
     const bool valid = !std::isnan(physical);
     if (catalog_.j1939()) {
       if (!accepts(message, signal, sa, valid)) {

@@ -82,7 +82,8 @@ class CanDecoder {
   /// kCatalogSender on a catalog that is not J1939.
   explicit CanDecoder(const MessageCatalog& catalog, const DecoderOptions& options = {});
   /// Sets every catalog signal the frame carries in out, stamped with frame.t_s, by the source
-  /// address rule above. A signal whose field lies past the frame's dlc is left as it was.
+  /// address rule above. A signal whose field lies past the frame's dlc, or a multiplexed one its
+  /// multiplexor does not select, is left as it was.
   void decode(const CanFrame& frame, SignalSnapshot& out);
 
   /// Frames ignored so far: identifiers the catalog does not have.
