@@ -23,6 +23,7 @@
 #include "core/staged_file.hpp"
 #include "estimators/estimator_registry.hpp"
 #include "montecarlo/study_directory.hpp"
+#include "scenarios/replay.hpp"
 #include "scenarios/run_directory.hpp"
 #include "scenarios/scenario_loader.hpp"
 
@@ -34,7 +35,7 @@ constexpr int kExitInput = 2;
 constexpr int kExitRuntime = 3;
 constexpr int kExitSignalBase = 128;  // the shell's convention: 130 for SIGINT, 143 for SIGTERM
 
-const std::vector<std::string> kCommands = {"run", "sweep", "list", "bench", "decode"};
+const std::vector<std::string> kCommands = {"run", "sweep", "list", "bench", "decode", "replay"};
 
 // The shipped library: WEIGHBRIDGE_LIBRARY if set, else the source tree's scenarios/library.
 std::string library_dir() {
@@ -179,6 +180,28 @@ int decode_command(const std::string& log_path, const std::string& dbc_path, con
   return kExitOk;
 }
 
+// A vehicle by its library name (vehicles/NAME.toml) or as a path to its file.
+std::string vehicle_file(const std::string& name) {
+  const bool path = name.find('/') != std::string::npos || (name.size() > 5 && name.compare(name.size() - 5, 5, ".toml") == 0);
+  return path ? name : library_dir() + "/vehicles/" + name + ".toml";
+}
+
+// The estimators on a recorded log: estimates.csv and metrics.json in out_dir; the log's bad
+// lines and their count on stderr.
+int replay_command(wb::ReplayOptions options, const std::string& out_dir) {
+  options.vehicle_path = vehicle_file(options.vehicle_path);
+  const wb::ReplayResult r = wb::replay_to_directory(options, out_dir);
+  for (const wb::InputError& bad : r.bad_lines) fmt::print(stderr, "weighbridge: {}\n", bad.what());
+  if (r.skipped_lines > 0) fmt::print(stderr, "weighbridge: {} bad lines skipped in {}\n", r.skipped_lines, options.log_path);
+  fmt::print("replay {}: {} frames ({} of identifiers the DBC does not have), {:.1f} s -> {}\n", options.log_path, r.frames,
+             r.unknown_frames, r.duration_s, out_dir);
+  for (std::size_t i = 0; i < r.metrics.size(); ++i) {
+    fmt::print("  {}: final mass error {} %, RMS {} %\n", r.estimator_names[i], metric_text(r.metrics[i].final_mass_error_pct, "{:+.2f}"),
+               metric_text(r.metrics[i].rms_mass_error_pct, "{:.2f}"));
+  }
+  return kExitOk;
+}
+
 // CLI11 answers an unknown word with "A subcommand is required": name the word and the commands.
 bool is_unknown_command(int argc, char** argv) {
   if (argc < 2 || argv[1][0] == '-') return false;
@@ -223,6 +246,22 @@ int main(int argc, char** argv) {
   decode->add_option("--signals", signals, "signals to show, by name or MESSAGE.SIGNAL (default: all)")->delimiter(',');
   decode->add_option("-o,--output", csv_path, "CSV file (default: standard output)");
 
+  wb::ReplayOptions replay_options;
+  double true_mass_kg = 0.0;
+  CLI::App* replay = app.add_subcommand("replay", "the estimators on a recorded CAN log, with a DBC and a map of its signals");
+  replay->add_option("log", replay_options.log_path, "candump or Vector ASC (.asc) log")->required();
+  replay->add_option("--dbc", replay_options.dbc_path, "DBC file that describes the log's messages")->required();
+  replay->add_option("--map", replay_options.map_path, "map file: which log signal feeds each estimator input")->required();
+  replay->add_option("--vehicle", replay_options.vehicle_path, "the nominal vehicle: a library name or a vehicle file")->required();
+  replay->add_option("--estimator", replay_options.estimators, "estimator types, with their default options");
+  replay->add_option("--estimators", replay_options.estimators_path,
+                     "a TOML file of [[estimator]] tables with options (a scenario file will do)");
+  replay->add_option("-o,--output", out_dir, "output directory (replaced when the replay completes)")->required();
+  replay->add_option("--true-mass-kg", true_mass_kg, "the weighbridge ticket: scores the estimates in metrics.json");
+  replay->add_option("--tick-s", replay_options.tick_s, "the estimates are read every tick [s] (default 0.01)");
+  replay->add_option("--trace-period-s", replay_options.trace_period_s, "estimates.csv rows every [s] (default 0.1)");
+  replay->add_option("--score-after-s", replay_options.score_after_s, "the scored window starts this long after the log [s]");
+
   if (is_unknown_command(argc, argv)) {
     fmt::print(stderr, "weighbridge: unknown command '{}'; the commands are {} (weighbridge --help)\n", argv[1],
                fmt::join(kCommands, ", "));
@@ -239,6 +278,10 @@ int main(int argc, char** argv) {
     if (*sweep) return sweep_command(study_path, out_dir, threads);
     if (*list) return list_command(what);
     if (*decode) return decode_command(log_path, dbc_path, source_address, signals, csv_path);
+    if (*replay) {
+      if (replay->count("--true-mass-kg") > 0) replay_options.true_mass_kg = true_mass_kg;
+      return replay_command(replay_options, out_dir);
+    }
     return bench_command(bench_scenario, repeats);
   } catch (const wb::Interrupted& e) {
     fmt::print(stderr, "weighbridge: {}; nothing was written\n", e.what());

@@ -1,6 +1,7 @@
 #include "can/can_bus.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <fmt/format.h>
 
@@ -15,6 +16,7 @@ namespace {
 constexpr double kMaxPeriodS = 10.0;
 constexpr std::uint8_t kNotAvailableByte = 0xFF;
 constexpr std::uint8_t kClassicDlc = 8;
+constexpr double kMicrosecondsPerS = 1e6;
 
 }  // namespace
 
@@ -93,7 +95,7 @@ void CanBus::emit(const TruthSample& before, const TruthSample& after, std::vect
 
 void CanBus::encode(std::size_t m, double t_s, CanFrame& frame) {
   const MessageSpec& message = catalog_.messages()[m];
-  frame.t_s = t_s;
+  frame.t_s = std::round(t_s * kMicrosecondsPerS) / kMicrosecondsPerS;  // the bus's clock, as a logger stamps it
   frame.id = message.can_id;
   frame.extended = message.extended;
   frame.dlc = kClassicDlc;

@@ -5,7 +5,8 @@
 /// catalog.
 ///
 /// Input per tick: the truth at the tick's start and end. Output: the frames on the bus in
-/// (before.t_s, after.t_s], in time order, each stamped with its exact time (not the tick's).
+/// (before.t_s, after.t_s], in time order, each stamped with its own time (not the tick's) to the
+/// microsecond, as SocketCAN and candump stamp them (so a log holds the times exactly).
 /// Frame k of message m is nominally at t = k·period_m + phase_m, moved by a uniform jitter in
 /// ±jitter_m (stream "bus.jitter") and lost with probability drop_m (stream "bus.drop"); its
 /// signals come from Sensors at interpolate_truth(before, after, t). Bytes carrying no signal are

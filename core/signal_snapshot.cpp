@@ -6,6 +6,14 @@ namespace wb {
 
 const SignalValue SignalSnapshot::kNeverReceived{};
 
+const std::vector<SignalName>& bus_signal::all() {
+  static const std::vector<SignalName> names = {kWheelSpeed,   kEngineSpeed,       kActualEngineTorque, kNominalFrictionTorque,
+                                                kAcceleratorPedal, kBrakeSwitch,   kClutchSwitch,       kCurrentGear,
+                                                kMotorTorque,  kVehicleSpeed,      kLongitudinalAccel,  kGnssAltitude,
+                                                kGnssLatitude, kGnssLongitude,     kGnssSpeed};
+  return names;
+}
+
 std::size_t SignalSet::add(SignalName signal) {
   for (std::size_t i = 0; i < names_.size(); ++i) {
     if (names_[i] != signal.name) continue;

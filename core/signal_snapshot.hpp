@@ -45,6 +45,8 @@ inline constexpr SignalName kGnssAltitude{"gnss_altitude", "m"};     ///< GNSS a
 inline constexpr SignalName kGnssLatitude{"gnss_latitude", "deg"};   ///< GNSS latitude, north positive (SPN 584)
 inline constexpr SignalName kGnssLongitude{"gnss_longitude", "deg"}; ///< GNSS longitude, east positive (SPN 585)
 inline constexpr SignalName kGnssSpeed{"gnss_speed", "m/s"};         ///< navigation-based vehicle speed (SPN 517)
+/// Every one of them, in the order above.
+const std::vector<SignalName>& all();
 }  // namespace bus_signal
 
 /// The signals one bus carries, numbered in the order they were added.

@@ -6,7 +6,6 @@
 #include <memory>
 
 #include "can/can_bus.hpp"
-#include "can/can_decoder.hpp"
 #include "core/error.hpp"
 #include "core/interrupt.hpp"
 #include "core/units.hpp"
@@ -33,19 +32,7 @@ void write_truth_row(std::ostream& out, const TruthSample& s, double target_mps)
   out.write(b.data(), static_cast<std::streamsize>(b.size()));
 }
 
-// A fixed-point number, or NaN spelled as MATLAB, pandas and numpy read it.
-std::string fixed_or_nan(double value, int decimals) {
-  return std::isfinite(value) ? fmt::format("{:.{}f}", value, decimals) : "NaN";
-}
-
-void write_estimate_row(std::ostream& out, double t_s, const std::string& name, const Estimate& e) {
-  fmt::memory_buffer b;
-  fmt::format_to(std::back_inserter(b), "{:.3f},{},{},{},{}\n", t_s, name, fixed_or_nan(e.mass_kg, 2),
-                 fixed_or_nan(e.grade_rad, 7), e.valid ? 1 : 0);
-  out.write(b.data(), static_cast<std::streamsize>(b.size()));
-}
-
-// The header lines of truth.csv and estimates.csv (docs/outputs.md lists the columns).
+// The header line of truth.csv (docs/outputs.md lists the columns).
 std::string truth_csv_header() {
   return "t_s,distance_m,speed_mps,accel_mps2,mass_kg,grade_rad,engine_speed_rpm,engine_torque_nm,gear,"
          "accelerator_pedal,brake_demand,clutch_depressed,brake_applied,target_speed_mps,"
@@ -53,7 +40,6 @@ std::string truth_csv_header() {
          "regen_force_n,friction_brake_force_n,coupling_force_n,driveline_engaged\n";
 }
 
-std::string estimates_csv_header() { return "t_s,estimator,mass_kg,grade_rad,valid\n"; }
 
 }  // namespace
 
@@ -94,17 +80,10 @@ RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
   SpeedProfileDriver driver(scenario.driver, *scenario.cycle);
   const MessageCatalog& catalog = message_catalog(scenario.vehicle.catalog);
   CanBus bus(catalog, scenario.bus, scenario.sensors, sensor_calibration(nominal), scenario.seed);
-  CanDecoder decoder(catalog);
-  SignalSnapshot snapshot(catalog.signals().size());
-  std::vector<std::unique_ptr<Estimator>> estimators;
-  std::vector<MetricsAccumulator> accumulators;
+  EstimatorBank bank(catalog, DecoderOptions{}, scenario.estimators, nominal, scenario.metrics);
   RunResult result;
   result.true_mass_kg = truth_params.total_mass_kg();
-  for (const EstimatorSpec& e : scenario.estimators) {
-    estimators.push_back(make_estimator(e.type, e.name, e.options, nominal, catalog.signals()));
-    accumulators.emplace_back(scenario.metrics);
-    result.estimator_names.push_back(e.name);
-  }
+  result.estimator_names = bank.names();
   if (sinks.truth_csv) *sinks.truth_csv << truth_csv_header();
   if (sinks.estimates_csv) *sinks.estimates_csv << estimates_csv_header();
 
@@ -113,6 +92,7 @@ RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
   const long trace_every = std::max(1L, std::lround(scenario.trace_period_s / dt));
   const long progress_every = std::max(1L, std::lround(sinks.progress_period_s / dt));
   std::vector<CanFrame> frames;
+  std::size_t done = 0;  // frames of `frames` already given to the estimators
   TruthSample before = plant.truth();
   double sum_sq_speed_error = 0.0;
   try {
@@ -122,28 +102,23 @@ RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
       const Controls controls = driver.calc_controls(make_driver_view(plant, before), dt);
       plant.advance(controls, t_end);
       const TruthSample after = plant.truth();
-      frames.clear();
+      frames.erase(frames.begin(), frames.begin() + static_cast<std::ptrdiff_t>(done));
       bus.emit(before, after, frames);
-      for (const CanFrame& f : frames) {
-        decoder.decode(f, snapshot);
+      // A frame stamped (to the bus's microsecond) past the tick's end waits for the next tick, as
+      // a replay of the log sorts it.
+      done = 0;
+      for (; done < frames.size() && frames[done].t_s <= t_end; ++done) {
+        const CanFrame& f = frames[done];
         if (sinks.bus_log) sinks.bus_log->write(f);
-        // Every frame reaches the estimators before the next can overwrite it, whatever the tick.
-        for (std::size_t i = 0; i < estimators.size(); ++i) {
-          estimators[i]->update(f.t_s, snapshot);
-          if (sinks.after_update) sinks.after_update(i, *estimators[i], snapshot);
-        }
+        bank.on_frame(f, sinks.after_update);
       }
-      result.frames += frames.size();
+      result.frames += done;
       const double target_mps = driver.target_speed_mps(t_end);
       sum_sq_speed_error += (after.speed_mps - target_mps) * (after.speed_mps - target_mps);
       result.max_speed_lag_mps = std::max(result.max_speed_lag_mps, target_mps - after.speed_mps);
       const bool trace = (k + 1) % trace_every == 0;
       if (trace && sinks.truth_csv) write_truth_row(*sinks.truth_csv, after, target_mps);
-      for (std::size_t i = 0; i < estimators.size(); ++i) {
-        const Estimate e = estimators[i]->estimate();
-        accumulators[i].add(after, e);
-        if (trace && sinks.estimates_csv) write_estimate_row(*sinks.estimates_csv, t_end, estimators[i]->name(), e);
-      }
+      bank.on_tick(t_end, after, trace ? sinks.estimates_csv : nullptr);
       before = after;
       result.simulated_s = t_end;
       if (sinks.progress && ((k + 1) % progress_every == 0 || k + 1 == ticks)) sinks.progress(t_end, scenario.duration_s);
@@ -159,10 +134,8 @@ RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
   result.driving.cycle_distance_m = scenario.cycle->distance_m(result.simulated_s);
   result.driving.startable_grade_pct = grade_rad_to_pct(calc_startable_grade_rad(truth_params));
   result.driving.start_grade_pct = grade_rad_to_pct(road.grade_rad(0.0));
-  for (const MetricsAccumulator& a : accumulators) {
-    result.metrics.push_back(a.result());
-    add_driving_context(result.metrics.back(), result.driving);
-  }
+  result.metrics = bank.metrics();
+  for (EstimatorMetrics& m : result.metrics) add_driving_context(m, result.driving);
   return result;
 }
 

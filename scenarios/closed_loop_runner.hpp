@@ -22,13 +22,11 @@
 #include "can/candump_log.hpp"
 #include "drivers/speed_profile_driver.hpp"
 #include "plant/plant.hpp"
+#include "scenarios/estimator_bank.hpp"
 #include "scenarios/run_metrics.hpp"
 #include "scenarios/scenario.hpp"
 
 namespace wb {
-
-/// Called after each update of estimator `index` (scenario order), with the snapshot it read.
-using EstimatorObserver = std::function<void(std::size_t index, const Estimator& estimator, const SignalSnapshot& signals)>;
 
 /// Told the simulated time every progress_period_s of simulated time (and at the end).
 using RunProgress = std::function<void(double simulated_s, double duration_s)>;

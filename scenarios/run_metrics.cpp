@@ -33,7 +33,7 @@ void MetricsAccumulator::add(const TruthSample& truth, const Estimate& estimate)
   ++valid_;
   sum_sq_mass_ += error_pct * error_pct;
   if (std::abs(error_pct) <= 10.0) ++within_10_;
-  if (std::isfinite(estimate.grade_rad)) {
+  if (std::isfinite(estimate.grade_rad) && std::isfinite(truth.grade_rad)) {  // a replay may have no grade reference
     const double grade_error_deg = (estimate.grade_rad - truth.grade_rad) / kDegToRad;
     sum_sq_grade_ += grade_error_deg * grade_error_deg;
     ++grade_count_;

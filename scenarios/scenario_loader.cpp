@@ -416,12 +416,44 @@ EstimatorSpec read_estimator(TomlTable& t, const VehicleModel& vehicle) {
   return e;
 }
 
+// The [[estimator]] tables of `root`, each name once.
+std::vector<EstimatorSpec> read_estimators(TomlTable& root, const VehicleModel& vehicle) {
+  std::vector<EstimatorSpec> specs;
+  for (TomlTable& t : root.tables("estimator")) {
+    specs.push_back(read_estimator(t, vehicle));
+    for (std::size_t i = 0; i + 1 < specs.size(); ++i) {
+      if (specs[i].name == specs.back().name) {
+        throw InputError(t.where("name"), "estimator name '" + specs.back().name + "' is used twice; give each a distinct name");
+      }
+    }
+    t.finish();
+  }
+  return specs;
+}
+
 }  // namespace
+
+std::vector<EstimatorSpec> load_estimators(const std::string& path, const VehicleModel& vehicle) {
+  const toml::table doc = parse_toml_file(path);
+  TomlTable root(doc, path, "");
+  std::vector<EstimatorSpec> specs = read_estimators(root, vehicle);
+  if (specs.empty()) throw InputError(root.where(""), "no [[estimator]] table");
+  return specs;
+}
 
 std::string resolve_path(const std::string& file, const std::string& path) {
   const std::filesystem::path p(path);
   if (p.is_absolute()) return path;
   return (std::filesystem::path(file).parent_path() / p).lexically_normal().string();
+}
+
+VehicleModel load_vehicle(const std::string& path, const SourceLocation& referenced_from) {
+  const toml::table doc = parse_toml_file(path, referenced_from);
+  TomlTable file_root(doc, path, "");
+  TomlTable vehicle = file_root.table("vehicle");
+  VehicleModel model = read_vehicle(vehicle);
+  file_root.finish();
+  return model;
 }
 
 VehicleModel read_vehicle(TomlTable& v) {
@@ -563,14 +595,7 @@ ScenarioSpec read_scenario(TomlTable& root) {
     if (t.has("vehicle") == root.has("vehicle")) {
       throw InputError(t.where(""), "give the vehicle either as 'scenario.vehicle = \"file.toml\"' or as an inline [vehicle] table, once");
     }
-    if (t.has("vehicle")) {
-      const std::string path = resolve_path(t.file(), t.string("vehicle"));
-      const toml::table doc = parse_toml_file(path, t.where("vehicle"));
-      TomlTable file_root(doc, path, "");
-      TomlTable vehicle = file_root.table("vehicle");
-      s.vehicle = read_vehicle(vehicle);
-      file_root.finish();
-    }
+    if (t.has("vehicle")) s.vehicle = load_vehicle(resolve_path(t.file(), t.string("vehicle")), t.where("vehicle"));
   });
   if (auto v = root.table_if("vehicle")) s.vehicle = read_vehicle(*v);
   if (s.fidelity == Fidelity::kMultibody && !s.vehicle.params.has_multibody_geometry()) {
@@ -601,15 +626,7 @@ ScenarioSpec read_scenario(TomlTable& root) {
   const MessageCatalog& catalog = message_catalog(s.vehicle.catalog);
   s.bus = BusOptions::defaults(catalog);
   read_optional_table(root, "bus", [&](TomlTable& t) { read_bus(t, catalog, s.bus); });
-  for (TomlTable& t : root.tables("estimator")) {
-    s.estimators.push_back(read_estimator(t, s.vehicle));
-    for (std::size_t i = 0; i + 1 < s.estimators.size(); ++i) {
-      if (s.estimators[i].name == s.estimators.back().name) {
-        throw InputError(t.where("name"), "estimator name '" + s.estimators.back().name + "' is used twice; give each a distinct name");
-      }
-    }
-    t.finish();
-  }
+  s.estimators = read_estimators(root, s.vehicle);
   if (s.estimators.empty()) throw InputError(root.where(""), "no [[estimator]] given; a scenario needs at least one");
   read_optional_table(root, "metrics", [&](TomlTable& t) {
     s.metrics.score_after_s = t.number_or("score_after_s", s.metrics.score_after_s, 0.0, s.duration_s - s.tick_s, "s");

@@ -17,6 +17,12 @@ ScenarioSpec load_scenario(const std::string& path);
 ScenarioSpec read_scenario(TomlTable& root);
 /// Reads the `vehicle` table of a vehicle file or of a scenario that inlines its vehicle.
 VehicleModel read_vehicle(TomlTable& vehicle);
+/// Reads the vehicle file at `path` (its [vehicle] table); `referenced_from` names where the path
+/// came from in messages (empty for a command-line argument).
+VehicleModel load_vehicle(const std::string& path, const SourceLocation& referenced_from = {});
+/// The [[estimator]] tables of the TOML file at `path` (a scenario file, or one that holds only
+/// them; its other tables are not read), checked for `vehicle`.
+std::vector<EstimatorSpec> load_estimators(const std::string& path, const VehicleModel& vehicle);
 /// Fills what the driver believes of the vehicle (mass with its payload, resistances, gear ratios)
 /// from the scenario's vehicle and payload; a study calls it again when it changes the payload.
 void fill_driver_beliefs(ScenarioSpec& scenario);

@@ -72,6 +72,11 @@ SourceLocation TomlTable::where(const std::string& key) const {
   return location_of(*table_, file_, key.empty() ? prefix_ : path_of(key));
 }
 
+bool TomlTable::holds_string(const std::string& key) const {
+  const toml::node* node = table_->get(key);
+  return node != nullptr && node->is_string();
+}
+
 bool TomlTable::has(const std::string& key) { return lookup(key) != nullptr; }
 
 

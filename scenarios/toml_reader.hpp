@@ -52,6 +52,8 @@ class TomlTable {
   std::vector<TomlTable> tables(const std::string& key);
   /// True when the key is present; the key counts as accepted here.
   bool has(const std::string& key);
+  /// True when the key is present and holds a string (for a key that takes a number or a word).
+  bool holds_string(const std::string& key) const;
   /// Throws InputError for the first key present but never looked up, listing the accepted keys.
   void finish() const;
 

@@ -898,7 +898,8 @@ class CanBus:
                 steps = math.floor((clamp(physical, sig.min, sig.max) - sig.offset) / sig.factor + 0.5)
                 raw = min(max(steps, 0), sig.valid_max)
             word = (word & ~(sig.mask << sig.start)) | raw << sig.start
-        return x.t, message.can_id, word.to_bytes(8, "little")
+        # stamped to the bus's microsecond, as a logger stamps it (std::round: half away from zero)
+        return round_half_away(x.t * 1e6) / 1e6, message.can_id, word.to_bytes(8, "little")
 
 
 class Snapshot:
@@ -1312,6 +1313,7 @@ def run(spec, trace=None):
     ticks = round(spec["duration_s"] / dt)
     trace_every = max(1, round(0.1 / dt))
     frames = []
+    done = 0  # frames of `frames` already given to the estimator
     n_frames = 0
     sum_sq_speed = 0.0
     before = plant.truth()
@@ -1324,20 +1326,23 @@ def run(spec, trace=None):
         # 2. the plant advances to t + dt with the controls held
         plant.advance(pedal, brake, clutch, gear, t_end)
         after = plant.truth()
-        # 3.-4. every frame due in (t, t + dt], decoded, and the estimator updated after each
-        frames.clear()
+        # 3.-4. every frame due in (t, t + dt], decoded, and the estimator updated after each; one
+        # stamped past t + dt waits for the next tick
+        del frames[:done]
         bus.emit(before, after, frames)
-        for f in frames:
-            decoder.decode(f, snap)
+        done = 0
+        while done < len(frames) and frames[done][0] <= t_end:
+            decoder.decode(frames[done], snap)
             estimator.update(snap)
-        n_frames += len(frames)
+            done += 1
+        n_frames += done
         # 5.-6. the estimate at t + dt against the truth
         target = cycle(t_end)
         sum_sq_speed += (after.v - target) * (after.v - target)
         metrics.add(t_end, estimator)
         if trace is not None:  # every frame, and speed and estimate at the trace period
             traced = (k + 1) % trace_every == 0
-            trace.append((t_end if traced else None, after.v, estimator.mass, list(frames)))
+            trace.append((t_end if traced else None, after.v, estimator.mass, list(frames[:done])))
         before = after
     return {"simulated_s": ticks * dt, "frames": n_frames, "steps": plant.steps, "events": plant.events,
             "rhs": plant.rhs, "mass_kg": estimator.mass, "valid": estimator.valid,
