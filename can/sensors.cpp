@@ -14,7 +14,6 @@ namespace wb {
 namespace {
 
 constexpr double kMaxReferenceTorqueNm = 100000.0;
-constexpr double kEarthRadiusM = 6371000.0;  // mean radius: GNSS errors of metres in degrees
 constexpr double kMsPerS = 1000.0;
 constexpr double kSPerHour = 3600.0;
 using Q = SensorQuantity;

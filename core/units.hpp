@@ -21,6 +21,8 @@ inline constexpr double kKmhToMps = 1.0 / 3.6;
 inline constexpr double kDegToRad = kPi / 180.0;
 /// percent → fraction.
 inline constexpr double kPercent = 0.01;
+/// The earth's mean radius [m]: the spherical earth of GNSS errors and of a road's track.
+inline constexpr double kEarthRadiusM = 6371000.0;
 
 /// The shortest decimal in file units that converts back into exactly `si` through `to_si` (the
 /// loader's conversion), so a file written from SI values reads back to the same run and still reads

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// The road as functions of distance along it: grade and surface. Curvature, position and wind
-/// are added beside them as later models need them.
+/// The road as functions of distance along it: grade and surface, and its place on the earth (the
+/// latitude and longitude of its start and its heading; road_profiles/road_track.hpp). Curvature
+/// and wind are added beside them as later models need them.
 ///
 /// Grade θ is the road angle, positive uphill [rad]; a file gives it in percent (100·tan θ).
 
@@ -11,6 +12,17 @@
 #include "road_profiles/surface.hpp"
 
 namespace wb {
+
+/// Where a road lies on the earth: its start and the heading it runs along (straight: no
+/// curvature yet). Degrees, as a map gives them. The default is Munich, Marienplatz (48.137° N,
+/// 11.575° E), heading east.
+struct RoadPlace {
+  double start_latitude_deg = 48.137;   ///< latitude of the road at s = 0 [deg], north positive, [−85, 85]
+  double start_longitude_deg = 11.575;  ///< longitude of the road at s = 0 [deg], east positive, [−180, 180]
+  double heading_deg = 90.0;            ///< the road's direction, clockwise from true north [deg], [0, 360)
+  /// Throws InputError naming the field, its value and its range when one is out of its range or NaN.
+  void validate() const;
+};
 
 /// A road: grade against distance, piecewise linear between breakpoints, constant past the ends;
 /// one surface all along (asphalt unless it says otherwise).
@@ -28,11 +40,16 @@ class Road {
   const std::vector<double>& grade_breakpoints_m() const { return grade_.x(); }
   /// The surface at distance s.
   const Surface& surface(double /*distance_m*/) const { return surface_; }
+  /// Where it lies on the earth.
+  const RoadPlace& place() const { return place_; }
+  /// The same road placed at `place` (validated).
+  Road with_place(const RoadPlace& place) const;
 
  private:
   Road(LinearTable grade, Surface surface) : grade_(std::move(grade)), surface_(std::move(surface)) {}
   LinearTable grade_;
   Surface surface_;
+  RoadPlace place_;
 };
 
 /// Grade angle [rad] of a grade in percent (rise over run × 100).
