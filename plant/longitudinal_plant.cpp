@@ -95,6 +95,8 @@ struct LongitudinalPlant::Evaluation {
 LongitudinalPlant::LongitudinalPlant(const VehicleParams& params, const Road& road, const PlantOptions& options)
     : params_((params.validate(), params)),
       road_(road),
+      geometry_(road),
+      track_(road.place()),
       options_(options),
       running_gear_(make_running_gear(params_.running_gear)),
       radius_m_(running_gear_->radius_m()),
@@ -444,6 +446,11 @@ TruthSample LongitudinalPlant::truth() const {
   s.wheel_speed_radps = e.wheel_speed;
   s.mass_kg = params_.total_mass_kg();
   s.grade_rad = e.grade_rad;
+  const RoadPoint at = geometry_.point(s.distance_m);
+  s.elevation_m = at.y_m;
+  const GeoPosition where = track_.position(at.x_m);
+  s.latitude_deg = where.latitude_deg;
+  s.longitude_deg = where.longitude_deg;
   s.engine_speed_radps = e.pm_speed;
   s.engine_torque_nm = e.pm_torque;
   s.engine_friction_torque_nm = powertrain_.driveline().prime_mover().internal_loss_torque_nm(e.pm_speed, e.pm_torque);

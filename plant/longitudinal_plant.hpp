@@ -6,7 +6,8 @@
 ///
 /// @system LongitudinalPlant
 /// inputs:  Controls (pedal, brake demand, clutch pedal, gear request), held over a tick
-/// outputs: TruthSample
+/// outputs: TruthSample (its elevation Y(s) and position from the road's geometry and track,
+///          road_profiles/road_geometry.hpp and road_track.hpp)
 /// states:  distance s [m], speed v [m/s]; with the full driveline model also, where the vehicle
 ///          has the part: lagged demand d (torque lag), gearbox input speed ω_in and shaft twist φ
 ///          (compliant shafts), tyre slip κ (a tyre model), trailer offset x = s − s_t and speed v_t;
@@ -50,6 +51,8 @@
 #include "plant/running_gear.hpp"
 #include "plant/vehicle_params.hpp"
 #include "road_profiles/road.hpp"
+#include "road_profiles/road_geometry.hpp"
+#include "road_profiles/road_track.hpp"
 
 namespace wb {
 
@@ -119,6 +122,8 @@ class LongitudinalPlant final : public Plant, private OdeSystem {
 
   VehicleParams params_;
   const Road& road_;
+  RoadGeometry geometry_;  // the truth's elevation and horizontal distance (not the dynamics': they use θ(s))
+  RoadTrack track_;        // the truth's latitude and longitude
   PlantOptions options_;
   std::unique_ptr<RunningGear> running_gear_;
   double radius_m_;            // the running gear's radius and inertia, read once (the right-hand side's hottest reads)

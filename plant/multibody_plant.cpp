@@ -135,6 +135,7 @@ MultibodyPlant::MultibodyPlant(const VehicleParams& params, const Road& road, co
     : params_((params.validate(), params)),
       options_(options),
       road_(road),
+      track_(road.place()),
       running_gear_(make_running_gear(params_.running_gear)),
       powertrain_(params_.driveline, options.model == DrivelineModel::kFull, options.model == DrivelineModel::kFull,
                   running_gear_->radius_m()),
@@ -801,6 +802,11 @@ TruthSample MultibodyPlant::truth() const {
   TruthSample s;
   s.t_s = t_;
   s.distance_m = e.distance;
+  const RoadPoint at = road_.point(e.distance);
+  s.elevation_m = at.y_m;
+  const GeoPosition where = track_.position(at.x_m);
+  s.latitude_deg = where.latitude_deg;
+  s.longitude_deg = where.longitude_deg;
   s.speed_mps = e.speed;
   s.accel_mps2 = e.accel;
   s.specific_force_mps2 = e.specific_force;

@@ -9,6 +9,8 @@
 /// @system MultibodyPlant
 /// inputs:  Controls, held over a tick;  outputs: TruthSample;  params: VehicleParams (with its
 ///          multibody geometry), Road, PlantOptions
+/// The truth's distance, elevation and position are the road's under the powered body's reference
+/// point (its centre of mass): s, Y(s) and the road's track at X(s) (road_profiles/road_track.hpp).
 /// Bodies (Simbody, in the vertical plane: X forward and level, Y up, pitch about Z):
 ///   each unit's sprung body (the vehicle or tractor, the trailer): a Planar mobilizer on Ground
 ///   (q = pitch φ, X, Y); mass m − Σ m_u, pitch inertia (m − Σ m_u)·k²;
@@ -49,6 +51,7 @@
 #include "plant/vehicle_params.hpp"
 #include "road_profiles/road.hpp"
 #include "road_profiles/road_geometry.hpp"
+#include "road_profiles/road_track.hpp"
 
 namespace wb {
 
@@ -121,6 +124,7 @@ class MultibodyPlant final : public Plant, private OdeSystem {
   VehicleParams params_;
   PlantOptions options_;
   RoadGeometry road_;
+  RoadTrack track_;  // the truth's latitude and longitude
   std::unique_ptr<RunningGear> running_gear_;
   Powertrain powertrain_;
   std::unique_ptr<Model> model_;

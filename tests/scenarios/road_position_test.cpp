@@ -1,0 +1,110 @@
+// Both plants' truth on the earth: elevation Y(s) of a graded road, and latitude and longitude on
+// the road's great circle, against the closed forms.
+
+#include <catch2/catch.hpp>
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/units.hpp"
+#include "plant/make_plant.hpp"
+#include "road_profiles/road_geometry.hpp"
+#include "road_profiles/road_track.hpp"
+#include "scenarios/closed_loop_runner.hpp"
+#include "scenarios/scenario_loader.hpp"
+#include "tests/support/temp_dir.hpp"
+
+namespace wb {
+namespace {
+
+constexpr double kRadToDeg = 1.0 / kDegToRad;
+
+ScenarioSpec shipped(const std::string& name) { return load_scenario(test::library_dir() + "/" + name + ".toml"); }
+
+// Drives `plant` by the scenario's driver for duration_s; `each` sees every tick's truth.
+void drive(const ScenarioSpec& scenario, Plant& plant, double duration_s, const std::function<void(const TruthSample&)>& each) {
+  SpeedProfileDriver driver(scenario.driver, *scenario.cycle);
+  TruthSample now = plant.truth();
+  const auto ticks = static_cast<long>(std::llround(duration_s / scenario.tick_s));
+  for (long k = 0; k < ticks; ++k) {
+    plant.advance(driver.calc_controls(make_driver_view(plant, now), scenario.tick_s), static_cast<double>(k + 1) * scenario.tick_s);
+    now = plant.truth();
+    each(now);
+  }
+}
+
+PlantOptions options(Fidelity fidelity) {
+  PlantOptions o;
+  o.fidelity = fidelity;
+  return o;
+}
+
+RoadPlace place(double latitude_deg, double longitude_deg, double heading_deg) {
+  RoadPlace p;
+  p.start_latitude_deg = latitude_deg;
+  p.start_longitude_deg = longitude_deg;
+  p.heading_deg = heading_deg;
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("both plants: the truth's elevation is Y(s) of a graded road and its position the road's track",
+          "[plant][road][track]") {
+  const ScenarioSpec scenario = shipped("truck_udds_hdv_multibody");
+  // Up 4 %, level, down 3 %: Y(s) by hand at the end of each piece (RoadGeometry's closed form).
+  const Road road = Road::grade_table({0.0, 150.0, 300.0, 450.0, 600.0},
+                                      {grade_pct_to_rad(0.0), grade_pct_to_rad(4.0), grade_pct_to_rad(4.0),
+                                       grade_pct_to_rad(-3.0), grade_pct_to_rad(-3.0)})
+                        .with_place(place(48.137, 11.575, 90.0));
+  const RoadGeometry geometry(road);
+  const RoadTrack track(road.place());
+  for (const Fidelity fidelity : {Fidelity::kLongitudinal, Fidelity::kMultibody}) {
+    INFO((fidelity == Fidelity::kMultibody ? "multibody" : "longitudinal"));
+    const std::unique_ptr<Plant> plant = make_plant(scenario.vehicle.params, road, options(fidelity));
+    double max_height_error = 0.0, max_position_error = 0.0, top = 0.0;
+    drive(scenario, *plant, 120.0, [&](const TruthSample& s) {
+      const RoadPoint p = geometry.point(s.distance_m);
+      const GeoPosition g = track.position(p.x_m);
+      max_height_error = std::max(max_height_error, std::abs(s.elevation_m - p.y_m));
+      max_position_error = std::max({max_position_error, std::abs(s.latitude_deg - g.latitude_deg),
+                                     std::abs(s.longitude_deg - g.longitude_deg)});
+      top = std::max(top, s.elevation_m);
+    });
+    const TruthSample end = plant->truth();
+    CHECK(end.distance_m > 300.0);  // it climbed the hill
+    CHECK(top > 0.04 * 140.0);      // most of the climb's 4 % of 150 m plus half the ramps'
+    CHECK(max_height_error < 1e-9);
+    CHECK(max_position_error < 1e-12);
+    // Heading east from 48.137° N: longitude grows by about X/(R·cos φ₁).
+    CHECK(end.longitude_deg - 11.575 ==
+          Approx(geometry.point(end.distance_m).x_m / (kEarthRadiusM * std::cos(48.137 * kDegToRad)) * kRadToDeg).epsilon(1e-6));
+  }
+}
+
+TEST_CASE("both plants on a level road: east from the equator is X/R of longitude, north a meridian", "[plant][road][track]") {
+  const ScenarioSpec scenario = shipped("truck_udds_hdv_multibody");
+  for (const Fidelity fidelity : {Fidelity::kLongitudinal, Fidelity::kMultibody}) {
+    INFO((fidelity == Fidelity::kMultibody ? "multibody" : "longitudinal"));
+    const Road east = Road::constant_grade(0.0).with_place(place(0.0, 0.0, 90.0));
+    const std::unique_ptr<Plant> a = make_plant(scenario.vehicle.params, east, options(fidelity));
+    drive(scenario, *a, 60.0, [](const TruthSample&) {});
+    const TruthSample ae = a->truth();
+    CHECK(ae.distance_m > 100.0);
+    CHECK(ae.elevation_m == Approx(0.0).margin(1e-9));
+    CHECK(ae.latitude_deg == Approx(0.0).margin(1e-12));
+    CHECK(ae.longitude_deg == Approx(ae.distance_m / kEarthRadiusM * kRadToDeg).epsilon(1e-9));
+
+    const Road north = Road::constant_grade(0.0).with_place(place(-33.9, 151.2, 0.0));
+    const std::unique_ptr<Plant> b = make_plant(scenario.vehicle.params, north, options(fidelity));
+    drive(scenario, *b, 60.0, [](const TruthSample&) {});
+    const TruthSample be = b->truth();
+    CHECK(be.latitude_deg == Approx(-33.9 + be.distance_m / kEarthRadiusM * kRadToDeg).epsilon(1e-12));
+    CHECK(be.longitude_deg == Approx(151.2).epsilon(1e-12));
+  }
+}
+
+}  // namespace wb
