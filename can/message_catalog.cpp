@@ -13,7 +13,8 @@
 namespace wb {
 namespace {
 
-// J1939-71 valid ranges: a 1-byte field 0..250 (0xFA), a 2-byte field 0..64255 (0xFAFF).
+// J1939-71 valid ranges: a 1-byte field 0..250 (0xFA), a 2-byte field 0..64255 (0xFAFF) (a 4-byte
+// field 0..0xFAFFFFFF: VP's positions).
 constexpr double kByteValidMax = 250.0;
 constexpr double kWordValidMax = 64255.0;
 constexpr double kPercentOffset = -125.0;  // SPN 513, 514: 1 %/bit, −125 % offset
@@ -70,10 +71,8 @@ MessageSpec j1939_message(std::string name, std::string description, std::uint32
 }
 
 // The diesel vehicles' J1939 bus ([J1939-71]; bytes there are 1-based).
-MessageCatalog make_j1939_truck() {
-  return MessageCatalog(
-      "j1939_truck", true,
-      {j1939_message("EEC1", "Electronic Engine Controller 1", 61444, 3, 0x00, "Engine", 0.020,
+std::vector<MessageSpec> j1939_truck_messages() {
+  return {j1939_message("EEC1", "Electronic Engine Controller 1", 61444, 3, 0x00, "Engine", 0.020,
                      {j1939_signal("ActualEnginePercentTorque", 513, 16, 8, 1.0, kPercentOffset,
                                    kPercentOffset + kByteValidMax, "%", bus_signal::kActualEngineTorque, kPercent),
                       j1939_signal("EngineSpeed", 190, 24, 16, kEngineSpeedFactor, 0.0, kEngineSpeedFactor * kWordValidMax,
@@ -91,7 +90,49 @@ MessageCatalog make_j1939_truck() {
                       j1939_switch("ClutchSwitch", 598, 30, bus_signal::kClutchSwitch)}),
        j1939_message("ETC2", "Electronic Transmission Controller 2", 61445, 6, 0x03, "Transmission", 0.100,
                      {j1939_signal("TransCurrentGear", 523, 24, 8, 1.0, kGearOffset, kGearOffset + kByteValidMax, "",
-                                   bus_signal::kCurrentGear, 1.0)})});
+                                   bus_signal::kCurrentGear, 1.0)})};
+}
+
+MessageCatalog make_j1939_truck() { return MessageCatalog("j1939_truck", true, j1939_truck_messages()); }
+
+// A field no sensor feeds: always sent as not available.
+constexpr SignalName kNoSensor{"", ""};
+
+// What a GNSS receiver on the J1939 bus sends, once a second ([J1939-71] VDS and VP; research
+// anchors_systems.md §6). The sender is the navigation node, SA 0x1C (28, J1939's preferred
+// address for vehicle navigation, and the SA of the anchors' example identifiers 0x18FEE81C and
+// 0x18FEF31C). Compass bearing and pitch have no sensor here: not available.
+std::vector<MessageSpec> j1939_gnss_messages() {
+  constexpr std::uint8_t kNavigation = 0x1C;
+  constexpr double kAngleFactor = 1.0 / 128.0;      // SPN 165, 583 [deg/bit]
+  constexpr double kPitchOffset = -200.0;           // SPN 583 [deg]
+  constexpr double kAltitudeFactor = 0.125;         // SPN 580 [m/bit]
+  constexpr double kAltitudeOffset = -2500.0;       // SPN 580 [m]
+  constexpr double kPositionFactor = 1e-7;          // SPN 584, 585 [deg/bit]
+  constexpr double kPositionOffset = -210.0;        // SPN 584, 585 [deg]
+  constexpr double kPositionMax = 211.1081215;      // −210 + 1e-7·0xFAFFFFFF, as J1939-71 gives it (the product is 211.10812149999998)
+  return {j1939_message("VDS", "Vehicle Direction/Speed", 65256, 6, kNavigation, "Navigation", 1.0,
+                        {j1939_signal("CompassBearing", 165, 0, 16, kAngleFactor, 0.0, kAngleFactor * kWordValidMax, "deg",
+                                      kNoSensor, 1.0),
+                         j1939_signal("NavigationBasedVehicleSpeed", 517, 16, 16, kWheelSpeedFactor, 0.0,
+                                      kWheelSpeedFactor * kWordValidMax, "km/h", bus_signal::kGnssSpeed, kKmhToMps),
+                         j1939_signal("Pitch", 583, 32, 16, kAngleFactor, kPitchOffset,
+                                      kPitchOffset + kAngleFactor * kWordValidMax, "deg", kNoSensor, 1.0),
+                         j1939_signal("Altitude", 580, 48, 16, kAltitudeFactor, kAltitudeOffset,
+                                      kAltitudeOffset + kAltitudeFactor * kWordValidMax, "m", bus_signal::kGnssAltitude, 1.0)}),
+          j1939_message("VP", "Vehicle Position", 65267, 6, kNavigation, "Navigation", 1.0,
+                        {j1939_signal("Latitude", 584, 0, 32, kPositionFactor, kPositionOffset,
+                                      kPositionMax, "deg", bus_signal::kGnssLatitude, 1.0),
+                         j1939_signal("Longitude", 585, 32, 32, kPositionFactor, kPositionOffset,
+                                      kPositionMax, "deg", bus_signal::kGnssLongitude, 1.0)})};
+}
+
+// A truck with a GNSS receiver: the truck's bus and the receiver's messages after it (a catalog of
+// its own, so the truck's messages keep their default phases, BusOptions::default_timing).
+MessageCatalog make_j1939_truck_gnss() {
+  std::vector<MessageSpec> messages = j1939_truck_messages();
+  for (MessageSpec& m : j1939_gnss_messages()) messages.push_back(std::move(m));
+  return MessageCatalog("j1939_truck_gnss", true, std::move(messages));
 }
 
 SignalSpec plain_signal(std::string name, int start_bit, int bit_length, bool is_signed, double factor, std::string unit,
@@ -204,7 +245,7 @@ namespace {
 const std::map<std::string, MessageCatalog>& all_catalogs() {
   static const std::map<std::string, MessageCatalog> catalogs = [] {
     std::map<std::string, MessageCatalog> all;
-    for (MessageCatalog c : {make_j1939_truck(), make_shuttle_ev()}) all.emplace(c.name(), std::move(c));
+    for (MessageCatalog c : {make_j1939_truck(), make_j1939_truck_gnss(), make_shuttle_ev()}) all.emplace(c.name(), std::move(c));
     return all;
   }();
   return catalogs;

@@ -3,7 +3,8 @@
 /// The messages and signals a vehicle's bus carries, as data built at run time, one catalog per
 /// vehicle kind: the encoder (CanBus), the decoder (CanDecoder) and the DBC writer all read it, so
 /// they cannot disagree. message_catalog() names them: "j1939_truck" (the diesel vehicles, SAE
-/// J1939-71) and "shuttle_ev" (the electric shuttle's own 11-bit messages).
+/// J1939-71), "j1939_truck_gnss" (the same with a GNSS receiver's VDS and VP) and "shuttle_ev"
+/// (the electric shuttle's own 11-bit messages).
 ///
 /// A signal's raw field holds (physical − offset)/factor; physical × to_si is the SI value a
 /// SignalSnapshot holds. Start bits are 0-based Intel (LSB first), as in a DBC `SG_` line.

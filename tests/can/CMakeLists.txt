@@ -8,7 +8,8 @@ add_executable(wb_can_tests
   asc_log_test.cpp
   dbc_writer_test.cpp
   dbc_reader_test.cpp
-  signal_table_test.cpp)
+  signal_table_test.cpp
+  gnss_catalog_test.cpp)
 target_link_libraries(wb_can_tests PRIVATE wb_can Catch2::Catch2WithMain)
 # The hand-written DBC of the fuzz corpus: every DBC feature the reader takes.
 target_compile_definitions(wb_can_tests PRIVATE WB_SAMPLE_DBC="${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/fuzz_dbc/user_features.dbc")

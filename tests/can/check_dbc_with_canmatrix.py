@@ -25,7 +25,7 @@ import sys
 import canmatrix
 import canmatrix.formats
 
-CATALOGS = ("j1939_truck", "shuttle_ev")
+CATALOGS = ("j1939_truck", "j1939_truck_gnss", "shuttle_ev")
 REL_TOL = 1e-9
 CODE_NAMES = {"NotAvailable": "not_available", "Error": "error"}
 

@@ -100,6 +100,7 @@ void write_catalog(const std::string& dir, const wb::MessageCatalog& catalog) {
       for (int i = 0; i < 8; ++i) std::snprintf(data_hex + 2 * i, 3, "%02X", frame.data[i]);
       for (std::size_t i = 0; i < message.signals.size(); ++i) {
         const wb::SignalSpec& s = message.signals[i];
+        if (s.index == wb::SignalSet::kAbsent) continue;  // a field no signal reads (VDS's bearing, pitch)
         const wb::SignalValue& v = snapshot.get(s.index);
         if (v.count != 1) throw std::runtime_error("decoder did not store " + s.name);
         char value[40];

@@ -162,8 +162,8 @@ TEST_CASE("plain, float and double fields round-trip through encode_raw and pack
 }
 
 // Shipped catalogs written as DBC and read back: the same messages and signals.
-TEST_CASE("write_dbc then read_dbc gives back both shipped catalogs", "[can][dbc_reader]") {
-  for (const std::string name : {"j1939_truck", "shuttle_ev"}) {
+TEST_CASE("write_dbc then read_dbc gives back every shipped catalog", "[can][dbc_reader]") {
+  for (const std::string name : {"j1939_truck", "j1939_truck_gnss", "shuttle_ev"}) {
     INFO(name);
     const MessageCatalog& shipped = message_catalog(name);
     std::stringstream dbc;

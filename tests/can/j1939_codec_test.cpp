@@ -2,6 +2,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "can/message_catalog.hpp"
@@ -44,7 +46,10 @@ TEST_CASE("every signal round-trips within half its resolution", "[can][codec]")
       INFO(message.name << "." << s.name << " at " << physical);  // 0.37 of 100 % is a half step
       const std::uint64_t raw = encode_raw(s, physical);
       if (s.coding == kJ1939) CHECK(raw <= raw_valid_max(s.bit_length));
-      CHECK(std::abs(decode_raw(s, raw) - physical) <= 0.5 * s.factor * (1.0 + 1e-9));
+      // Half a step, and the rounding of a double as large as the field's ends (VP's 1e-7 deg
+      // steps on a ±210 deg offset: 1e-14 deg).
+      const double rounding = 1e-13 * std::max(std::abs(s.min), std::abs(s.max));
+      CHECK(std::abs(decode_raw(s, raw) - physical) <= 0.5 * s.factor * (1.0 + 1e-9) + rounding);
     }
   });
 }
@@ -112,4 +117,33 @@ TEST_CASE("Intel bit packing keeps neighbouring bits", "[can][codec]") {
 }
 
 }  // namespace
+}  // namespace wb
+
+namespace wb {
+
+TEST_CASE("J1939 32-bit fields: valid max 0xFAFFFFFF, encode and decode all 32 bits (VP latitude)", "[can][codec]") {
+  CHECK(raw_valid_max(/* bit_length = */ 32) == 0xFAFFFFFFu);
+  CHECK(raw_error(/* bit_length = */ 32) == 0xFEFFFFFFu);
+  CHECK(raw_not_available(/* bit_length = */ 32) == 0xFFFFFFFFu);
+  const SignalSpec& lat = *message_catalog("j1939_truck_gnss").feeding(bus_signal::kGnssLatitude);
+  REQUIRE(lat.bit_length == 32);
+  // 48.137° N: (48.137 + 210)/1e-7 = 2581370000, above 2³¹ (the top bit set).
+  CHECK(encode_raw(lat, 48.137) == 2581370000u);
+  CHECK(decode_raw(lat, 2581370000u) == Approx(48.137).margin(1e-9));
+  CHECK(encode_raw(lat, -210.0) == 0u);
+  CHECK(encode_raw(lat, 1000.0) == 0xFAFFFFFFu);  // saturated to the valid max
+  CHECK(decode_raw(lat, 0xFAFFFFFFu) == Approx(211.1081215).margin(1e-9));
+  CHECK(std::isnan(decode_raw(lat, 0xFB000000u)));
+  CHECK(std::isnan(decode_raw(lat, 0xFFFFFFFFu)));
+  CHECK(encode_raw(lat, std::nan("")) == 0xFFFFFFFFu);
+  // Packed in bytes 5-8 (the longitude's place) and read back whole.
+  std::array<std::uint8_t, 8> data{};
+  data.fill(0xFF);
+  pack_bits(data, 32, 32, 0xFAFFFFFEu);
+  CHECK(unpack_bits(data, 32, 32) == 0xFAFFFFFEu);
+  CHECK(unpack_bits(data, 0, 32) == 0xFFFFFFFFu);
+  CHECK(data[4] == 0xFE);
+  CHECK(data[7] == 0xFA);
+}
+
 }  // namespace wb

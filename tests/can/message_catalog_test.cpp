@@ -42,7 +42,7 @@ TEST_CASE("a J1939 catalog finds messages by PGN from any sender, a proprietary 
 
 TEST_CASE("an unknown catalog is named with the known ones", "[can][catalog]") {
   CHECK_THROWS_WITH(message_catalog("can_fd"), Catch::Contains("unknown message catalog 'can_fd'") &&
-                                                   Catch::Contains("j1939_truck, shuttle_ev"));
+                                                   Catch::Contains("j1939_truck, j1939_truck_gnss, shuttle_ev"));
 }
 
 TEST_CASE("every catalog's signals are consistent with their raw fields", "[can][catalog]") {
@@ -67,6 +67,10 @@ TEST_CASE("every catalog's signals are consistent with their raw fields", "[can]
           CHECK(s.min == Approx(s.is_signed ? -steps * s.factor : 0.0));
         }
         CHECK(s.to_si > 0.0);
+        if (s.signal.empty()) {  // a field no signal reads: always not available
+          CHECK(s.index == SignalSet::kAbsent);
+          continue;
+        }
         CHECK(carried.insert(s.signal).second);  // each signal carried once
         CHECK(s.index == catalog.signals().find({s.signal, s.signal_unit}));
       }
