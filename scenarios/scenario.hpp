@@ -74,6 +74,7 @@ struct ScenarioSpec {
   std::vector<double> road_distance_m;  ///< grade breakpoints [m] (one point: constant grade)
   std::vector<double> road_grade_rad;   ///< grade at the breakpoints [rad], positive uphill
   std::string road_surface = "asphalt"; ///< the road's surface (road_profiles/surface.hpp)
+  RoadPlace road_place;                 ///< where the road lies on the earth (its start and heading)
   std::string cycle_path;             ///< drive cycle CSV, as resolved (absolute or relative to the cwd)
   std::shared_ptr<const DriveCycle> cycle;  ///< the cycle, read once and shared by every run of a study
   SpeedProfileDriverParams driver;    ///< driver habits; mass and beliefs are filled from the vehicle

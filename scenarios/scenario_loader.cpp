@@ -254,6 +254,13 @@ void read_road(TomlTable& t, ScenarioSpec& s) {
     s.road_grade_rad = {grade_pct_to_rad(t.number_or("grade_pct", 0.0, -40.0, 40.0, "%"))};
   }
   s.road_surface = t.string_or("surface", s.road_surface);
+  RoadPlace& place = s.road_place;
+  place.start_latitude_deg = t.number_or("start_latitude_deg", place.start_latitude_deg, -85.0, 85.0, "deg");
+  place.start_longitude_deg = t.number_or("start_longitude_deg", place.start_longitude_deg, -180.0, 180.0, "deg");
+  place.heading_deg = t.number_or("heading_deg", place.heading_deg, 0.0, 360.0, "deg");
+  if (place.heading_deg == 360.0) {
+    throw InputError(t.where("heading_deg"), "360 is outside [0, 360) deg; a heading of north is 0");
+  }
   try {
     surface_named(s.road_surface);
   } catch (const InputError& e) {
@@ -537,12 +544,29 @@ VehicleModel read_vehicle(TomlTable& v) {
   return m;
 }
 
+// [scenario] catalog: the vehicle sends another catalog than its file names (the same vehicle with
+// a GNSS receiver, j1939_truck_gnss), held to the rules a vehicle file's catalog key is.
+void apply_catalog_override(const std::string& name, const SourceLocation& where, VehicleModel& vehicle) {
+  try {
+    message_catalog(name);
+  } catch (const InputError& e) {
+    throw InputError(where, e.what());
+  }
+  if (message_catalog(name).j1939() && !std::holds_alternative<DieselEngineParams>(vehicle.params.driveline.prime_mover)) {
+    throw InputError(where, "the J1939 catalog reports an engine's torque in % of its reference torque; vehicle '" +
+                                vehicle.name + "' has a motor and needs a catalog of its own (shuttle_ev)");
+  }
+  vehicle.catalog = name;
+}
+
 ScenarioSpec read_scenario(TomlTable& root) {
   ScenarioSpec s;
   s.source_file = root.file();
   double duration_s = 0.0;
   SourceLocation duration_key;
   SourceLocation fidelity_key;
+  std::string catalog_override;  // [scenario] catalog: another catalog than the vehicle file's
+  SourceLocation catalog_key;
   read_table(root, "scenario", [&](TomlTable& t) {
     s.name = t.string("name");
     s.tick_s = t.number_or("tick_s", s.tick_s, 1e-4, 0.01, "s");  // 10 ms or less (docs/conventions.md, Time)
@@ -560,6 +584,8 @@ ScenarioSpec read_scenario(TomlTable& root) {
     }
     s.fidelity = fidelity == "multibody" ? Fidelity::kMultibody : Fidelity::kLongitudinal;
     fidelity_key = t.where("fidelity");
+    catalog_override = t.string_or("catalog", "");
+    catalog_key = t.where("catalog");
     if (t.has("vehicle") == root.has("vehicle")) {
       throw InputError(t.where(""), "give the vehicle either as 'scenario.vehicle = \"file.toml\"' or as an inline [vehicle] table, once");
     }
@@ -573,6 +599,7 @@ ScenarioSpec read_scenario(TomlTable& root) {
     }
   });
   if (auto v = root.table_if("vehicle")) s.vehicle = read_vehicle(*v);
+  if (!catalog_override.empty()) apply_catalog_override(catalog_override, catalog_key, s.vehicle);
   if (s.fidelity == Fidelity::kMultibody && !s.vehicle.params.has_multibody_geometry()) {
     throw InputError(fidelity_key, "vehicle '" + s.vehicle.name + "' has no multibody geometry: the multibody fidelity needs its " +
                                        "axles ([[vehicle.axles]], or [[vehicle.tracks.road_wheels]]), body.cg_height_m and " +

@@ -114,5 +114,19 @@ mkdir -p "$work/.again.partial-$dead-0/deep" && echo half > "$work/.again.partia
 expect_exit 0 "run after a killed run" "$wb" run "$lib/truck_udds_hdv.toml" -o "$work/again"
 [ -e "$work/.again.partial-$dead-0" ] && fail "the dead process's staging folder is still there"
 
+# The truck with a GNSS receiver (scenario.catalog = j1939_truck_gnss on the shipped vehicle file):
+# its log carries VDS (0x18FEE81C) and VP (0x18FEF31C) once a second, its DBC both messages, its
+# truth the position, and its resolved scenario reproduces the run.
+expect_exit 0 "run with GNSS" "$wb" run "$lib/truck_udds_hdv_gnss.toml" -o "$work/gnss"
+vds=$(grep -c " can0 18FEE81C#" "$work/gnss/bus.log")
+vp=$(grep -c " can0 18FEF31C#" "$work/gnss/bus.log")
+[ "$vds" -ge 1000 ] && [ "$vds" -le 1061 ] || fail "GNSS run: $vds VDS frames in bus.log, expected one a second"
+[ "$vp" -eq "$vds" ] || fail "GNSS run: $vp VP frames against $vds VDS"
+grep -q "^BO_ 2566842396 VDS: 8 Navigation" "$work/gnss/bus.dbc" || fail "GNSS run: bus.dbc lacks VDS"
+grep -q "^BO_ 2566845212 VP: 8 Navigation" "$work/gnss/bus.dbc" || fail "GNSS run: bus.dbc lacks VP"
+head -1 "$work/gnss/truth.csv" | grep -q ",elevation_m,latitude_deg,longitude_deg$" || fail "GNSS run: truth.csv lacks the position"
+expect_exit 0 "rerun the GNSS run's resolved scenario" "$wb" run "$work/gnss/scenario.resolved.toml" -o "$work/gnss_again"
+cmp -s "$work/gnss/bus.log" "$work/gnss_again/bus.log" || fail "GNSS run: the resolved scenario gives another bus.log"
+
 echo "cli_test: $((failures == 0 ? 1 : 0)) passed, $failures failed checks" | sed 's/^cli_test: 1 passed, 0 failed checks/cli_test: all checks passed/'
 [ "$failures" -eq 0 ]
