@@ -2,6 +2,8 @@ wb_library(wb_can
   SOURCES
     message_catalog.cpp
     j1939_codec.cpp
+    j1939_transport.cpp
+    can_frame_timing.cpp
     sensors.cpp
     can_bus.cpp
     can_decoder.cpp

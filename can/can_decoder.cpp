@@ -53,19 +53,37 @@ bool CanDecoder::accepts(const MessageSpec& message, const SignalSpec& signal, i
 
 void CanDecoder::decode(const CanFrame& frame, SignalSnapshot& out) {
   WB_CHECK(out.size() == catalog_.signals().size(), "a snapshot of another catalog's signals");
+  if (catalog_.j1939()) {
+    const BamReassembler::Result r = transport_.accept(frame, reassembled_);
+    if (r == BamReassembler::Result::kConsumed) return;
+    if (r == BamReassembler::Result::kComplete) {
+      const std::size_t m = catalog_.find_pgn(reassembled_.pgn);
+      if (m == MessageCatalog::kNone) {
+        ++unknown_frames_;
+        return;
+      }
+      decode_payload(catalog_.messages()[m], reassembled_.source_address, reassembled_.data.data(),
+                     reassembled_.data.size(), reassembled_.t_s, out);
+      return;
+    }
+  }
   const std::size_t m = catalog_.find(frame.id, frame.extended);
   if (m == MessageCatalog::kNone) {
     ++unknown_frames_;
     return;
   }
-  const MessageSpec& message = catalog_.messages()[m];
   const int sa = catalog_.j1939() ? static_cast<int>(frame.id & kSourceAddressMask) : kNoSource;
+  decode_payload(catalog_.messages()[m], sa, frame.data.data(), frame.dlc, frame.t_s, out);
+}
+
+void CanDecoder::decode_payload(const MessageSpec& message, int sa, const std::uint8_t* data, std::size_t size,
+                                double t_s, SignalSnapshot& out) {
   bool stored = false;
   bool refused = false;
   for (const SignalSpec& signal : message.signals) {
     if (signal.index == SignalSet::kAbsent) continue;  // a field no estimator reads
-    if (signal.start_bit + signal.bit_length > kByteBits * frame.dlc) continue;
-    const double physical = decode_raw(signal, unpack_bits(frame.data, signal.start_bit, signal.bit_length));
+    if (static_cast<std::size_t>(signal.start_bit + signal.bit_length) > kByteBits * size) continue;
+    const double physical = decode_raw(signal, unpack_bits(data, size, signal.start_bit, signal.bit_length));
     const bool valid = !std::isnan(physical);
     if (catalog_.j1939()) {
       if (!accepts(message, signal, sa, valid)) {
@@ -75,7 +93,7 @@ void CanDecoder::decode(const CanFrame& frame, SignalSnapshot& out) {
       }
       if (valid) last_valid_sa_[signal.index] = sa;
     }
-    out.set(signal.index, physical * signal.to_si, frame.t_s);
+    out.set(signal.index, physical * signal.to_si, t_s);
     stored = true;
   }
   if (refused && !stored) ++other_source_frames_;

@@ -27,6 +27,13 @@
 /// frames of a catalog message that fed none of its signals because of their SA (by either rule);
 /// ignored_values(i) counts, per signal, the values not stored for that reason. Catalogs that are
 /// not J1939 (the shuttle's 11-bit ids) match the identifier exactly and have no SA.
+///
+/// Multi-packet messages (J1939 only): TP.CM_BAM and TP.DT frames go to a BamReassembler
+/// (can/j1939_transport.hpp: one session per SA, a new announcement aborts the old session, a
+/// packet out of sequence or a gap over 750 ms drops it). A reassembled message is decoded like a
+/// frame of the catalog message with its PGN, from the SA that sent it and stamped with its last
+/// packet's time; one whose PGN the catalog lacks counts once in unknown_frames(). Transport
+/// frames themselves are never unknown frames.
 
 #include <cstdint>
 #include <map>
@@ -34,6 +41,7 @@
 #include <vector>
 
 #include "can/can_frame.hpp"
+#include "can/j1939_transport.hpp"
 #include "can/message_catalog.hpp"
 #include "core/signal_snapshot.hpp"
 
@@ -85,7 +93,10 @@ class CanDecoder {
   /// address rule above. A signal whose field lies past the frame's dlc is left as it was.
   void decode(const CanFrame& frame, SignalSnapshot& out);
 
-  /// Frames ignored so far: identifiers the catalog does not have.
+  /// The transport protocol's reassembly, with its counters (J1939 catalogs).
+  const BamReassembler& transport() const { return transport_; }
+  /// Frames ignored so far: identifiers the catalog does not have (and reassembled messages of
+  /// PGNs it does not have).
   std::uint64_t unknown_frames() const { return unknown_frames_; }
   /// Frames of a catalog message ignored so far because of their source address: none of the
   /// message's signals took a value from them.
@@ -98,6 +109,9 @@ class CanDecoder {
  private:
   /// Whether a value of `signal` (NaN when not valid) from `sa`, in a frame of `message`, is stored.
   bool accepts(const MessageSpec& message, const SignalSpec& signal, int sa, bool valid) const;
+  /// Decodes the signals of `message` from a payload of `size` bytes sent by `sa` at t_s.
+  void decode_payload(const MessageSpec& message, int sa, const std::uint8_t* data, std::size_t size, double t_s,
+                      SignalSnapshot& out);
 
   const MessageCatalog& catalog_;
   DecoderOptions options_;
@@ -106,6 +120,8 @@ class CanDecoder {
   std::vector<int> preference_;  // per signal of the catalog's set
   std::vector<std::uint64_t> ignored_values_;
   std::vector<int> last_valid_sa_;
+  BamReassembler transport_;
+  TransportMessage reassembled_;
 };
 
 }  // namespace wb

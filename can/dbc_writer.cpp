@@ -42,7 +42,8 @@ void write_dbc(std::ostream& out, const MessageCatalog& catalog) {
   out << "\n\n";
 
   for (const MessageSpec& message : catalog.messages()) {
-    out << fmt::format("BO_ {} {}: {} {}\n", dbc_id(message), message.name, kClassicDlc, message.transmitter);
+    // A multi-packet message is listed at its full length, as J1939 DBCs do (its frames are TP.CM/TP.DT).
+    out << fmt::format("BO_ {} {}: {} {}\n", dbc_id(message), message.name, message.multi_packet() ? message.size_bytes : std::size_t{kClassicDlc}, message.transmitter);
     for (const SignalSpec& s : message.signals) {
       out << fmt::format(" SG_ {} : {}|{}@1{} ({},{}) [{}|{}] \"{}\" {}\n", s.name, s.start_bit, s.bit_length,
                          s.is_signed ? '-' : '+', s.factor, s.offset, s.min, s.max, s.unit, kNoReceiver);

@@ -99,4 +99,44 @@ std::uint64_t unpack_bits(const std::array<std::uint8_t, 8>& data, int start_bit
   return load(data) >> start_bit & all_ones(bit_length);
 }
 
+namespace {
+
+constexpr int kMaxLongFieldBits = 64;
+
+void check_long_field(std::size_t size, int start_bit, int bit_length) {
+  WB_CHECK(start_bit >= 0 && bit_length > 0 && bit_length <= kMaxLongFieldBits &&
+               static_cast<std::size_t>(start_bit + bit_length) <= kByteBits * size,
+           "field outside the payload");
+}
+
+}  // namespace
+
+void pack_bits(std::uint8_t* data, std::size_t size, int start_bit, int bit_length, std::uint64_t raw) {
+  check_long_field(size, start_bit, bit_length);
+  WB_CHECK((raw & ~all_ones(bit_length)) == 0, "raw value wider than its field");
+  for (int b = 0; b < bit_length; ++b) {
+    const int bit = start_bit + b;
+    const auto mask = static_cast<std::uint8_t>(1u << (bit % kByteBits));
+    std::uint8_t& byte = data[bit / kByteBits];
+    byte = static_cast<std::uint8_t>((raw >> b & 1u) != 0 ? byte | mask : byte & ~mask);
+  }
+}
+
+std::uint64_t unpack_bits(const std::uint8_t* data, std::size_t size, int start_bit, int bit_length) {
+  check_long_field(size, start_bit, bit_length);
+  const int first = start_bit / kByteBits;
+  const int last = (start_bit + bit_length - 1) / kByteBits;
+  if (last - first < kByteBits) {  // the field lies in 8 bytes or fewer: one word
+    std::uint64_t word = 0;
+    for (int i = last; i >= first; --i) word = word << kByteBits | data[i];
+    return word >> (start_bit % kByteBits) & all_ones(bit_length);
+  }
+  std::uint64_t raw = 0;
+  for (int b = bit_length - 1; b >= 0; --b) {
+    const int bit = start_bit + b;
+    raw = raw << 1 | (data[bit / kByteBits] >> (bit % kByteBits) & 1u);
+  }
+  return raw;
+}
+
 }  // namespace wb

@@ -42,4 +42,11 @@ void pack_bits(std::array<std::uint8_t, 8>& data, int start_bit, int bit_length,
 /// Reads bits [start_bit, start_bit + bit_length) of data, Intel order.
 std::uint64_t unpack_bits(const std::array<std::uint8_t, 8>& data, int start_bit, int bit_length);
 
+/// pack_bits into a payload of `size` bytes (a multi-packet message sent by the transport
+/// protocol), Intel order; the field must lie inside it.
+void pack_bits(std::uint8_t* data, std::size_t size, int start_bit, int bit_length, std::uint64_t raw);
+
+/// unpack_bits from a payload of `size` bytes; the field must lie inside it.
+std::uint64_t unpack_bits(const std::uint8_t* data, std::size_t size, int start_bit, int bit_length);
+
 }  // namespace wb

@@ -26,6 +26,7 @@ std::array<std::string, 2> pedal_states() { return {"Released", "Depressed"}; }
 constexpr std::uint32_t kPgnMask = 0x3FFFF;      // EDP, DP, PF, PS
 constexpr std::uint32_t kPdu1PgnMask = 0x3FF00;  // PDU1: PS is a destination address
 constexpr std::uint32_t kPdu2FirstPf = 240;
+constexpr std::size_t kMaxTransportBytes = 1785;  // J1939-21: 255 packets of 7 bytes
 
 SignalSpec j1939_signal(std::string name, int spn, int start_bit, int bit_length, double factor, double offset,
                         double max, std::string unit, SignalName feeds, double to_si) {
@@ -68,6 +69,20 @@ MessageSpec j1939_message(std::string name, std::string description, std::uint32
   return m;
 }
 
+// EC1 (PGN 65251): 40 bytes, so sent by BAM; of its fields only the reference engine torque
+// (SPN 544, bytes 20-21, 1 N·m/bit, 0 offset), the value SPN 513's percentages are of. Sent every
+// 5 s (the recorded truck log of docs/can_bus.md: "EC1 by BAM about every 5 s").
+MessageSpec engine_configuration_1() {
+  constexpr std::size_t kEc1Bytes = 40;
+  constexpr int kReferenceTorqueStartBit = 152;  // byte 20 (1-based), LSB first
+  SignalSpec torque = j1939_signal("EngineReferenceTorque", 544, kReferenceTorqueStartBit, 16, 1.0, 0.0, kWordValidMax,
+                                   "Nm", bus_signal::kEngineReferenceTorque, 1.0);
+  torque.from_calibration = true;
+  MessageSpec m = j1939_message("EC1", "Engine Configuration 1", 65251, 6, 0x00, "Engine", 5.0, {torque});
+  m.size_bytes = kEc1Bytes;
+  return m;
+}
+
 // The diesel vehicles' J1939 bus ([J1939-71]; bytes there are 1-based).
 MessageCatalog make_j1939_truck() {
   return MessageCatalog(
@@ -90,7 +105,8 @@ MessageCatalog make_j1939_truck() {
                       j1939_switch("ClutchSwitch", 598, 30, bus_signal::kClutchSwitch)}),
        j1939_message("ETC2", "Electronic Transmission Controller 2", 61445, 6, 0x03, "Transmission", 0.100,
                      {j1939_signal("TransCurrentGear", 523, 24, 8, 1.0, kGearOffset, kGearOffset + kByteValidMax, "",
-                                   bus_signal::kCurrentGear, 1.0)})});
+                                   bus_signal::kCurrentGear, 1.0)}),
+       engine_configuration_1()});
 }
 
 SignalSpec plain_signal(std::string name, int start_bit, int bit_length, bool is_signed, double factor, std::string unit,
@@ -162,8 +178,12 @@ MessageCatalog::MessageCatalog(std::string name, bool j1939, std::vector<Message
   for (MessageSpec& m : messages_) {
     WB_CHECK(m.extended ? m.can_id <= 0x1FFFFFFFu : m.can_id <= 0x7FFu, "message '" + m.name + "': identifier out of range");
     WB_CHECK(!j1939_ || (m.pgn >> 8 & 0xFF) >= kPdu2FirstPf, "message '" + m.name + "': J1939 catalog PGNs are PDU2");
+    WB_CHECK(m.size_bytes >= 1 && m.size_bytes <= (j1939_ ? kMaxTransportBytes : 8),
+             "message '" + m.name + "': length out of range (more than 8 bytes only by the J1939 transport protocol)");
     for (SignalSpec& s : m.signals) {
-      WB_CHECK(s.start_bit >= 0 && s.bit_length > 0 && s.start_bit + s.bit_length <= 64, "signal '" + s.name + "' outside the payload");
+      WB_CHECK(s.start_bit >= 0 && s.bit_length > 0 && static_cast<std::size_t>(s.start_bit + s.bit_length) <= 8 * m.size_bytes,
+               "signal '" + s.name + "' outside the payload");
+      WB_CHECK(!m.multi_packet() || s.bit_length <= 32, "signal '" + s.name + "': multi-packet fields are at most 32 bits");
       if (!s.signal.empty()) s.index = signals_.add({s.signal, s.signal_unit});
     }
   }
@@ -175,6 +195,14 @@ std::size_t MessageCatalog::find(std::uint32_t can_id, bool extended) const {
     if (m.extended != extended) continue;
     // J1939: the same PGN from any source address (and any destination, for PDU1).
     if (j1939_ ? pgn_of_can_id(can_id) == m.pgn : can_id == m.can_id) return i;
+  }
+  return kNone;
+}
+
+std::size_t MessageCatalog::find_pgn(std::uint32_t pgn) const {
+  if (!j1939_) return kNone;
+  for (std::size_t i = 0; i < messages_.size(); ++i) {
+    if (messages_[i].pgn == pgn) return i;
   }
   return kNone;
 }

@@ -42,6 +42,9 @@ struct SignalSpec {
   double to_si = 1.0;      ///< SI value = physical × to_si (rpm → rad/s, km/h → m/s, % → fraction)
   std::size_t index = SignalSet::kAbsent;  ///< the signal's index in the catalog's SignalSet (set by the catalog)
   std::array<std::string, 2> state_names{};  ///< names of states 0 and 1 for a state signal
+  /// A constant the ECU was configured with (SensorCalibration, e.g. SPN 544), not a measurement:
+  /// the bus sends it and no sensor measures it.
+  bool from_calibration = false;
 };
 
 /// One message and how it is sent by default.
@@ -55,6 +58,11 @@ struct MessageSpec {
   std::string transmitter;   ///< DBC node name of the sending ECU
   double period_s = 0.1;     ///< default transmission period [s]
   std::vector<SignalSpec> signals;  ///< its signals
+  /// Its length [bytes]: 8 for a single frame; more (J1939 catalogs only, up to 1785) and the
+  /// message is sent by the transport protocol's BAM (can/j1939_transport.hpp), not as one frame.
+  std::size_t size_bytes = 8;
+  /// True when it is longer than one frame and goes by the transport protocol.
+  bool multi_packet() const { return size_bytes > 8; }
 };
 
 /// A vehicle's message catalog.
@@ -73,6 +81,8 @@ class MessageCatalog {
   const std::vector<MessageSpec>& messages() const { return messages_; }
   /// The message a frame with this identifier belongs to, or kNone.
   std::size_t find(std::uint32_t can_id, bool extended) const;
+  /// The message with J1939 PGN `pgn`, or kNone (always kNone for a catalog that is not J1939).
+  std::size_t find_pgn(std::uint32_t pgn) const;
   /// The message with option key `key`, or kNone.
   std::size_t find_key(const std::string& key) const;
   /// The signals its messages feed, each once.

@@ -41,6 +41,8 @@ inline constexpr SignalName kMotorTorque{"motor_torque", "N*m"};        ///< tra
 inline constexpr SignalName kVehicleSpeed{"vehicle_speed", "m/s"};      ///< vehicle speed computed from the motor speed
 /// longitudinal acceleration from the brake ECU: specific force along the body [m/s²]
 inline constexpr SignalName kLongitudinalAccel{"longitudinal_accel", "m/s^2"};
+/// engine reference torque (SPN 544, EC1 by the J1939 transport protocol): what SPN 513's 100 % is
+inline constexpr SignalName kEngineReferenceTorque{"engine_reference_torque", "N*m"};
 }  // namespace bus_signal
 
 /// The signals one bus carries, numbered in the order they were added.

@@ -34,13 +34,14 @@ void LongitudinalRegression::Options::validate() const {
 LongitudinalRegression::LongitudinalRegression(const NominalVehicle& vehicle, const SignalSet& signals, const Options& options)
     : options_((options.validate(), options)),
       air_coeff_(0.5 * vehicle.air_density_kgpm3 * vehicle.drag_area_m2),
-      reference_torque_nm_(vehicle.reference_torque_nm),
+      reference_torque_nm_(vehicle.reference_torque_nm > 0.0 ? vehicle.reference_torque_nm : std::nan("")),
       speed_(required(signals, bus_signal::kWheelSpeed)),
       torque_(signals.find(bus_signal::kMotorTorque)),
       friction_(signals.find(bus_signal::kNominalFrictionTorque)),
       gear_(signals.find(bus_signal::kCurrentGear)),
       brake_(signals.find(bus_signal::kBrakeSwitch)),
       clutch_(signals.find(bus_signal::kClutchSwitch)),
+      reference_(signals.find(bus_signal::kEngineReferenceTorque)),
       newton_metres_(torque_ != SignalSet::kAbsent),
       has_gear_signal_(gear_ != SignalSet::kAbsent),
       has_clutch_switch_(clutch_ != SignalSet::kAbsent),
@@ -50,8 +51,9 @@ LongitudinalRegression::LongitudinalRegression(const NominalVehicle& vehicle, co
   vehicle.validate();
   if (!newton_metres_) {
     torque_ = required(signals, bus_signal::kActualEngineTorque);
-    require_input(vehicle.reference_torque_nm > 0.0, "the bus reports the torque in percent of the reference torque, "
-                                                      "and the vehicle has none (reference_torque_nm)");
+    require_input(vehicle.reference_torque_nm > 0.0 || reference_ != SignalSet::kAbsent,
+                  "the bus reports the torque in percent of the reference torque, and neither the bus "
+                  "(engine_reference_torque) nor the vehicle (reference_torque_nm) has one");
   }
   require_input(has_gear_signal_ || vehicle.gear_count() == 1,
                 "the bus carries no current_gear and the vehicle has " + std::to_string(vehicle.gear_count()) + " gears");
@@ -84,9 +86,14 @@ bool LongitudinalRegression::update(double /*t_s*/, const SignalSnapshot& signal
   const SignalValue& gear = signals.get(gear_);
   const SignalValue& brake = signals.get(brake_);
   const SignalValue& clutch = signals.get(clutch_);
+  const SignalValue& reference = signals.get(reference_);
   if (speed.count == n_speed_ && torque.count == n_torque_ && gear.count == n_gear_ && brake.count == n_brake_ &&
-      clutch.count == n_clutch_) {
+      clutch.count == n_clutch_ && reference.count == n_reference_) {
     return false;  // the common tick: nothing new
+  }
+  if (reference.count != n_reference_) {
+    if (std::isfinite(reference.value) && reference.value > 0.0) reference_torque_nm_ = reference.value;
+    n_reference_ = reference.count;
   }
   if (has_gear_signal_ && gear.count != n_gear_) on_gear(gear.t_s, gear.value);
   if (has_clutch_switch_ && clutch.count != n_clutch_) on_clutch(clutch.t_s, clutch.value);

@@ -9,7 +9,8 @@
 ///            actual_engine_torque and nominal_friction_torque [fraction of the reference torque]
 ///            (J1939; without the friction signal it is taken as zero); current_gear [-] (0 neutral;
 ///            a bus without it has a single reduction); brake_switch, clutch_switch [0/1] (a bus
-///            without them has no pedal). Any may be NaN or never received.
+///            without them has no pedal); engine_reference_torque T_ref [N·m] (SPN 544, EC1 by
+///            BAM) when the bus carries it. Any may be NaN or never received.
 ///   output  one RegressionSample per new wheel-speed frame (SignalValue::count changed)
 ///   state   the two pre-filters, the force integral over the current speed interval, the gate
 ///   parameters  Options below; NominalVehicle (r_w, i_g, i_0, η_g, η_0, J_e, J_gb, J_w, C_dA, ρ, T_ref)
@@ -40,6 +41,14 @@
 /// the gate is shut; they are reset (and the gate shut) only when data is missing (NaN, a gap longer
 /// than 2.5 speed periods), because a NaN must never enter them.
 /// Friction torque (250 ms) is used as last received, without an age check.
+///
+/// Reference torque: on a bus that carries engine_reference_torque, T_ref is the last valid (finite,
+/// > 0) value decoded, from the first torque frame after it arrived on. Until one arrives the
+/// nominal vehicle's reference_torque_nm stands in (the engine's data sheet, what a calibration
+/// engineer would believe); when the vehicle has none (0), the percent torque is not used at all
+/// until the bus has sent one (every interval before is invalid, the filters stay empty). A NaN
+/// (not available) keeps the value in use. The closed-loop bus sends the ECU's calibration, the
+/// nominal value, so its figures are those of the nominal path.
 
 #include <cstdint>
 #include <vector>
@@ -91,6 +100,9 @@ class LongitudinalRegression {
   const RegressionSample& sample() const { return sample_; }
   /// The options it was built with.
   const Options& options() const { return options_; }
+  /// The reference torque in use [N·m]: the decoded SPN 544 once received, else the nominal's (NaN
+  /// when neither is known).
+  double reference_torque_nm() const { return reference_torque_nm_; }
   /// Number of intervals dropped for missing or invalid data (filters reset).
   std::uint64_t invalid_interval_count() const { return invalid_intervals_; }
 
@@ -110,7 +122,7 @@ class LongitudinalRegression {
   double air_coeff_;                          // ½·ρ·C_dA [kg/m]
   double reference_torque_nm_;
   // the signals it reads, by their index in the bus's set (SignalSet::kAbsent: not carried)
-  std::size_t speed_, torque_, friction_, gear_, brake_, clutch_;
+  std::size_t speed_, torque_, friction_, gear_, brake_, clutch_, reference_;
   bool newton_metres_;                        // the torque is a motor's in N·m, not a percent of the reference
   bool has_gear_signal_;
   bool has_clutch_switch_;
@@ -122,7 +134,7 @@ class LongitudinalRegression {
   UpdateGate gate_;
 
   // last seen frame counts
-  std::uint64_t n_speed_ = 0, n_torque_ = 0, n_gear_ = 0, n_brake_ = 0, n_clutch_ = 0;
+  std::uint64_t n_speed_ = 0, n_torque_ = 0, n_gear_ = 0, n_brake_ = 0, n_clutch_ = 0, n_reference_ = 0;
   // latest discrete values
   double gear_value_ = 0.0;
   bool clutch_pressed_ = true;   // unknown counts as pressed

@@ -781,11 +781,16 @@ class Signal:
 
 
 class Message:
-    __slots__ = ("name", "pgn", "can_id", "period", "signals")
+    __slots__ = ("name", "pgn", "can_id", "period", "signals", "size")
 
-    def __init__(self, name, pgn, priority, source, period, signals):
-        self.name, self.pgn, self.period, self.signals = name, pgn, period, signals
+    def __init__(self, name, pgn, priority, source, period, signals, size=8):
+        self.name, self.pgn, self.period, self.signals, self.size = name, pgn, period, signals, size
         self.can_id = priority << 26 | pgn << 8 | source
+
+
+# EC1 (PGN 65251), 40 bytes by BAM every 5 s: only its reference torque (SPN 544, bytes 20-21), which
+# the ECU sends from its calibration (the nominal), so the estimator's figures do not change.
+EC1_PGN, EC1_SIZE, EC1_PERIOD, TP_CM_PGN, TP_DT_PGN, BAM_PACKET_INTERVAL = 65251, 40, 5.0, 60416, 60160, 0.05
 
 
 def j1939_truck():
@@ -801,6 +806,7 @@ def j1939_truck():
             Signal(BRAKE_SWITCH, 28, 2, 1.0, 0.0, 1.0, 1.0),
             Signal(CLUTCH_SWITCH, 30, 2, 1.0, 0.0, 1.0, 1.0)]),
         Message("ETC2", 61445, 6, 0x03, 0.100, [Signal(GEAR, 24, 8, 1.0, -125.0, -125.0 + byte_max, 1.0)]),
+        Message("EC1", EC1_PGN, 6, 0x00, EC1_PERIOD, [], size=EC1_SIZE),
     ]
 
 
@@ -858,34 +864,66 @@ class Sensors:
 
 
 class CanBus:
-    """can/can_bus.cpp with the default timing: message i of n at phase (i + 1)/(n + 1) of its
-    period, no jitter, no drops; frames in global time order (ties in catalog order)."""
+    """can/can_bus.cpp with the default timing: single-frame message i of n at phase (i + 1)/(n + 1)
+    of its period (multi-packet ones likewise among themselves), no jitter, no drops; frames in
+    global time order (ties in catalog order, then BAM packets); EC1 broadcast by BAM."""
 
     def __init__(self, messages, sensors):
         self.messages = messages
         self.sensors = sensors
         n = len(messages)
-        self.phase = [(i + 1) / (n + 1) * m.period for i, m in enumerate(messages)]
+        self.phase = []
+        for i, m in enumerate(messages):
+            same = [j for j, o in enumerate(messages) if (o.size > 8) == (m.size > 8)]
+            self.phase.append((same.index(i) + 1) / (len(same) + 1) * m.period)
         self.next_k = [0] * n
         self.next_t = [max(0.0, 0 * m.period + ph) for m, ph in zip(messages, self.phase)]
+        self.packets = []  # BAM frames due later, in time order
         self.first = True
 
     def emit(self, before, after, out):
         next_t = self.next_t
         n = len(next_t)
+        packets = self.packets
         while True:
             m = 0
             for i in range(1, n):
                 if next_t[i] < next_t[m]:
                     m = i
             t = next_t[m]
+            if packets and packets[0][0] < t:
+                if packets[0][0] > after.t:
+                    break
+                out.append(packets.pop(0))
+                continue
             if t > after.t:
-                self.first = False
-                return
+                break
             if t > before.t or (self.first and t >= before.t):  # the first call covers its start too
-                out.append(self.encode(self.messages[m], interpolate(before, after, t)))
+                message = self.messages[m]
+                if message.size > 8:
+                    packets.extend(self.bam(message, t))
+                    packets.sort(key=lambda f: f[0])
+                else:
+                    out.append(self.encode(message, interpolate(before, after, t)))
             self.next_k[m] += 1
             next_t[m] = max(0.0, self.next_k[m] * self.messages[m].period + self.phase[m])
+        self.first = False
+
+    def bam(self, message, t):
+        """can/j1939_transport.cpp: TP.CM_BAM at t, TP.DT j at t + j·50 ms, priority 7, to 0xFF."""
+        data = bytearray([0xFF] * message.size)
+        ref = int(math.floor(self.sensors.ref + 0.5)) if self.sensors.ref > 0.0 else 0xFFFF
+        data[19:21] = ref.to_bytes(2, "little")  # SPN 544: bytes 20-21, 1 N·m/bit
+        sa = message.can_id & 0xFF
+        packets = -(-message.size // 7)
+        cm = bytes([32, message.size & 0xFF, message.size >> 8, packets, 0xFF,
+                    message.pgn & 0xFF, message.pgn >> 8 & 0xFF, message.pgn >> 16])
+        frames = [(t, 7 << 26 | (TP_CM_PGN | 0xFF) << 8 | sa, cm)]
+        for j in range(1, packets + 1):
+            chunk = bytes(data[7 * (j - 1):7 * j])
+            frames.append((t + j * BAM_PACKET_INTERVAL, 7 << 26 | (TP_DT_PGN | 0xFF) << 8 | sa,
+                           bytes([j]) + chunk + b"\xff" * (7 - len(chunk))))
+        return frames
 
     def encode(self, message, x):
         # Bytes carrying no signal are 0xFF; fields packed Intel (LSB first) into the 8 data bytes.
@@ -912,7 +950,9 @@ class Snapshot:
 
 
 class CanDecoder:
-    """can/can_decoder.cpp: frames matched by PGN, fields back to SI; invalid codes become NaN."""
+    """can/can_decoder.cpp: frames matched by PGN, fields back to SI; invalid codes become NaN.
+    BAM frames (TP.CM/TP.DT) are not reassembled here: the estimator's reference torque is the
+    nominal, which is what EC1 carries in the closed loop."""
 
     def __init__(self, messages):
         self.by_pgn = {m.pgn: m for m in messages}

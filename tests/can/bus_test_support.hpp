@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "can/can_bus.hpp"
+#include "can/j1939_transport.hpp"
 #include "core/truth_sample.hpp"
 
 namespace wb::test {
@@ -17,8 +18,26 @@ inline constexpr double kWheelRadiusM = 0.5;
 inline BusOptions truck_bus_options() { return BusOptions::defaults(truck_catalog()); }
 /// Position of the truck catalog's message with option key `key`.
 inline std::size_t message_index(const std::string& key) { return truck_catalog().find_key(key); }
-/// Position of the truck catalog's message a frame belongs to.
-inline std::size_t message_of(const CanFrame& frame) { return truck_catalog().find(frame.id, frame.extended); }
+/// Position of the truck catalog's message a frame belongs to (a BAM frame: the catalog's
+/// multi-packet message sent from its SA).
+inline std::size_t message_of(const CanFrame& frame) {
+  const std::uint32_t pgn = pgn_of_can_id(frame.id);
+  if (pgn == j1939_tp::kConnectionManagementPgn || pgn == j1939_tp::kDataTransferPgn) {
+    const auto& messages = truck_catalog().messages();
+    for (std::size_t m = 0; m < messages.size(); ++m) {
+      if (messages[m].multi_packet() && (messages[m].can_id & 0xFF) == (frame.id & 0xFF)) return m;
+    }
+    return MessageCatalog::kNone;
+  }
+  return truck_catalog().find(frame.id, frame.extended);
+}
+/// True for a BAM's data packet (TP.DT): a frame that follows its announcement, not due by the schedule.
+inline bool is_bam_packet(const CanFrame& frame) { return pgn_of_can_id(frame.id) == j1939_tp::kDataTransferPgn; }
+/// Frames on the bus per message m: 1, or the announcement and the packets of a multi-packet one.
+inline double frames_per_message(std::size_t m) {
+  const MessageSpec& message = truck_catalog().messages()[m];
+  return message.multi_packet() ? static_cast<double>(j1939_tp::packet_count(message.size_bytes) + 1) : 1.0;
+}
 /// A bus of the truck catalog with the tests' calibration.
 inline CanBus truck_bus(const BusOptions& options, const SensorOptions& sensors, double reference_torque_nm,
                         std::uint64_t seed) {

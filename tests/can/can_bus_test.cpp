@@ -70,7 +70,7 @@ TEST_CASE("frames fall inside their ticks, in time order, at each message's rate
   }
   for (std::size_t m = 0; m < message_count(); ++m) {
     INFO(messages()[m].name);
-    CHECK(std::abs(counts[m] - kDurationS / messages()[m].period_s) <= 1.0);
+    CHECK(std::abs(counts[m] - test::frames_per_message(m) * kDurationS / messages()[m].period_s) <= test::frames_per_message(m));
   }
   // frames carry their own time, not the tick's
   std::size_t off_tick = 0;
@@ -135,6 +135,7 @@ TEST_CASE("jitter stays within ±jitter_s and is used", "[can][bus]") {
   const auto frames = test::run_bus(bus, /* duration_s = */ 10.0, kTickS);
   std::vector<double> largest(message_count());
   for (const CanFrame& f : frames) {
+    if (test::is_bam_packet(f)) continue;  // a BAM's packets follow its announcement, which jitters
     const std::size_t m = message_of(f);
     const MessageTiming& t = options.messages[m];
     const double k = std::round((f.t_s - t.phase_s) / t.period_s);
@@ -143,7 +144,10 @@ TEST_CASE("jitter stays within ±jitter_s and is used", "[can][bus]") {
     largest[m] = std::max(largest[m], std::abs(deviation));
   }
   // Of n uniform draws on [−J, J], all stay under J/2 with probability 2^−n (n ≥ 40 here).
-  for (std::size_t m = 0; m < message_count(); ++m) CHECK(largest[m] > 0.5 * options.messages[m].jitter_s);
+  // (EC1, every 5 s, has two frames in 10 s: too few for that bound, so it is left out of it.)
+  for (std::size_t m = 0; m < message_count(); ++m) {
+    if (!messages()[m].multi_packet()) CHECK(largest[m] > 0.5 * options.messages[m].jitter_s);
+  }
 }
 
 // Each frame is dropped independently: the dropped count is binomial(N, p), whose fraction has
@@ -158,8 +162,12 @@ TEST_CASE("a drop probability of 0.3 drops about 30 % of frames", "[can][bus]") 
   const auto frames = test::run_bus(bus, kDurationS, kTickS);
   const double nominal = static_cast<double>(frames.size() + bus.dropped_frames());
   double expected = 0.0;
-  for (const MessageSpec& m : messages()) expected += kDurationS / m.period_s;
-  CHECK(std::abs(nominal - expected) <= static_cast<double>(message_count()));
+  double slack = 0.0;
+  for (std::size_t m = 0; m < message_count(); ++m) {
+    expected += test::frames_per_message(m) * kDurationS / messages()[m].period_s;
+    slack += test::frames_per_message(m);
+  }
+  CHECK(std::abs(nominal - expected) <= slack);
   const double fraction = static_cast<double>(bus.dropped_frames()) / nominal;
   CHECK(std::abs(fraction - kP) < 5.0 * std::sqrt(kP * (1.0 - kP) / nominal));
 }

@@ -5,6 +5,7 @@
 // error, reserved) and value the decoder's output in the DBC's unit (SI / to_si), "nan" when NaN.
 // check_dbc_with_canmatrix.py decodes the same frames with canmatrix through the DBC.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -16,6 +17,7 @@
 #include "can/can_decoder.hpp"
 #include "can/dbc_writer.hpp"
 #include "can/j1939_codec.hpp"
+#include "can/j1939_transport.hpp"
 #include "can/message_catalog.hpp"
 
 namespace {
@@ -83,21 +85,33 @@ void write_catalog(const std::string& dir, const wb::MessageCatalog& catalog) {
   constexpr int kPatterns = 6;
   for (const wb::MessageSpec& message : catalog.messages()) {
     for (int pattern = 0; pattern < kPatterns + kRandomFrames; ++pattern) {
-      wb::CanFrame frame;
-      frame.id = message.can_id;
-      frame.extended = message.extended;
-      frame.data.fill(0xFF);
+      // The message's payload; a multi-packet one (EC1) reaches the decoder as its BAM frames.
+      std::vector<std::uint8_t> payload(message.size_bytes, 0xFF);
       std::vector<Kind> kinds;
       for (std::size_t i = 0; i < message.signals.size(); ++i) {
         const wb::SignalSpec& s = message.signals[i];
         const Field f = field_for(s, i, pattern, random);
-        wb::pack_bits(frame.data, s.start_bit, s.bit_length, f.raw);
+        wb::pack_bits(payload.data(), payload.size(), s.start_bit, s.bit_length, f.raw);
         kinds.push_back(f.kind);
       }
+      std::vector<wb::CanFrame> frames;
+      if (message.multi_packet()) {
+        frames = wb::bam_frames(message.pgn, static_cast<std::uint8_t>(message.can_id & 0xFF), payload);
+      } else {
+        frames.emplace_back();
+        frames.back().id = message.can_id;
+        frames.back().extended = message.extended;
+        std::copy(payload.begin(), payload.end(), frames.back().data.begin());
+      }
       wb::SignalSnapshot snapshot(catalog.signals().size());
-      decoder.decode(frame, snapshot);
-      char data_hex[17];
-      for (int i = 0; i < 8; ++i) std::snprintf(data_hex + 2 * i, 3, "%02X", frame.data[i]);
+      for (const wb::CanFrame& frame : frames) decoder.decode(frame, snapshot);
+      const std::uint32_t id = message.can_id;
+      std::string data_hex;
+      for (std::uint8_t byte : payload) {
+        char two[3];
+        std::snprintf(two, sizeof two, "%02X", byte);
+        data_hex += two;
+      }
       for (std::size_t i = 0; i < message.signals.size(); ++i) {
         const wb::SignalSpec& s = message.signals[i];
         const wb::SignalValue& v = snapshot.get(s.index);
@@ -109,9 +123,8 @@ void write_catalog(const std::string& dir, const wb::MessageCatalog& catalog) {
           std::snprintf(value, sizeof value, "%.17g", v.value / s.to_si);
         }
         char row[160];
-        std::snprintf(row, sizeof row, "%s,%X,%d,%s,%s,%s,%s\n", catalog.name().c_str(), frame.id, frame.extended ? 1 : 0,
-                      data_hex, s.name.c_str(), kind_name(kinds[i]), value);
-        csv << row;
+        std::snprintf(row, sizeof row, "%s,%X,%d,", catalog.name().c_str(), id, message.extended ? 1 : 0);
+        csv << row << data_hex << "," << s.name << "," << kind_name(kinds[i]) << "," << value << "\n";
       }
     }
   }

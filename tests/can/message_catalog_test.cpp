@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <set>
+#include <vector>
 
 #include "can/j1939_codec.hpp"
 #include "core/error.hpp"
@@ -50,13 +51,15 @@ TEST_CASE("every catalog's signals are consistent with their raw fields", "[can]
     const MessageCatalog& catalog = message_catalog(name);
     std::set<std::string> carried;
     for (const MessageSpec& message : catalog.messages()) {
-      std::uint64_t used_bits = 0;
+      std::vector<bool> used_bits(8 * message.size_bytes, false);
+      CHECK((message.size_bytes == 8 || (catalog.j1939() && message.size_bytes > 8)));  // longer only by BAM
       for (const SignalSpec& s : message.signals) {
         INFO(name << ": " << message.name << "." << s.name);
-        REQUIRE(s.start_bit + s.bit_length <= 64);
-        const std::uint64_t mask = ((std::uint64_t{1} << s.bit_length) - 1) << s.start_bit;
-        CHECK((used_bits & mask) == 0);  // no two signals share a bit
-        used_bits |= mask;
+        REQUIRE(static_cast<std::size_t>(s.start_bit + s.bit_length) <= 8 * message.size_bytes);
+        for (int b = s.start_bit; b < s.start_bit + s.bit_length; ++b) {
+          CHECK_FALSE(used_bits[static_cast<std::size_t>(b)]);  // no two signals share a bit
+          used_bits[static_cast<std::size_t>(b)] = true;
+        }
         if (s.coding == SignalCoding::kJ1939) {
           CHECK(s.min == Approx(s.offset));
           CHECK(s.max == Approx(s.offset + s.factor * static_cast<double>(raw_valid_max(s.bit_length))));

@@ -27,7 +27,11 @@ class AllSensors {
       SignalSet all;
       for (const std::string& name : catalog_names()) {
         const SignalSet& carried = message_catalog(name).signals();
-        for (std::size_t i = 0; i < carried.size(); ++i) all.add({carried.name(i), carried.unit(i)});
+        for (std::size_t i = 0; i < carried.size(); ++i) {
+          // a calibration constant (SPN 544) is the bus's to send, not a sensor's to measure
+          if (message_catalog(name).feeding({carried.name(i), carried.unit(i)})->from_calibration) continue;
+          all.add({carried.name(i), carried.unit(i)});
+        }
       }
       return all;
     }();

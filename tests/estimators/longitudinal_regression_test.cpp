@@ -150,7 +150,7 @@ TEST_CASE("LongitudinalRegression: it reads what the bus carries, and says what 
   wb::NominalVehicle electric = truck;
   electric.reference_torque_nm = 0.0;
   CHECK_THROWS_WITH(LongitudinalRegression(electric, bus({kWheelSpeed, kActualEngineTorque, kCurrentGear}), defaults()),
-                    Catch::Contains("the vehicle has none (reference_torque_nm)"));
+                    Catch::Contains("neither the bus (engine_reference_torque) nor the vehicle (reference_torque_nm) has one"));
   // a motor's torque in N·m needs no reference torque; a single reduction needs no gear signal
   electric.gear_ratios = {8.0};
   electric.gear_efficiencies = {0.97};
