@@ -6,7 +6,9 @@ add_executable(wb_can_tests
   can_decoder_test.cpp
   candump_log_test.cpp
   asc_log_test.cpp
-  dbc_writer_test.cpp)
+  dbc_writer_test.cpp
+  j1939_transport_test.cpp
+  bus_timing_test.cpp)
 target_link_libraries(wb_can_tests PRIVATE wb_can Catch2::Catch2WithMain)
 catch_discover_tests(wb_can_tests)
 

@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/units.hpp"
@@ -159,4 +160,73 @@ TEST_CASE("LongitudinalRegression: it reads what the bus carries, and says what 
   wb::SignalSet kmh;
   kmh.add({"wheel_speed", "km/h"});
   CHECK_THROWS_WITH(LongitudinalRegression(truck, kmh, defaults()), "signal 'wheel_speed' is carried in km/h, not in m/s");
+}
+
+TEST_CASE("LongitudinalRegression: the decoded reference torque (SPN 544) replaces the nominal once it arrives",
+          "[longitudinal_regression]") {
+  const wb::NominalVehicle truck = wb::test::truck_4x2_19t();
+  wb::test::TruckScript script;
+  script.initial_speed_mps = 15.0;
+  script.net_torque_nm = [](double t) { return 700.0 + 200.0 * std::sin(0.5 * t); };
+  // The simulator's signals plus the reference torque, fed by hand at `arrive_s` with `value`.
+  wb::SignalSet with_reference = TruckSignalSimulator::signals();
+  const std::size_t ref = with_reference.add(wb::bus_signal::kEngineReferenceTorque);
+  struct Run {
+    std::vector<wb::RegressionSample> samples;  // produced samples
+    double first_t_s = -1.0;                    // time of the first produced sample
+    double reference_nm = 0.0;                  // reference torque in use at the end
+  };
+  const auto run = [&](const wb::NominalVehicle& vehicle, bool carried, double arrive_s, double value) {
+    wb::test::TruckSignalSimulator sim(truck, script, wb::test::BusNoise{});
+    LongitudinalRegression model(vehicle, carried ? with_reference : TruckSignalSimulator::signals(), defaults());
+    SignalSnapshot small = TruckSignalSimulator::snapshot();
+    SignalSnapshot big(with_reference.size());
+    Run r;
+    for (std::int64_t k = 10; k <= 30000; k += 10) {
+      const double t = static_cast<double>(k) * 1e-3;
+      sim.advance_to(k, small);
+      for (std::size_t i = 0; i < small.size(); ++i) {
+        if (small.get(i).count != big.get(i).count) big.set(i, small.value(i), small.get(i).t_s);
+      }
+      if (carried && std::abs(t - arrive_s) < 1e-9) big.set(ref, value, t);
+      if (carried && std::abs(t - (arrive_s + 5.0)) < 1e-9) big.set(ref, std::nan(""), t);  // not available: kept
+      if (model.update(t, carried ? big : small)) {
+        r.samples.push_back(model.sample());
+        if (r.first_t_s < 0.0) r.first_t_s = t;
+      }
+    }
+    r.reference_nm = model.reference_torque_nm();
+    return r;
+  };
+  const Run nominal = run(truck, false, 0.0, 0.0);
+  REQUIRE(nominal.samples.size() > 200);
+  // The bus's value equal to the nominal: every sample identical (the closed loop's case).
+  const Run same = run(truck, true, 5.0, truck.reference_torque_nm);
+  REQUIRE(same.samples.size() == nominal.samples.size());
+  bool identical = true;
+  for (std::size_t i = 0; i < same.samples.size(); ++i) {
+    identical = identical && same.samples[i].force_n == nominal.samples[i].force_n && same.samples[i].accept == nominal.samples[i].accept;
+  }
+  CHECK(identical);
+  CHECK(same.reference_nm == truck.reference_torque_nm);
+  // Twice the nominal from 5 s: the nominal before, the bus's after (a NaN at 10 s keeps it).
+  const Run doubled = run(truck, true, 5.0, 2.0 * truck.reference_torque_nm);
+  CHECK(doubled.reference_nm == 2.0 * truck.reference_torque_nm);
+  REQUIRE(doubled.samples.size() == nominal.samples.size());
+  for (std::size_t i = 0; i < doubled.samples.size(); ++i) {
+    const double t = doubled.samples[i].t_s;
+    if (t < 5.0) CHECK(doubled.samples[i].force_n == nominal.samples[i].force_n);
+    // long after the switch (filters settled) the drive force is twice as large: F_d(2T) − aero
+    if (t > 20.0) {
+      const double aero = 0.5 * truck.air_density_kgpm3 * truck.drag_area_m2 * doubled.samples[i].speed_mps * doubled.samples[i].speed_mps;
+      CHECK(doubled.samples[i].force_n + aero == Approx(2.0 * (nominal.samples[i].force_n + aero)).epsilon(0.02));
+    }
+  }
+  // No nominal reference torque: the percent torque waits for the bus's; nothing is produced before.
+  wb::NominalVehicle unknown = truck;
+  unknown.reference_torque_nm = 0.0;
+  CHECK_THROWS_AS(LongitudinalRegression(unknown, TruckSignalSimulator::signals(), defaults()), wb::InputError);
+  const Run waited = run(unknown, true, 5.0, truck.reference_torque_nm);
+  CHECK(waited.first_t_s > 5.0);
+  CHECK(waited.samples.size() > 200);
 }
