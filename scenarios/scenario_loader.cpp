@@ -363,6 +363,62 @@ void read_sensors(TomlTable& t, SensorOptions& o) {
   }
 }
 
+// [bus] keys of the wire and its faults (docs/scenario_reference.md): bit_rate_bps, arbitration,
+// stuffing and [[bus.faults]] tables of kind burst_loss, silent_node or bus_off.
+void read_bus_wire(TomlTable& t, const MessageCatalog& catalog, BusOptions& bus) {
+  bus.bit_rate_bps = t.number_or("bit_rate_bps", bus.bit_rate_bps, 125000.0, 1000000.0, "bit/s");
+  if (std::find(std::begin(BusOptions::kBitRates), std::end(BusOptions::kBitRates), bus.bit_rate_bps) ==
+      std::end(BusOptions::kBitRates)) {
+    throw InputError(t.where("bit_rate_bps"), "must be one of 125000, 250000, 500000, 1000000");
+  }
+  bus.arbitration = t.boolean_or("arbitration", bus.arbitration);
+  const std::string stuffing = t.string_or("stuffing", "exact");
+  if (stuffing == "exact") bus.stuffing = StuffingModel::kExact;
+  else if (stuffing == "worst_case") bus.stuffing = StuffingModel::kWorstCase;
+  else if (stuffing == "none") bus.stuffing = StuffingModel::kNone;
+  else throw InputError(t.where("stuffing"), "'" + stuffing + "' is not one of exact, worst_case, none");
+  bool burst_seen = false;
+  for (TomlTable& f : t.tables("faults")) {
+    const std::string kind = f.string("kind");
+    if (kind == "burst_loss") {
+      if (burst_seen) throw InputError(f.where("kind"), "a second burst_loss; the bus has one loss chain");
+      burst_seen = true;
+      bus.burst_loss.enter_probability = f.number("enter_probability", 0.0, 1.0, "");
+      if (bus.burst_loss.enter_probability >= 1.0) throw InputError(f.where("enter_probability"), "must be below 1");
+      bus.burst_loss.exit_probability = f.number("exit_probability", 0.0, 1.0, "");
+      if (bus.burst_loss.exit_probability <= 0.0) throw InputError(f.where("exit_probability"), "must be above 0");
+    } else if (kind == "silent_node" || kind == "bus_off") {
+      NodeFault fault;
+      fault.kind = kind == "bus_off" ? NodeFault::Kind::kBusOff : NodeFault::Kind::kSilentNode;
+      fault.node = f.string("node");
+      const bool known = std::any_of(catalog.messages().begin(), catalog.messages().end(),
+                                     [&](const MessageSpec& m) { return m.transmitter == fault.node; });
+      if (!known) {
+        std::string nodes;
+        for (const MessageSpec& m : catalog.messages()) {
+          if (nodes.find("'" + m.transmitter + "'") == std::string::npos) nodes += (nodes.empty() ? "'" : ", '") + m.transmitter + "'";
+        }
+        throw InputError(f.where("node"), "'" + fault.node + "' sends nothing on catalog '" + catalog.name() + "'; its nodes: " + nodes);
+      }
+      fault.start_s = f.number("start_s", 0.0, 1e9, "s");
+      if (fault.kind == NodeFault::Kind::kBusOff) {
+        // Unless given, the controller's own recovery: 128 × 11 recessive bits.
+        const double recovery_s = BusOptions::kBusOffRecoveryBits / bus.bit_rate_bps;
+        const double duration_s = f.number_or("duration_s", recovery_s, 0.0, 1e9, "s");
+        if (duration_s <= 0.0) throw InputError(f.where("duration_s"), "must be above 0");
+        fault.end_s = fault.start_s + duration_s;
+      } else if (f.has("end_s")) {
+        fault.end_s = f.number("end_s", 0.0, 1e9, "s");
+        if (fault.end_s <= fault.start_s) throw InputError(f.where("end_s"), "must be after start_s");
+      }
+      bus.node_faults.push_back(fault);
+    } else {
+      throw InputError(f.where("kind"), "'" + kind + "' is not one of burst_loss, silent_node, bus_off");
+    }
+    f.finish();
+  }
+}
+
 void read_bus(TomlTable& t, const MessageCatalog& catalog, BusOptions& bus) {
   for (std::size_t i = 0; i < catalog.messages().size(); ++i) {
     read_optional_table(t, catalog.messages()[i].key, [&](TomlTable& mt) {
@@ -375,8 +431,12 @@ void read_bus(TomlTable& t, const MessageCatalog& catalog, BusOptions& bus) {
       timing.jitter_s = mt.number_or("jitter_s", timing.jitter_s, 0.0, 0.5 * timing.period_s, "s");
       if (timing.jitter_s >= 0.5 * timing.period_s) throw InputError(mt.where("jitter_s"), "must be below period_s / 2");
       timing.drop_probability = mt.number_or("drop_probability", timing.drop_probability, 0.0, 1.0, "");
+      if (catalog.messages()[i].multi_packet()) {
+        timing.packet_interval_s = mt.number_or("packet_interval_s", timing.packet_interval_s, 0.05, 0.2, "s");
+      }
     });
   }
+  read_bus_wire(t, catalog, bus);
   revalidate(t.where(""), [&] { bus.validate(catalog); });
 }
 

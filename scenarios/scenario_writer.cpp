@@ -195,9 +195,27 @@ toml::table bus_table(const BusOptions& bus, const MessageCatalog& catalog) {
   toml::table t;
   for (std::size_t i = 0; i < bus.messages.size(); ++i) {
     const MessageTiming& m = bus.messages[i];
-    t.insert(catalog.messages()[i].key, toml::table{{"period_s", m.period_s}, {"phase_s", m.phase_s}, {"jitter_s", m.jitter_s},
-                                                    {"drop_probability", m.drop_probability}});
+    toml::table mt{{"period_s", m.period_s}, {"phase_s", m.phase_s}, {"jitter_s", m.jitter_s},
+                   {"drop_probability", m.drop_probability}};
+    if (catalog.messages()[i].multi_packet()) mt.insert("packet_interval_s", m.packet_interval_s);
+    t.insert(catalog.messages()[i].key, mt);
   }
+  // The wire and its faults (scenario_loader.cpp, read_bus_wire).
+  t.insert("bit_rate_bps", bus.bit_rate_bps);
+  t.insert("arbitration", bus.arbitration);
+  t.insert("stuffing", bus.stuffing == StuffingModel::kExact ? "exact" : bus.stuffing == StuffingModel::kWorstCase ? "worst_case" : "none");
+  toml::array faults;
+  if (bus.burst_loss.enter_probability > 0.0) {
+    faults.push_back(toml::table{{"kind", "burst_loss"}, {"enter_probability", bus.burst_loss.enter_probability},
+                                 {"exit_probability", bus.burst_loss.exit_probability}});
+  }
+  for (const NodeFault& f : bus.node_faults) {
+    toml::table ft{{"kind", f.kind == NodeFault::Kind::kBusOff ? "bus_off" : "silent_node"}, {"node", f.node}, {"start_s", f.start_s}};
+    if (f.kind == NodeFault::Kind::kBusOff) ft.insert("duration_s", f.end_s - f.start_s);
+    else if (std::isfinite(f.end_s)) ft.insert("end_s", f.end_s);
+    faults.push_back(ft);
+  }
+  if (!faults.empty()) t.insert("faults", faults);
   return t;
 }
 
