@@ -10,6 +10,7 @@ namespace wb {
 
 namespace {
 
+constexpr std::size_t kByteBits = 8;
 constexpr std::uint32_t kSourceAddressMask = 0xFF;  // low byte of a 29-bit J1939 identifier
 constexpr int kNoSource = -1;
 
@@ -52,19 +53,49 @@ bool CanDecoder::accepts(const MessageSpec& message, const SignalSpec& signal, i
 
 void CanDecoder::decode(const CanFrame& frame, SignalSnapshot& out) {
   WB_CHECK(out.size() == catalog_.signals().size(), "a snapshot of another catalog's signals");
+  if (catalog_.j1939()) {
+    const BamReassembler::Result r = transport_.accept(frame, reassembled_);
+    if (r == BamReassembler::Result::kConsumed) return;
+    if (r == BamReassembler::Result::kComplete) {
+      const std::size_t m = catalog_.find_pgn(reassembled_.pgn);
+      if (m == MessageCatalog::kNone) {
+        ++unknown_frames_;
+        return;
+      }
+      // a multi-packet message: Intel fields of its long payload
+      const std::vector<std::uint8_t>& payload = reassembled_.data;
+      decode_fields(catalog_.messages()[m], reassembled_.source_address, reassembled_.t_s, out,
+                    [&](const SignalSpec& signal, std::uint64_t& raw) {
+                      if (static_cast<std::size_t>(signal.start_bit + signal.bit_length) > kByteBits * payload.size()) return false;
+                      raw = unpack_bits(payload.data(), payload.size(), signal.start_bit, signal.bit_length);
+                      return true;
+                    });
+      return;
+    }
+  }
   const std::size_t m = catalog_.find(frame.id, frame.extended);
   if (m == MessageCatalog::kNone) {
     ++unknown_frames_;
     return;
   }
-  const MessageSpec& message = catalog_.messages()[m];
   const int sa = catalog_.j1939() ? static_cast<int>(frame.id & kSourceAddressMask) : kNoSource;
+  const MessageSpec& message = catalog_.messages()[m];
+  decode_fields(message, sa, frame.t_s, out, [&](const SignalSpec& signal, std::uint64_t& raw) {
+    if (!frame_carries(frame, message, signal)) return false;
+    raw = unpack_signal(frame.data, signal);
+    return true;
+  });
+}
+
+template <class Read>
+void CanDecoder::decode_fields(const MessageSpec& message, int sa, double t_s, SignalSnapshot& out, const Read& read) {
   bool stored = false;
   bool refused = false;
   for (const SignalSpec& signal : message.signals) {
     if (signal.index == SignalSet::kAbsent) continue;  // a field no estimator reads
-    if (!frame_carries(frame, message, signal)) continue;
-    const double physical = decode_raw(signal, unpack_signal(frame.data, signal));
+    std::uint64_t raw = 0;
+    if (!read(signal, raw)) continue;
+    const double physical = decode_raw(signal, raw);
     const bool valid = !std::isnan(physical);
     if (catalog_.j1939()) {
       if (!accepts(message, signal, sa, valid)) {
@@ -74,7 +105,7 @@ void CanDecoder::decode(const CanFrame& frame, SignalSnapshot& out) {
       }
       if (valid) last_valid_sa_[signal.index] = sa;
     }
-    out.set(signal.index, physical * signal.to_si, frame.t_s);
+    out.set(signal.index, physical * signal.to_si, t_s);
     stored = true;
   }
   if (refused && !stored) ++other_source_frames_;

@@ -306,14 +306,17 @@ class DbcParser {
     const Token name = identifier("a message name");
     expect(':');
     const Token dlc_token = peek();
-    const int dlc = static_cast<int>(integer("a DLC of 0 to 8 bytes", 0, 1e9));
+    const int dlc = static_cast<int>(integer("a length of 0 to 8 bytes (to 1785 for the J1939 transport protocol)", 0, 1e9));
     const Token transmitter = identifier("the transmitting node");
     if (dbc_id == kIndependentSignalsId) {  // a container of unplaced signals, no frame on the bus
       ignored_ids_.insert(dbc_id);
       current_message_ = kIgnoredMessage;
       return;
     }
-    if (dlc > kMaxDlc) fail_at(dlc_token, "message '" + std::string(name.text) + "': DLC " + std::to_string(dlc) + " is not a classic CAN DLC 0..8 (CAN FD is not supported)");
+    if (dlc > static_cast<int>(MessageSpec::kMaxTransportBytes)) {
+      fail_at(dlc_token, "message '" + std::string(name.text) + "': length " + std::to_string(dlc) +
+                             " is neither a classic CAN DLC 0..8 nor a J1939 transport message up to 1785 bytes (CAN FD is not supported)");
+    }
     MessageSpec m;
     m.extended = (dbc_id & kDbcExtendedFlag) != 0;
     m.can_id = dbc_id & ~kDbcExtendedFlag;
@@ -328,7 +331,7 @@ class DbcParser {
     m.name = std::string(name.text);
     m.key = lower_case(m.name);
     m.transmitter = transmitter.is(kNoNode) ? std::string() : std::string(transmitter.text);
-    m.dlc = dlc;
+    m.size_bytes = static_cast<std::size_t>(dlc);
     m.period_s = 0.0;
     message_by_id_.emplace(dbc_id, messages_.size());
     messages_.push_back(std::move(m));
@@ -346,7 +349,8 @@ class DbcParser {
     if (peek().kind == Token::Kind::kIdentifier) multiplexer_indicator(s);
     expect(':');
     const Token start = peek();
-    s.start_bit = static_cast<int>(integer("a start bit 0..63", 0, kMaxBits - 1));
+    // up to the last bit of the longest transport message; the field's place is checked against its message below
+    s.start_bit = static_cast<int>(integer("a start bit 0..14279", 0, 8.0 * MessageSpec::kMaxTransportBytes - 1));
     expect('|');
     s.bit_length = static_cast<int>(integer("a bit length 1..64", 1, kMaxBits));
     expect('@');
@@ -372,10 +376,13 @@ class DbcParser {
     receivers(s);
     if (*current_message_ == kIgnoredMessage) return;
     MessageSpec& m = messages_[*current_message_];
-    if (!field_fits(s, m.dlc)) {
+    const bool fits = m.multi_packet() ? s.byte_order == ByteOrder::kIntel && s.bit_length <= 32 &&
+                                             static_cast<std::size_t>(s.start_bit + s.bit_length) <= 8 * m.size_bytes
+                                       : field_fits(s, static_cast<int>(m.size_bytes));
+    if (!fits) {
       fail_at(start, "signal '" + s.name + "': bits " + std::to_string(s.start_bit) + "|" + std::to_string(s.bit_length) +
                          (s.byte_order == ByteOrder::kIntel ? "@1" : "@0") + " lie outside message '" + m.name + "''s " +
-                         std::to_string(m.dlc) + " bytes");
+                         std::to_string(m.size_bytes) + " bytes" + (m.multi_packet() ? " (multi-packet fields: Intel, at most 32 bits)" : ""));
     }
     for (const SignalSpec& other : m.signals) {
       if (other.name == s.name) fail_at(name, "signal '" + s.name + "' appears twice in message '" + m.name + "'");
@@ -602,6 +609,11 @@ class DbcParser {
         messages_[i].period_s = *notes_[i].period_ms * kSPerMs;
       } else if (default_period) {
         messages_[i].period_s = std::max(0.0, std::strtod(default_period->c_str(), nullptr)) * kSPerMs;
+      }
+    }
+    for (std::size_t i = 0; i < messages_.size(); ++i) {
+      if (!j1939 && messages_[i].multi_packet()) {
+        fail_at(notes_[i].where, "message '" + messages_[i].name + "' is longer than 8 bytes, which only a J1939 DBC's transport protocol carries");
       }
     }
     if (j1939) {

@@ -69,4 +69,11 @@ std::int64_t sign_extend(std::uint64_t raw, int bit_length);
 /// multiplexed, the message's multiplexor holds its multiplexer_value.
 bool frame_carries(const CanFrame& frame, const MessageSpec& message, const SignalSpec& signal);
 
+/// pack_bits into a payload of `size` bytes (a multi-packet message sent by the transport
+/// protocol), Intel order; the field must lie inside it.
+void pack_bits(std::uint8_t* data, std::size_t size, int start_bit, int bit_length, std::uint64_t raw);
+
+/// unpack_bits from a payload of `size` bytes; the field must lie inside it.
+std::uint64_t unpack_bits(const std::uint8_t* data, std::size_t size, int start_bit, int bit_length);
+
 }  // namespace wb

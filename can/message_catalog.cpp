@@ -70,6 +70,20 @@ MessageSpec j1939_message(std::string name, std::string description, std::uint32
   return m;
 }
 
+// EC1 (PGN 65251): 40 bytes, so sent by BAM; of its fields only the reference engine torque
+// (SPN 544, bytes 20-21, 1 N·m/bit, 0 offset), the value SPN 513's percentages are of. Sent every
+// 5 s (the recorded truck log of docs/can_bus.md: "EC1 by BAM about every 5 s").
+MessageSpec engine_configuration_1() {
+  constexpr std::size_t kEc1Bytes = 40;
+  constexpr int kReferenceTorqueStartBit = 152;  // byte 20 (1-based), LSB first
+  SignalSpec torque = j1939_signal("EngineReferenceTorque", 544, kReferenceTorqueStartBit, 16, 1.0, 0.0, kWordValidMax,
+                                   "Nm", bus_signal::kEngineReferenceTorque, 1.0);
+  torque.from_calibration = true;
+  MessageSpec m = j1939_message("EC1", "Engine Configuration 1", 65251, 6, 0x00, "Engine", 5.0, {torque});
+  m.size_bytes = kEc1Bytes;
+  return m;
+}
+
 // The diesel vehicles' J1939 bus ([J1939-71]; bytes there are 1-based).
 std::vector<MessageSpec> j1939_truck_messages() {
   return {j1939_message("EEC1", "Electronic Engine Controller 1", 61444, 3, 0x00, "Engine", 0.020,
@@ -90,7 +104,8 @@ std::vector<MessageSpec> j1939_truck_messages() {
                       j1939_switch("ClutchSwitch", 598, 30, bus_signal::kClutchSwitch)}),
        j1939_message("ETC2", "Electronic Transmission Controller 2", 61445, 6, 0x03, "Transmission", 0.100,
                      {j1939_signal("TransCurrentGear", 523, 24, 8, 1.0, kGearOffset, kGearOffset + kByteValidMax, "",
-                                   bus_signal::kCurrentGear, 1.0)})};
+                                   bus_signal::kCurrentGear, 1.0)}),
+          engine_configuration_1()};
 }
 
 MessageCatalog make_j1939_truck() { return MessageCatalog("j1939_truck", true, j1939_truck_messages()); }
@@ -205,9 +220,13 @@ MessageCatalog::MessageCatalog(std::string name, bool j1939, std::vector<Message
     WB_CHECK(m.extended ? m.can_id <= 0x1FFFFFFFu : m.can_id <= 0x7FFu, "message '" + m.name + "': identifier out of range");
     // PDU1 messages (a DBC's) match by the PGN without their destination byte, as pgn_of_can_id gives it.
     WB_CHECK(!j1939_ || !m.extended || m.pgn == pgn_of_can_id(m.can_id), "message '" + m.name + "': PGN is not its identifier's");
-    WB_CHECK(m.dlc >= 0 && m.dlc <= 8, "message '" + m.name + "': DLC outside 0..8");
+    WB_CHECK(m.size_bytes <= (j1939_ ? MessageSpec::kMaxTransportBytes : 8),
+             "message '" + m.name + "': length out of range (more than 8 bytes only by the J1939 transport protocol)");
     for (SignalSpec& s : m.signals) {
-      WB_CHECK(s.bit_length <= 64 && field_fits(s, m.dlc), "signal '" + s.name + "' outside the payload");
+      const bool fits = m.multi_packet() ? s.byte_order == ByteOrder::kIntel && s.start_bit >= 0 && s.bit_length > 0 &&
+                                               s.bit_length <= 32 && static_cast<std::size_t>(s.start_bit + s.bit_length) <= 8 * m.size_bytes
+                                         : s.bit_length <= 64 && field_fits(s, static_cast<int>(m.size_bytes));
+      WB_CHECK(fits, "signal '" + s.name + "' outside the payload (multi-packet fields: Intel, at most 32 bits)");
       if (!s.signal.empty()) s.index = signals_.add({s.signal, s.signal_unit});
     }
   }
@@ -220,6 +239,14 @@ std::size_t MessageCatalog::find(std::uint32_t can_id, bool extended) const {
     // J1939: the same PGN from any source address (and any destination, for PDU1); an 11-bit
     // message in a J1939 DBC has no PGN and matches its identifier.
     if (j1939_ && extended ? pgn_of_can_id(can_id) == m.pgn : can_id == m.can_id) return i;
+  }
+  return kNone;
+}
+
+std::size_t MessageCatalog::find_pgn(std::uint32_t pgn) const {
+  if (!j1939_) return kNone;
+  for (std::size_t i = 0; i < messages_.size(); ++i) {
+    if (messages_[i].pgn == pgn) return i;
   }
   return kNone;
 }

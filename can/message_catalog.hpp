@@ -70,6 +70,9 @@ struct SignalSpec {
   std::int64_t multiplexer_value = 0;  ///< the multiplexor's raw value that carries it (kMultiplexed only)
   std::map<std::int64_t, std::string> value_names;  ///< a DBC's VAL_: raw value → its name
   std::vector<std::string> receivers;  ///< DBC nodes that read it (none for Vector__XXX)
+  /// A constant the ECU was configured with (SensorCalibration, e.g. SPN 544), not a measurement:
+  /// the bus sends it and no sensor measures it.
+  bool from_calibration = false;
 };
 
 /// One message and how it is sent by default.
@@ -83,7 +86,14 @@ struct MessageSpec {
   std::string transmitter;   ///< DBC node name of the sending ECU
   double period_s = 0.1;     ///< default transmission period [s]; 0 when a DBC gives no GenMsgCycleTime
   std::vector<SignalSpec> signals;  ///< its signals
-  int dlc = 8;               ///< payload bytes, as a DBC's BO_ line gives them
+  /// Its length [bytes], as a DBC's BO_ line gives it: up to 8 a single frame; more (J1939
+  /// catalogs only, up to 1785) and the message is sent by the transport protocol's BAM
+  /// (can/j1939_transport.hpp), not as one frame.
+  std::size_t size_bytes = 8;
+  /// The longest message the transport protocol carries (J1939-21: 255 packets of 7 bytes).
+  static constexpr std::size_t kMaxTransportBytes = 1785;
+  /// True when it is longer than one frame and goes by the transport protocol.
+  bool multi_packet() const { return size_bytes > 8; }
 };
 
 /// A vehicle's message catalog.
@@ -102,6 +112,8 @@ class MessageCatalog {
   const std::vector<MessageSpec>& messages() const { return messages_; }
   /// The message a frame with this identifier belongs to, or kNone.
   std::size_t find(std::uint32_t can_id, bool extended) const;
+  /// The message with J1939 PGN `pgn`, or kNone (always kNone for a catalog that is not J1939).
+  std::size_t find_pgn(std::uint32_t pgn) const;
   /// The message with option key `key`, or kNone.
   std::size_t find_key(const std::string& key) const;
   /// The signals its messages feed, each once.

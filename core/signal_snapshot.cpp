@@ -10,7 +10,7 @@ const std::vector<SignalName>& bus_signal::all() {
   static const std::vector<SignalName> names = {kWheelSpeed,   kEngineSpeed,       kActualEngineTorque, kNominalFrictionTorque,
                                                 kAcceleratorPedal, kBrakeSwitch,   kClutchSwitch,       kCurrentGear,
                                                 kMotorTorque,  kVehicleSpeed,      kLongitudinalAccel,  kGnssAltitude,
-                                                kGnssLatitude, kGnssLongitude,     kGnssSpeed};
+                                                kGnssLatitude, kGnssLongitude,     kGnssSpeed,          kEngineReferenceTorque};
   return names;
 }
 

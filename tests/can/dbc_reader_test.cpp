@@ -58,7 +58,7 @@ TEST_CASE("a user's DBC: messages, ids, byte orders, signs, multiplexing, value 
   const MessageSpec& engine = message(c, "ENGINE");
   CHECK(engine.can_id == 100);
   CHECK_FALSE(engine.extended);
-  CHECK(engine.dlc == 8);
+  CHECK(engine.size_bytes == 8);
   CHECK(engine.transmitter == "ECU1");
   CHECK(engine.description == "Engine message, \"quoted\"");
   CHECK(engine.period_s == Approx(0.020));  // BA_ GenMsgCycleTime 20
@@ -94,7 +94,7 @@ TEST_CASE("a user's DBC: messages, ids, byte orders, signs, multiplexing, value 
   CHECK(signal(mux, "Gear").multiplexing == Multiplexing::kNone);
 
   CHECK(signal(message(c, "FLOATS"), "Ratio").value_type == ValueType::kFloat32);
-  CHECK(message(c, "FLOATS").dlc == 4);
+  CHECK(message(c, "FLOATS").size_bytes == 4);
   CHECK(signal(message(c, "DOUBLES"), "Precise").value_type == ValueType::kFloat64);
   CHECK(c.find(0x18FEF1FEu, true) == 1);
   CHECK(c.find(0x18FEF1FEu, false) == MessageCatalog::kNone);
@@ -249,7 +249,8 @@ TEST_CASE("DBC syntax errors name their line and column and what was found", "[c
       {head + " SG_ S x1 : 0|8@1+ (1,0) [0|1] \"\" X\n", "t.dbc:4:8: expected ':' or a multiplexer indicator (M or m<n>), found 'x1'"},
       {head + " SG_ S m1 : 0|8@1+ (1,0) [0|1] \"\" X\n", "t.dbc:3:1: message 'M' has multiplexed signals (m<n>) but no multiplexor (M)"},
       {"BO_ 2048 M: 8 ECU\n", "t.dbc:1:5: message 'M': identifier 2048 is above 0x7FF"},
-      {"BO_ 100 M: 12 ECU\n", "t.dbc:1:12: message 'M': DLC 12 is not a classic CAN DLC 0..8"},
+      {"BO_ 100 M: 12 ECU\n", "t.dbc:1:1: message 'M' is longer than 8 bytes, which only a J1939 DBC's transport protocol carries"},
+      {"BO_ 100 M: 2000 ECU\n", "t.dbc:1:12: message 'M': length 2000 is neither a classic CAN DLC 0..8 nor a J1939 transport message"},
       {"CM_ \"never closed;\n\n", "t.dbc:1:5: expected '\"' closing this string, found the end of the file"},
       {head + "CM_ SG_ 100 S \"x\";\n", "t.dbc:4:13: message 'M' has no signal 'S'"},
       {"VAL_ 7 S 1 \"a\" ;\n", "t.dbc:1:6: no message has identifier 7"},
