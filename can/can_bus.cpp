@@ -222,9 +222,8 @@ void CanBus::put_on_wire(std::size_t m, CanFrame& frame, std::vector<CanFrame>& 
       lost = true;
     }
   }
-  if (!options_.arbitration) {
+  if (!options_.arbitration) {  // the wire's time is not modelled: no bit counts (a log of millions of frames pays for them)
     ++wire_frames_;
-    busy_s_ += wire_time_s(frame);
     if (!lost) deliver(frame, out);
     return;
   }

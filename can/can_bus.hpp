@@ -127,9 +127,10 @@ class CanBus {
   std::uint64_t silenced_frames() const { return silenced_frames_; }
   /// Frames put on the wire so far (delivered or lost at the receiver).
   std::uint64_t wire_frames() const { return wire_frames_; }
-  /// Time the wire was busy with frames and their intermissions so far [s].
+  /// Time the wire was busy with frames and their intermissions so far [s], with arbitration
+  /// (without it the wire's time is not modelled and this is 0).
   double busy_s() const { return busy_s_; }
-  /// Fraction of the time emitted so far that the wire was busy: busy_s / elapsed.
+  /// Fraction of the time emitted so far that the wire was busy: busy_s / elapsed (with arbitration).
   double bus_load() const;
   /// Sum over delivered and lost frames of (end of frame − due time) with arbitration [s]; 0 without.
   double total_delay_s() const { return total_delay_s_; }

@@ -1,6 +1,7 @@
 #include "can/candump_log.hpp"
 
-#include <cstdio>
+#include <cmath>
+#include <cstdint>
 #include <string_view>
 #include <utility>
 
@@ -17,6 +18,9 @@ constexpr std::uint32_t kMaxStandardId = 0x7FF;
 constexpr std::size_t kStandardIdDigits = 3;
 constexpr std::size_t kExtendedIdDigits = 8;
 constexpr std::size_t kMaxDlc = 8;
+constexpr double kMicrosecondsPerS = 1e6;
+constexpr std::uint64_t kMicrosecondsPerSInt = 1000000;
+constexpr double kMaxLoggedSeconds = 1e10;  // ten digits of seconds, as candump writes them
 constexpr std::string_view kExpected =
     "expected '(seconds) interface ID#DATA' or '(seconds) interface ID [len] bytes'";
 
@@ -103,12 +107,16 @@ CandumpWriter::CandumpWriter(std::ostream& out, std::string interface_name)
     : out_(out), interface_name_(std::move(interface_name)) {}
 
 void CandumpWriter::write(const CanFrame& frame) {
-  char stamp[40];
-  const int n = std::snprintf(stamp, sizeof stamp, "(%017.6f) ", frame.t_s);
-  WB_CHECK(n > 0 && static_cast<std::size_t>(n) < sizeof stamp, "timestamp does not fit");
+  // "(SSSSSSSSSS.uuuuuu) ": whole microseconds in integers (printf's %f is most of a log's cost)
+  WB_CHECK(frame.t_s >= 0.0 && frame.t_s < kMaxLoggedSeconds, "timestamp does not fit");
   WB_CHECK(frame.dlc <= kMaxDlc, "classic CAN frames carry at most 8 bytes");
+  const auto us = static_cast<std::uint64_t>(std::llround(frame.t_s * kMicrosecondsPerS));
+  char stamp[] = "(0000000000.000000) ";
+  std::uint64_t whole = us / kMicrosecondsPerSInt, micro = us % kMicrosecondsPerSInt;
+  for (int i = 17; i >= 12; --i, micro /= 10) stamp[i] = static_cast<char>('0' + micro % 10);
+  for (int i = 10; i >= 1; --i, whole /= 10) stamp[i] = static_cast<char>('0' + whole % 10);
   std::string& line = line_;
-  line.assign(stamp, static_cast<std::size_t>(n));
+  line.assign(stamp, sizeof stamp - 1);
   line += interface_name_;
   line += ' ';
   append_hex(line, frame.id, frame.extended ? kExtendedIdDigits : kStandardIdDigits);

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <random>
+#include <vector>
 
 #include "can/can_frame_timing.hpp"
 #include "tests/can/bus_test_support.hpp"
@@ -116,6 +118,7 @@ TEST_CASE("the measured bus load is the computed one", "[can][timing]") {
   for (StuffingModel stuffing : {StuffingModel::kWorstCase, StuffingModel::kNone}) {
     BusOptions options = test::truck_bus_options();
     options.stuffing = stuffing;
+    options.arbitration = true;  // the wire's time is modelled only then
     CanBus bus = test::truck_bus(options, test::noise_free(), kReferenceTorqueNm, kSeed);
     test::run_bus(bus, kDurationS, kTickS);
     const double bits = stuffing == StuffingModel::kWorstCase ? 157.0 + 3.0 : 128.0 + 3.0;
@@ -128,7 +131,9 @@ TEST_CASE("the measured bus load is the computed one", "[can][timing]") {
     CHECK(std::abs(bus.bus_load() - computed) < 0.1 * computed);
   }
   // The truck's default bus at 250 kbit/s: about 96 frames a second, some 6 % of the wire.
-  CanBus exact = test::truck_bus(test::truck_bus_options(), test::noise_free(), kReferenceTorqueNm, kSeed);
+  BusOptions wire = test::truck_bus_options();
+  wire.arbitration = true;
+  CanBus exact = test::truck_bus(wire, test::noise_free(), kReferenceTorqueNm, kSeed);
   test::run_bus(exact, kDurationS, kTickS);
   CHECK(exact.bus_load() > 0.04);
   CHECK(exact.bus_load() < 0.07);
@@ -222,6 +227,61 @@ TEST_CASE("invalid wire and fault options are refused with their key", "[can][ti
   options = test::truck_bus_options();
   options.messages[test::message_index("ec1")].packet_interval_s = 0.3;
   CHECK_THROWS_WITH(options.validate(test::truck_catalog()), Catch::Contains("bus.ec1.packet_interval_s"));
+}
+
+}  // namespace
+}  // namespace wb
+
+namespace wb {
+namespace {
+
+// The definition, one bit at a time: the region's bits, its CRC-15 by can_crc15, and a stuff bit
+// after every five equal bits, itself the first of the next run.
+int reference_stuff_bits(const CanFrame& f) {
+  std::vector<std::uint8_t> bits;
+  const auto put = [&](std::uint32_t value, int count) {
+    for (int i = count - 1; i >= 0; --i) bits.push_back(static_cast<std::uint8_t>(value >> i & 1u));
+  };
+  put(0, 1);
+  if (f.extended) {
+    put(f.id >> 18, 11);
+    put(3, 2);
+    put(f.id & 0x3FFFF, 18);
+    put(0, 3);
+  } else {
+    put(f.id, 11);
+    put(0, 3);
+  }
+  put(f.dlc, 4);
+  for (int i = 0; i < f.dlc; ++i) put(f.data[i], 8);
+  put(can_crc15(bits.data(), static_cast<int>(bits.size())), 15);
+  int stuff = 0, run = 1;
+  std::uint8_t last = bits[0];
+  for (std::size_t i = 1; i < bits.size(); ++i) {
+    if (bits[i] != last) {
+      last = bits[i];
+      run = 1;
+    } else if (++run == 5) {
+      ++stuff;
+      last = static_cast<std::uint8_t>(1u - last);
+      run = 1;
+    }
+  }
+  return stuff;
+}
+
+TEST_CASE("the exact stuff bits, counted run by run, are the bitwise definition's for any frame", "[can][timing]") {
+  std::mt19937_64 random(7);
+  for (int k = 0; k < 20000; ++k) {
+    CanFrame f;
+    f.extended = k % 3 != 0;
+    f.id = static_cast<std::uint32_t>(random()) & (f.extended ? 0x1FFFFFFFu : 0x7FFu);
+    f.dlc = static_cast<std::uint8_t>(random() % 9);
+    for (auto& b : f.data) b = k % 4 == 0 ? 0xFF : k % 4 == 1 ? 0x00 : static_cast<std::uint8_t>(random());
+    const int unstuffed = frame_bits(f, StuffingModel::kNone);
+    INFO(k);
+    REQUIRE(frame_bits(f, StuffingModel::kExact) == unstuffed + reference_stuff_bits(f));
+  }
 }
 
 }  // namespace

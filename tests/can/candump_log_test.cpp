@@ -172,7 +172,7 @@ class GeneratedLog : public std::streambuf {
  private:
   int_type underflow() override {
     if (left_-- <= 0) return traits_type::eof();
-    const int n = std::snprintf(line_, sizeof line_, "(%017.6f) can0 0CF00400#FF7D7DE02FFFFFFF\n", 0.001 * ++k_);
+    const int n = std::snprintf(line_, sizeof line_, "(%017.6f) can0 0CF00400#FF7D7DE02FFFFFFF\n", 0.001 * static_cast<double>(++k_));
     setg(line_, line_, line_ + n);
     return traits_type::to_int_type(line_[0]);
   }
