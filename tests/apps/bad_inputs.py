@@ -72,6 +72,23 @@ def decode_files(dbc_pattern=None, replacement=None):
     return {"bus.log": LOG, "bus.dbc": sub(DBC, dbc_pattern, replacement) if dbc_pattern else DBC}
 
 
+# A log, DBC and map for `replay`: wheel speed, torque and gear of a J1939-like bus.
+REPLAY_DBC = ('VERSION ""\n\nBO_ 100 DRIVE: 8 ECU1\n'
+              ' SG_ WheelSpeed : 0|16@1+ (0.00390625,0) [0|250] "km/h" Vector__XXX\n'
+              ' SG_ Torque : 16|8@1+ (1,-125) [-125|125] "%" Vector__XXX\n'
+              ' SG_ Gear : 24|8@1+ (1,-125) [-125|125] "" Vector__XXX\n')
+REPLAY_MAP = ('[inputs.wheel_speed]\nmessage = "DRIVE"\nsignal = "WheelSpeed"\nunit = "km/h"\n\n'
+              '[inputs.actual_engine_torque]\nmessage = "DRIVE"\nsignal = "Torque"\nunit = "%"\n\n'
+              '[inputs.current_gear]\nmessage = "DRIVE"\nsignal = "Gear"\n')
+
+
+def replay_files(map_pattern=None, replacement=None):
+    return {"bus.log": "(0.000000) can0 064#0050A48100000000\n", "replay.dbc": REPLAY_DBC,
+            "map.toml": sub(REPLAY_MAP, map_pattern, replacement) if map_pattern else REPLAY_MAP}
+
+
+REPLAY = ["replay", "bus.log", "--dbc", "replay.dbc", "--map", "map.toml", "--vehicle", "vehicle.toml",
+          "--estimator", "rls_mff", "-o", "out"]
 RUN = ["run", "scenario.toml", "-o", "out"]
 DECODE = ["decode", "bus.log", "--dbc", "bus.dbc"]
 SWEEP = ["sweep", "study.toml", "-o", "out"]
@@ -239,6 +256,26 @@ CASES = [
     ("decode into a directory", decode_files(), DECODE + ["-o", "."], r"output path '\.' is a directory; expected a file name"),
     ("decode into a missing folder", decode_files(), DECODE + ["-o", "no/such.csv"], r"cannot write the output file 'no/such\.csv'"),
     ("decode without a DBC", decode_files(), ["decode", "bus.log"], r"--dbc is required", False),
+    # --- replay: the map file, the DBC, the log, the vehicle and the options
+    ("replay without its map", {"bus.log": LOG, "replay.dbc": REPLAY_DBC}, REPLAY, r"cannot open 'map\.toml'"),
+    ("replay of an unknown input", replay_files(r"inputs\.current_gear", "inputs.current_gears"), REPLAY,
+     r"map\.toml:\d+:\d+: .*inputs\.current_gears"),
+    ("replay of a message the DBC has not", replay_files(r'message = "DRIVE"', 'message = "CCVS1"'), REPLAY,
+     r"map\.toml:1:1: key 'inputs\.wheel_speed': the DBC has no message 'CCVS1'"),
+    ("replay of a signal the DBC has not", replay_files(r'signal = "Gear"', 'signal = "Gears"'), REPLAY,
+     r"map\.toml:\d+:\d+: key 'inputs\.current_gear': message 'DRIVE' of the DBC has no signal 'Gears'"),
+    ("replay in a unit not of its input", replay_files(r'unit = "km/h"', 'unit = "rpm"'), REPLAY,
+     r"map\.toml:4:\d+: .*'rpm' is not a unit of wheel_speed \[m/s\]; expected one of 'm/s', 'km/h'"),
+    ("replay from a source address out of range", replay_files(r'signal = "Gear"', 'signal = "Gear"\nsource_address = 300'),
+     REPLAY, r"map\.toml:\d+:\d+: .*inputs\.current_gear\.source_address"),
+    ("replay without a torque", replay_files(r'\[inputs\.actual_engine_torque\]\nmessage = "DRIVE"\nsignal = "Torque"\nunit = "%"\n', ''),
+     REPLAY, r"needs the signal actual_engine_torque \[1\], which the bus does not carry"),
+    ("replay of an unknown estimator", replay_files(), REPLAY[:-3] + ["kalman", "-o", "out"], r"unknown estimator 'kalman'; known: rls_mff"),
+    ("replay at a tick of 0", replay_files(), REPLAY + ["--tick-s", "0"], r"--tick-s = 0 is outside"),
+    ("replay of a missing log", replay_files(), ["replay", "none.log"] + REPLAY[2:], r"none\.log: cannot open the log for reading"),
+    ("replay of a missing vehicle", replay_files(), [a if a != "vehicle.toml" else "none.toml" for a in REPLAY],
+     r"cannot open 'none\.toml'"),
+    ("replay without a map option", replay_files(), [a for a in REPLAY if a not in ("--map", "map.toml")], r"--map is required", False),
     # --- the command line
     ("unknown command", {}, ["fly"], r"unknown command 'fly'; the commands are run, sweep, list, bench, decode"),
     ("run without -o", {}, ["run", "scenario.toml"], r"--output is required", False),
