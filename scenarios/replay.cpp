@@ -99,8 +99,12 @@ nlohmann::json metrics_json(const ReplayOptions& o, const ReplayResult& r) {
 SignalMap load_signal_map(const std::string& path) {
   const toml::table doc = parse_toml_file(path);
   TomlTable root(doc, path, "");
+  return read_signal_map(root);
+}
+
+SignalMap read_signal_map(TomlTable& root) {
   SignalMap map;
-  map.path = path;
+  map.path = root.file();
   TomlTable inputs = root.table("inputs");
   for (const SignalName input : bus_signal::all()) {
     auto t = inputs.table_if(std::string(input.name));

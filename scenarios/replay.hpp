@@ -26,6 +26,7 @@
 #include "can/message_catalog.hpp"
 #include "scenarios/run_metrics.hpp"
 #include "scenarios/scenario.hpp"
+#include "scenarios/toml_reader.hpp"
 
 namespace wb {
 
@@ -48,6 +49,8 @@ struct SignalMap {
 /// Reads a map file; an unknown input, a missing key or a unit that is not one of the input's is an
 /// InputError with file, line and key.
 SignalMap load_signal_map(const std::string& path);
+/// The same, from the parsed root table of a map file.
+SignalMap read_signal_map(TomlTable& root);
 
 /// The DBC's catalog with each mapped signal feeding its input (unmapped ones feed nothing), and
 /// the decoder's source-address preferences. A message or signal the DBC does not have, or one
