@@ -30,7 +30,7 @@ inline int hex_digit(char c) {
 /// Two hex digits at p into byte; false if either is not one.
 inline bool hex_byte(const char* p, std::uint8_t& byte) {
   const int hi = hex_digit(p[0]), lo = hex_digit(p[1]);
-  byte = static_cast<std::uint8_t>(hi << 4 | lo);
+  byte = static_cast<std::uint8_t>(static_cast<unsigned>(hi) << 4 | static_cast<unsigned>(lo));  // unsigned: no shift of −1
   return (hi | lo) >= 0;
 }
 
