@@ -52,15 +52,24 @@ void BM_PlantTick(benchmark::State& state, wb::DrivelineModel model) {
 BENCHMARK_CAPTURE(BM_PlantTick, full, wb::DrivelineModel::kFull);
 BENCHMARK_CAPTURE(BM_PlantTick, rigid, wb::DrivelineModel::kRigid);
 
+// The highway truck's bus, and its truth cruising at 22 m/s in top gear.
+wb::CanBus highway_bus() {
+  const wb::ScenarioSpec& s = highway();
+  return wb::CanBus(wb::message_catalog(s.vehicle.catalog), s.bus, s.sensors,
+                    wb::sensor_calibration(wb::nominal_vehicle(s.vehicle)), 1);
+}
+wb::TruthSample cruising() {
+  wb::TruthSample x;
+  x.speed_mps = 22.0;
+  x.wheel_speed_radps = 44.0;
+  x.engine_speed_radps = 190.0;
+  return x;
+}
+
 // Sensors and J1939 encoding of one 10 ms tick (about one frame on average).
 void BM_BusEmitTick(benchmark::State& state) {
-  const wb::ScenarioSpec& s = highway();
-  const wb::MessageCatalog& catalog = wb::message_catalog(s.vehicle.catalog);
-  wb::CanBus bus(catalog, s.bus, s.sensors, wb::sensor_calibration(wb::nominal_vehicle(s.vehicle)), 1);
-  wb::TruthSample a, b;
-  a.speed_mps = b.speed_mps = 22.0;
-  a.wheel_speed_radps = b.wheel_speed_radps = 44.0;
-  a.engine_speed_radps = b.engine_speed_radps = 190.0;
+  wb::CanBus bus = highway_bus();
+  wb::TruthSample a = cruising(), b = cruising();
   std::vector<wb::CanFrame> frames;
   double t = 0.0;
   for (auto _ : state) {
@@ -98,13 +107,8 @@ BENCHMARK(BM_DecodeFrame);
 template <class Writer>
 const std::string& bus_log_text() {
   static const std::string text = [] {
-    const wb::ScenarioSpec& s = highway();
-    const wb::MessageCatalog& catalog = wb::message_catalog(s.vehicle.catalog);
-    wb::CanBus bus(catalog, s.bus, s.sensors, wb::sensor_calibration(wb::nominal_vehicle(s.vehicle)), 1);
-    wb::TruthSample a, b;
-    a.speed_mps = b.speed_mps = 22.0;
-    a.wheel_speed_radps = b.wheel_speed_radps = 44.0;
-    a.engine_speed_radps = b.engine_speed_radps = 190.0;
+    wb::CanBus bus = highway_bus();
+    wb::TruthSample a = cruising(), b = cruising();
     b.t_s = 600.0;
     std::vector<wb::CanFrame> frames;
     bus.emit(a, b, frames);

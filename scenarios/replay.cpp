@@ -19,6 +19,7 @@
 #include "core/units.hpp"
 #include "estimators/estimator_registry.hpp"
 #include "scenarios/estimator_bank.hpp"
+#include "scenarios/run_directory.hpp"
 #include "scenarios/scenario_loader.hpp"
 #include "scenarios/toml_reader.hpp"
 
@@ -69,8 +70,6 @@ SignalSpec* find_signal(MessageSpec& m, const std::string& name) {
   return nullptr;
 }
 
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
 nlohmann::json metrics_json(const ReplayOptions& o, const ReplayResult& r) {
   nlohmann::json j;
   j["log"] = o.log_path;
@@ -83,14 +82,7 @@ nlohmann::json metrics_json(const ReplayOptions& o, const ReplayResult& r) {
   j["unknown_frames"] = r.unknown_frames;
   j["duration_s"] = r.duration_s;
   j["true_mass_kg"] = o.true_mass_kg ? nlohmann::json(*o.true_mass_kg) : nlohmann::json(nullptr);
-  nlohmann::json estimators = nlohmann::json::object();
-  for (std::size_t i = 0; i < r.metrics.size(); ++i) {
-    nlohmann::json m;
-    for (const MetricField& f : metric_fields()) m[f.name] = number_or_null(r.metrics[i].*f.member);
-    m["nan_reasons"] = r.metrics[i].nan_reasons;
-    estimators[r.estimator_names[i]] = m;
-  }
-  j["estimators"] = estimators;
+  j["estimators"] = estimators_json(r.estimator_names, r.metrics);
   return j;
 }
 

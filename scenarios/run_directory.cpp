@@ -29,18 +29,22 @@ nlohmann::json metrics_json(const ScenarioSpec& scenario, const RunResult& r) {
   j["cycle_distance_m"] = r.driving.cycle_distance_m;
   j["speed_rms_error_mps"] = r.speed_rms_error_mps;
   j["max_speed_lag_mps"] = r.max_speed_lag_mps;
-  nlohmann::json estimators = nlohmann::json::object();
-  for (std::size_t i = 0; i < r.metrics.size(); ++i) {
-    nlohmann::json m;
-    for (const MetricField& f : metric_fields()) m[f.name] = number_or_null(r.metrics[i].*f.member);
-    m["nan_reasons"] = r.metrics[i].nan_reasons;
-    estimators[r.estimator_names[i]] = m;
-  }
-  j["estimators"] = estimators;
+  j["estimators"] = estimators_json(r.estimator_names, r.metrics);
   return j;
 }
 
 }  // namespace
+
+nlohmann::json estimators_json(const std::vector<std::string>& names, const std::vector<EstimatorMetrics>& metrics) {
+  nlohmann::json estimators = nlohmann::json::object();
+  for (std::size_t i = 0; i < metrics.size(); ++i) {
+    nlohmann::json m;
+    for (const MetricField& f : metric_fields()) m[f.name] = number_or_null(metrics[i].*f.member);
+    m["nan_reasons"] = metrics[i].nan_reasons;
+    estimators[names[i]] = m;
+  }
+  return estimators;
+}
 
 const std::vector<std::string>& run_output_files() {
   static const std::vector<std::string> files = {"scenario.resolved.toml", "cycle.csv", "bus.dbc", "truth.csv",

@@ -3,12 +3,17 @@
 /// `weighbridge run`: one closed-loop run with all its files (docs/outputs.md lists the columns):
 /// scenario.resolved.toml, truth.csv, estimates.csv, bus.log (candump -L), bus.dbc, metrics.json.
 
+#include <nlohmann/json.hpp>
+
 #include <string>
 #include <vector>
 
 #include "scenarios/closed_loop_runner.hpp"
 
 namespace wb {
+
+/// Each estimator's metrics as metrics.json holds them, by name (NaN as null, with its reasons).
+nlohmann::json estimators_json(const std::vector<std::string>& names, const std::vector<EstimatorMetrics>& metrics);
 
 /// The files a run directory holds (and the only ones an earlier run directory may hold to be replaced).
 const std::vector<std::string>& run_output_files();

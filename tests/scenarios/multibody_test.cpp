@@ -15,12 +15,14 @@
 #include "plant/multibody_plant.hpp"
 #include "scenarios/closed_loop_runner.hpp"
 #include "scenarios/scenario_loader.hpp"
+#include "tests/support/shipped_drive.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace wb {
 namespace {
 
-ScenarioSpec shipped(const std::string& name) { return load_scenario(test::library_dir() + "/" + name + ".toml"); }
+using test::drive;
+using test::shipped;
 
 PlantOptions multibody(bool energy = false) {
   PlantOptions o;
@@ -35,17 +37,6 @@ void hold(Plant& plant, const Controls& c, double t_end, double dt, const std::f
     t = std::min(t_end, t + dt);
     plant.advance(c, t);
     if (each) each(plant.truth());
-  }
-}
-
-void drive(const ScenarioSpec& scenario, Plant& plant, double duration_s, const std::function<void(const TruthSample&)>& each) {
-  SpeedProfileDriver driver(scenario.driver, *scenario.cycle);
-  TruthSample now = plant.truth();
-  const auto ticks = static_cast<long>(std::llround(duration_s / scenario.tick_s));
-  for (long k = 0; k < ticks; ++k) {
-    plant.advance(driver.calc_controls(make_driver_view(plant, now), scenario.tick_s), static_cast<double>(k + 1) * scenario.tick_s);
-    now = plant.truth();
-    each(now);
   }
 }
 

@@ -15,6 +15,7 @@
 #include "road_profiles/road_track.hpp"
 #include "scenarios/closed_loop_runner.hpp"
 #include "scenarios/scenario_loader.hpp"
+#include "tests/support/shipped_drive.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace wb {
@@ -22,19 +23,8 @@ namespace {
 
 constexpr double kRadToDeg = 1.0 / kDegToRad;
 
-ScenarioSpec shipped(const std::string& name) { return load_scenario(test::library_dir() + "/" + name + ".toml"); }
-
-// Drives `plant` by the scenario's driver for duration_s; `each` sees every tick's truth.
-void drive(const ScenarioSpec& scenario, Plant& plant, double duration_s, const std::function<void(const TruthSample&)>& each) {
-  SpeedProfileDriver driver(scenario.driver, *scenario.cycle);
-  TruthSample now = plant.truth();
-  const auto ticks = static_cast<long>(std::llround(duration_s / scenario.tick_s));
-  for (long k = 0; k < ticks; ++k) {
-    plant.advance(driver.calc_controls(make_driver_view(plant, now), scenario.tick_s), static_cast<double>(k + 1) * scenario.tick_s);
-    now = plant.truth();
-    each(now);
-  }
-}
+using test::drive;
+using test::shipped;
 
 PlantOptions options(Fidelity fidelity) {
   PlantOptions o;

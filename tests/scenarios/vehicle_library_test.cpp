@@ -18,6 +18,7 @@
 #include "plant/longitudinal_plant.hpp"
 #include "scenarios/closed_loop_runner.hpp"
 #include "scenarios/scenario_loader.hpp"
+#include "tests/support/shipped_drive.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace wb {
@@ -29,7 +30,8 @@ const std::vector<std::string>& vehicle_scenarios() {
   return names;
 }
 
-ScenarioSpec shipped(const std::string& name) { return load_scenario(test::library_dir() + "/" + name + ".toml"); }
+using test::drive;
+using test::shipped;
 
 // Rolling hills: ±3 % over 400 m each way, so every drive climbs, descends and brakes downhill.
 Road hills(const Surface& surface) {
@@ -39,19 +41,6 @@ Road hills(const Surface& surface) {
     grade.push_back(grade_pct_to_rad(i % 4 == 1 ? 3.0 : i % 4 == 3 ? -3.0 : 0.0));
   }
   return Road::grade_table(s, grade, surface);
-}
-
-// Drives the plant with the scenario's driver for `duration_s`, calling `each` after every tick.
-void drive(const ScenarioSpec& scenario, LongitudinalPlant& plant, double duration_s,
-           const std::function<void(const TruthSample&)>& each) {
-  SpeedProfileDriver driver(scenario.driver, *scenario.cycle);
-  TruthSample now = plant.truth();
-  const auto ticks = static_cast<long>(std::llround(duration_s / scenario.tick_s));
-  for (long k = 0; k < ticks; ++k) {
-    plant.advance(driver.calc_controls(make_driver_view(plant, now), scenario.tick_s), static_cast<double>(k + 1) * scenario.tick_s);
-    now = plant.truth();
-    each(now);
-  }
 }
 
 // Steps `plant` to time t_end in steps of dt with `controls`, calling `each` after every step.

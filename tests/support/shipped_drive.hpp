@@ -1,0 +1,34 @@
+#pragma once
+/// @file
+/// Test helpers for the scenario tests: a shipped scenario by name, and a plant driven by its
+/// scenario's driver tick by tick, as the closed loop drives it (without the bus).
+
+#include <cmath>
+#include <functional>
+#include <string>
+
+#include "drivers/speed_profile_driver.hpp"
+#include "plant/plant.hpp"
+#include "scenarios/closed_loop_runner.hpp"
+#include "scenarios/scenario_loader.hpp"
+#include "tests/support/temp_dir.hpp"
+
+namespace wb::test {
+
+/// The shipped scenario `name` (scenarios/library/NAME.toml).
+inline ScenarioSpec shipped(const std::string& name) { return load_scenario(library_dir() + "/" + name + ".toml"); }
+
+/// Drives `plant` by the scenario's driver for duration_s; `each` sees every tick's truth.
+inline void drive(const ScenarioSpec& scenario, Plant& plant, double duration_s,
+                  const std::function<void(const TruthSample&)>& each) {
+  SpeedProfileDriver driver(scenario.driver, *scenario.cycle);
+  TruthSample now = plant.truth();
+  const auto ticks = static_cast<long>(std::llround(duration_s / scenario.tick_s));
+  for (long k = 0; k < ticks; ++k) {
+    plant.advance(driver.calc_controls(make_driver_view(plant, now), scenario.tick_s), static_cast<double>(k + 1) * scenario.tick_s);
+    now = plant.truth();
+    each(now);
+  }
+}
+
+}  // namespace wb::test
