@@ -103,8 +103,8 @@ bool is_flag(std::string_view flag) { return flag.empty() || flag == "R" || flag
 
 }  // namespace
 
-CandumpWriter::CandumpWriter(std::ostream& out, std::string interface_name)
-    : out_(out), interface_name_(std::move(interface_name)) {}
+CandumpWriter::CandumpWriter(std::ostream& out, std::string interface_name, Format format)
+    : out_(out), interface_name_(std::move(interface_name)), format_(format) {}
 
 void CandumpWriter::write(const CanFrame& frame) {
   // "(SSSSSSSSSS.uuuuuu) ": whole microseconds in integers (printf's %f is most of a log's cost)
@@ -117,11 +117,24 @@ void CandumpWriter::write(const CanFrame& frame) {
   for (int i = 10; i >= 1; --i, whole /= 10) stamp[i] = static_cast<char>('0' + whole % 10);
   std::string& line = line_;
   line.assign(stamp, sizeof stamp - 1);
+  const bool screen = format_ == Format::kScreen;
+  if (screen) line += ' ';
   line += interface_name_;
-  line += ' ';
+  line += screen ? "  " : " ";
+  if (screen && !frame.extended) line.append(kExtendedIdDigits - kStandardIdDigits, ' ');  // ids right-aligned, as candump prints them
   append_hex(line, frame.id, frame.extended ? kExtendedIdDigits : kStandardIdDigits);
-  line += '#';
-  for (std::size_t i = 0; i < frame.dlc; ++i) append_hex(line, frame.data[i], 2);
+  if (screen) {
+    line += "   [";
+    line += static_cast<char>('0' + frame.dlc);
+    line += ']';
+    for (std::size_t i = 0; i < frame.dlc; ++i) {
+      line += i == 0 ? "  " : " ";
+      append_hex(line, frame.data[i], 2);
+    }
+  } else {
+    line += '#';
+    for (std::size_t i = 0; i < frame.dlc; ++i) append_hex(line, frame.data[i], 2);
+  }
   line += '\n';
   out_.write(line.data(), static_cast<std::streamsize>(line.size()));
 }

@@ -19,11 +19,14 @@
 
 namespace wb {
 
-/// Writes frames as `candump -L` lines.
+/// Writes frames as `candump -L` lines, or in candump's default screen format with absolute
+/// times (`candump -ta`: `(1717747200.123456)  can0  18FEF100   [8]  FF 00 14 CF FF FF FF FF`).
 class CandumpWriter {
  public:
+  /// The two formats.
+  enum class Format { kLog, kScreen };
   /// Writes to out (which must outlive the writer), naming the interface `interface_name`.
-  explicit CandumpWriter(std::ostream& out, std::string interface_name = "can0");
+  explicit CandumpWriter(std::ostream& out, std::string interface_name = "can0", Format format = Format::kLog);
 
   /// Writes one line for frame.
   void write(const CanFrame& frame);
@@ -31,6 +34,7 @@ class CandumpWriter {
  private:
   std::ostream& out_;
   std::string interface_name_;
+  Format format_;
   std::string line_;  // reused line buffer: no allocation per frame
 };
 

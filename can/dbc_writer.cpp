@@ -2,6 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cstdint>
+#include <map>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -16,7 +20,6 @@ constexpr int kStandardFrameFormat = 0;  // "StandardCAN" in the VFrameFormat en
 constexpr int kJ1939PgFrameFormat = 3;   // "J1939PG"
 constexpr double kMsPerS = 1000.0;
 constexpr std::string_view kNoReceiver = "Vector__XXX";
-constexpr int kClassicDlc = 8;
 
 std::uint32_t dbc_id(const MessageSpec& message) { return message.extended ? message.can_id | kDbcExtendedFlag : message.can_id; }
 
@@ -24,12 +27,47 @@ bool is_state(const SignalSpec& signal) { return !signal.state_names[0].empty();
 
 std::vector<std::string> nodes(const MessageCatalog& catalog) {
   std::vector<std::string> out;
+  const auto add = [&](const std::string& node) {
+    if (!node.empty() && std::find(out.begin(), out.end(), node) == out.end()) out.push_back(node);
+  };
   for (const MessageSpec& message : catalog.messages()) {
-    bool known = false;
-    for (const std::string& node : out) known = known || node == message.transmitter;
-    if (!known) out.push_back(message.transmitter);
+    add(message.transmitter);
+    for (const SignalSpec& s : message.signals) {
+      for (const std::string& r : s.receivers) add(r);
+    }
   }
   return out;
+}
+
+std::string node_or_none(const std::string& node) { return node.empty() ? std::string(kNoReceiver) : node; }
+
+// " M" for a multiplexor, " m<n>" for a multiplexed signal, "" otherwise.
+std::string multiplex_indicator(const SignalSpec& s) {
+  if (s.multiplexing == Multiplexing::kMultiplexor) return " M";
+  if (s.multiplexing == Multiplexing::kMultiplexed) return fmt::format(" m{}", s.multiplexer_value);
+  return "";
+}
+
+std::string receivers(const SignalSpec& s) {
+  if (s.receivers.empty()) return std::string(kNoReceiver);
+  std::string out;
+  for (const std::string& r : s.receivers) out += (out.empty() ? "" : ",") + r;
+  return out;
+}
+
+// Every name a raw value of the signal has: its states, a J1939 field's error and not-available
+// codes, and a DBC's VAL_ names.
+std::map<std::int64_t, std::string> value_names(const SignalSpec& s) {
+  std::map<std::int64_t, std::string> names = s.value_names;
+  if (is_state(s)) {
+    names[0] = s.state_names[0];
+    names[1] = s.state_names[1];
+  }
+  if (s.coding == SignalCoding::kJ1939) {
+    names[static_cast<std::int64_t>(raw_error(s.bit_length))] = "Error";
+    names[static_cast<std::int64_t>(raw_not_available(s.bit_length))] = "NotAvailable";
+  }
+  return names;
 }
 
 }  // namespace
@@ -43,10 +81,11 @@ void write_dbc(std::ostream& out, const MessageCatalog& catalog) {
 
   for (const MessageSpec& message : catalog.messages()) {
     // A multi-packet message is listed at its full length, as J1939 DBCs do (its frames are TP.CM/TP.DT).
-    out << fmt::format("BO_ {} {}: {} {}\n", dbc_id(message), message.name, message.multi_packet() ? message.size_bytes : std::size_t{kClassicDlc}, message.transmitter);
+    out << fmt::format("BO_ {} {}: {} {}\n", dbc_id(message), message.name, message.size_bytes, node_or_none(message.transmitter));
     for (const SignalSpec& s : message.signals) {
-      out << fmt::format(" SG_ {} : {}|{}@1{} ({},{}) [{}|{}] \"{}\" {}\n", s.name, s.start_bit, s.bit_length,
-                         s.is_signed ? '-' : '+', s.factor, s.offset, s.min, s.max, s.unit, kNoReceiver);
+      out << fmt::format(" SG_ {}{} : {}|{}@{}{} ({},{}) [{}|{}] \"{}\" {}\n", s.name, multiplex_indicator(s), s.start_bit,
+                         s.bit_length, s.byte_order == ByteOrder::kIntel ? '1' : '0', s.is_signed ? '-' : '+', s.factor,
+                         s.offset, s.min, s.max, s.unit, receivers(s));
     }
     out << '\n';
   }
@@ -77,18 +116,21 @@ void write_dbc(std::ostream& out, const MessageCatalog& catalog) {
     }
   }
 
-  // Value descriptions: a state signal's states, and for every J1939 signal its error and
-  // not-available codes (raw values, as a DBC's VAL_ keys are).
+  // Value descriptions, by raw value (as a DBC's VAL_ keys are); float signals' value types.
   for (const MessageSpec& message : catalog.messages()) {
     for (const SignalSpec& s : message.signals) {
-      const bool j1939 = s.coding == SignalCoding::kJ1939;
-      if (!is_state(s) && !j1939) continue;
+      const std::map<std::int64_t, std::string> names = value_names(s);
+      if (names.empty()) continue;
       out << fmt::format("VAL_ {} {}", dbc_id(message), s.name);
-      if (is_state(s)) out << fmt::format(" 0 \"{}\" 1 \"{}\"", s.state_names[0], s.state_names[1]);
-      if (j1939) {
-        out << fmt::format(" {} \"Error\" {} \"NotAvailable\"", raw_error(s.bit_length), raw_not_available(s.bit_length));
-      }
+      for (const auto& [raw, name] : names) out << fmt::format(" {} \"{}\"", raw, name);
       out << " ;\n";
+    }
+  }
+  for (const MessageSpec& message : catalog.messages()) {
+    for (const SignalSpec& s : message.signals) {
+      if (s.value_type != ValueType::kInteger) {
+        out << fmt::format("SIG_VALTYPE_ {} {} : {};\n", dbc_id(message), s.name, s.value_type == ValueType::kFloat32 ? 1 : 2);
+      }
     }
   }
 }

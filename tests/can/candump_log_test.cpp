@@ -59,6 +59,37 @@ TEST_CASE("candump write then read round-trips exactly", "[can][candump]") {
   }
 }
 
+TEST_CASE("candump's default format: written as candump -ta prints it, and read back exactly", "[can][candump]") {
+  std::ostringstream out;
+  CandumpWriter writer(out, "can0", CandumpWriter::Format::kScreen);
+  CanFrame dm1;
+  dm1.t_s = 1717747200.123456;
+  dm1.id = 0x18FEF100;
+  dm1.data = {0xFF, 0x00, 0x14, 0xCF, 0xFF, 0xFF, 0xFF, 0xFF};
+  writer.write(dm1);
+  CanFrame standard;
+  standard.t_s = 1717747200.5;
+  standard.id = 0x123;
+  standard.extended = false;
+  standard.dlc = 2;
+  standard.data = {0xAB, 0xCD, 0, 0, 0, 0, 0, 0};
+  writer.write(standard);
+  CHECK(out.str() ==
+        "(1717747200.123456)  can0  18FEF100   [8]  FF 00 14 CF FF FF FF FF\n"
+        "(1717747200.500000)  can0       123   [2]  AB CD\n");
+  std::istringstream in(out.str());
+  CandumpReader reader(in, "screen.log");
+  std::vector<CanFrame> back;
+  read_all(reader, back);
+  REQUIRE(back.size() == 2);
+  CHECK(back[0].t_s == dm1.t_s);
+  CHECK(back[0].id == dm1.id);
+  CHECK(back[0].data == dm1.data);
+  CHECK(back[1].id == 0x123u);
+  CHECK_FALSE(back[1].extended);
+  CHECK(back[1].dlc == 2);
+}
+
 TEST_CASE("candump's default format and -L with a direction flag parse", "[can][candump]") {
   std::istringstream in(
       "(1717747200.123456)  can0  18FEF100   [8]  FF 00 14 CF FF FF FF FF\n"

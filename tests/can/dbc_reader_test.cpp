@@ -162,47 +162,69 @@ TEST_CASE("plain, float and double fields round-trip through encode_raw and pack
 }
 
 // Shipped catalogs written as DBC and read back: the same messages and signals.
+// Catalog b, read from what write_dbc wrote of a, holds a's messages and signals.
+void check_same_catalog(const MessageCatalog& a, const MessageCatalog& b, bool value_names) {
+  CHECK(b.j1939() == a.j1939());
+  REQUIRE(b.messages().size() == a.messages().size());
+  for (std::size_t i = 0; i < a.messages().size(); ++i) {
+    const MessageSpec& m = a.messages()[i];
+    const MessageSpec& n = b.messages()[i];
+    INFO(m.name);
+    CHECK(n.name == m.name);
+    CHECK(n.key == m.key);
+    CHECK(n.can_id == m.can_id);
+    CHECK(n.extended == m.extended);
+    CHECK(n.pgn == m.pgn);
+    CHECK(n.transmitter == m.transmitter);
+    CHECK(n.size_bytes == m.size_bytes);
+    CHECK(n.period_s == Approx(m.period_s));
+    REQUIRE(n.signals.size() == m.signals.size());
+    for (std::size_t j = 0; j < m.signals.size(); ++j) {
+      const SignalSpec& x = m.signals[j];
+      const SignalSpec& y = n.signals[j];
+      INFO(x.name);
+      CHECK(y.name == x.name);
+      CHECK(y.start_bit == x.start_bit);
+      CHECK(y.bit_length == x.bit_length);
+      CHECK(y.byte_order == x.byte_order);
+      CHECK(y.value_type == x.value_type);
+      CHECK(y.multiplexing == x.multiplexing);
+      CHECK(y.multiplexer_value == x.multiplexer_value);
+      CHECK(y.factor == x.factor);
+      CHECK(y.offset == x.offset);
+      CHECK(y.min == x.min);
+      CHECK(y.max == x.max);
+      CHECK(y.unit == x.unit);
+      CHECK(y.is_signed == x.is_signed);
+      CHECK(y.coding == x.coding);
+      CHECK(y.spn == x.spn);
+      CHECK(y.receivers == x.receivers);
+      if (value_names) CHECK(y.value_names == x.value_names);
+    }
+  }
+}
+
+MessageCatalog written_and_read(const MessageCatalog& catalog) {
+  std::stringstream dbc;
+  write_dbc(dbc, catalog);
+  return read_dbc(dbc, "written.dbc");
+}
+
 TEST_CASE("write_dbc then read_dbc gives back every shipped catalog", "[can][dbc_reader]") {
   for (const std::string name : {"j1939_truck", "j1939_truck_gnss", "shuttle_ev"}) {
     INFO(name);
     const MessageCatalog& shipped = message_catalog(name);
-    std::stringstream dbc;
-    write_dbc(dbc, shipped);
-    const MessageCatalog read = read_dbc(dbc, name + ".dbc");
+    const MessageCatalog read = written_and_read(shipped);
     CHECK(read.name() == "weighbridge " + name);
-    CHECK(read.j1939() == shipped.j1939());
-    REQUIRE(read.messages().size() == shipped.messages().size());
-    for (std::size_t i = 0; i < shipped.messages().size(); ++i) {
-      const MessageSpec& a = shipped.messages()[i];
-      const MessageSpec& b = read.messages()[i];
-      INFO(a.name);
-      CHECK(b.name == a.name);
-      CHECK(b.key == a.key);
-      CHECK(b.can_id == a.can_id);
-      CHECK(b.extended == a.extended);
-      CHECK(b.pgn == a.pgn);
-      CHECK(b.transmitter == a.transmitter);
-      CHECK(b.period_s == Approx(a.period_s));
-      REQUIRE(b.signals.size() == a.signals.size());
-      for (std::size_t j = 0; j < a.signals.size(); ++j) {
-        const SignalSpec& x = a.signals[j];
-        const SignalSpec& y = b.signals[j];
-        INFO(x.name);
-        CHECK(y.name == x.name);
-        CHECK(y.start_bit == x.start_bit);
-        CHECK(y.bit_length == x.bit_length);
-        CHECK(y.factor == x.factor);
-        CHECK(y.offset == x.offset);
-        CHECK(y.min == x.min);
-        CHECK(y.max == x.max);
-        CHECK(y.unit == x.unit);
-        CHECK(y.is_signed == x.is_signed);
-        CHECK(y.coding == x.coding);
-        CHECK(y.spn == x.spn);
-        CHECK(y.byte_order == ByteOrder::kIntel);
-      }
-    }
+    check_same_catalog(shipped, read, false);  // the states and J1939 codes come back as VAL_ names
   }
+}
+
+TEST_CASE("a user's DBC written and read again is the same: byte orders, multiplexing, floats, value names",
+          "[can][dbc_reader]") {
+  const MessageCatalog once = written_and_read(sample());
+  check_same_catalog(sample(), once, true);
+  check_same_catalog(once, written_and_read(once), true);
 }
 
 TEST_CASE("a J1939 DBC matches by PGN and decodes not-available as NaN", "[can][dbc_reader]") {
