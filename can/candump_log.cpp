@@ -107,7 +107,7 @@ CandumpWriter::CandumpWriter(std::ostream& out, std::string interface_name, Form
     : out_(out), interface_name_(std::move(interface_name)), format_(format) {}
 
 void CandumpWriter::write(const CanFrame& frame) {
-  // "(SSSSSSSSSS.uuuuuu) ": whole microseconds in integers (printf's %f is most of a log's cost)
+  // "(SSSSSSSSSS.uuuuuu) ": whole microseconds in integers (printf's %f was most of a log's cost)
   WB_CHECK(frame.t_s >= 0.0 && frame.t_s < kMaxLoggedSeconds, "timestamp does not fit");
   WB_CHECK(frame.dlc <= kMaxDlc, "classic CAN frames carry at most 8 bytes");
   const auto us = static_cast<std::uint64_t>(std::llround(frame.t_s * kMicrosecondsPerS));
@@ -117,13 +117,26 @@ void CandumpWriter::write(const CanFrame& frame) {
   for (int i = 10; i >= 1; --i, whole /= 10) stamp[i] = static_cast<char>('0' + whole % 10);
   std::string& line = line_;
   line.assign(stamp, sizeof stamp - 1);
-  const bool screen = format_ == Format::kScreen;
-  if (screen) line += ' ';
-  line += interface_name_;
-  line += screen ? "  " : " ";
-  if (screen && !frame.extended) line.append(kExtendedIdDigits - kStandardIdDigits, ' ');  // ids right-aligned, as candump prints them
-  append_hex(line, frame.id, frame.extended ? kExtendedIdDigits : kStandardIdDigits);
-  if (screen) {
+  const std::size_t id_digits = frame.extended ? kExtendedIdDigits : kStandardIdDigits;
+  if (format_ == Format::kLog) {  // the common case, by hand: a log of millions of lines
+    line += interface_name_;
+    const std::size_t at = line.size();
+    line.resize(at + 1 + id_digits + 1 + 2 * frame.dlc + 1);
+    char* p = &line[at];
+    *p++ = ' ';
+    for (std::size_t i = id_digits; i-- > 0;) *p++ = kHexDigits[frame.id >> (4 * i) & 0xF];
+    *p++ = '#';
+    for (std::size_t i = 0; i < frame.dlc; ++i) {
+      *p++ = kHexDigits[frame.data[i] >> 4];
+      *p++ = kHexDigits[frame.data[i] & 0xF];
+    }
+    *p = '\n';
+  } else {
+    line += ' ';
+    line += interface_name_;
+    line += "  ";
+    if (!frame.extended) line.append(kExtendedIdDigits - kStandardIdDigits, ' ');  // ids right-aligned, as candump prints them
+    append_hex(line, frame.id, id_digits);
     line += "   [";
     line += static_cast<char>('0' + frame.dlc);
     line += ']';
@@ -131,11 +144,8 @@ void CandumpWriter::write(const CanFrame& frame) {
       line += i == 0 ? "  " : " ";
       append_hex(line, frame.data[i], 2);
     }
-  } else {
-    line += '#';
-    for (std::size_t i = 0; i < frame.dlc; ++i) append_hex(line, frame.data[i], 2);
+    line += '\n';
   }
-  line += '\n';
   out_.write(line.data(), static_cast<std::streamsize>(line.size()));
 }
 

@@ -17,16 +17,16 @@ constexpr std::size_t kBlockBytes = 1024 * 1024;  // one read: large enough that
 
 }  // namespace
 
-LineStream::LineStream(std::istream& in) : in_(in), buffer_(kBlockBytes) {}
+LineStream::LineStream(std::istream& in) : in_(in), buffer_(new char[kBlockBytes]) {}
 
 bool LineStream::fill() {
   if (eof_) return false;
   if (begin_ > 0) {
-    std::memmove(buffer_.data(), buffer_.data() + begin_, end_ - begin_);
+    std::memmove(buffer_.get(), buffer_.get() + begin_, end_ - begin_);
     end_ -= begin_;
     begin_ = 0;
   }
-  in_.read(buffer_.data() + end_, static_cast<std::streamsize>(buffer_.size() - end_));
+  in_.read(buffer_.get() + end_, static_cast<std::streamsize>(kBlockBytes - end_));
   const auto got = static_cast<std::size_t>(in_.gcount());
   end_ += got;
   if (got == 0) eof_ = true;
@@ -35,7 +35,7 @@ bool LineStream::fill() {
 
 bool LineStream::next(std::string_view& line) {
   for (;;) {
-    const char* first = buffer_.data() + begin_;
+    const char* first = buffer_.get() + begin_;
     const auto* newline = static_cast<const char*>(std::memchr(first, '\n', end_ - begin_));
     const std::size_t available = end_ - begin_;
     std::size_t length = 0;
