@@ -59,6 +59,8 @@ class LogReader : public FrameSource {
   const std::string& path() const { return path_; }
   /// Frames returned so far.
   std::uint64_t frames() const { return frames_; }
+  /// 1-based number of the line last read.
+  long line() const { return lines_.line_number(); }
   /// Bad lines skipped so far.
   std::uint64_t skipped_lines() const { return skipped_; }
   /// The first kMaxKeptBadLines bad lines, each "path:line: reason".

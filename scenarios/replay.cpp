@@ -29,7 +29,7 @@ namespace {
 constexpr double kStandardGravity = 9.80665;  // the "g" of an accelerometer's datasheet [m/s²]
 constexpr double kMetrePerFoot = 0.3048;
 constexpr double kMpsPerMph = 0.44704;
-constexpr int kMaxTicks = 2000000000;  // a tick of 0.01 s: 230 days of log
+constexpr double kMaxTicks = 1e9;  // a tick of 0.01 s: 116 days of log
 
 // The units a log's signal may be in for an input of SI unit `si`, with their SI value per unit.
 const std::vector<std::pair<std::string, double>>& accepted_units(const std::string& si) {
@@ -196,11 +196,15 @@ ReplayResult replay(const ReplayOptions& options, std::ostream& estimates_csv) {
   truth.grade_rad = std::numeric_limits<double>::quiet_NaN();  // no grade reference
   for (long long n = first_tick + 1; more; ++n) {
     check_interrupt();
-    require_input(n - first_tick < kMaxTicks, "the log spans more than " + std::to_string(kMaxTicks) + " ticks");
     const double t_end = static_cast<double>(n) * tick;
     while (more && frame.t_s <= t_end) {
       bank.on_frame(frame);
       more = log.next(frame);
+      // a jump far ahead (a logger's clock reset, relative times then absolute ones) is refused at once
+      if (more && frame.t_s / tick - static_cast<double>(first_tick) > kMaxTicks) {
+        throw InputError(SourceLocation{options.log_path, static_cast<int>(log.reader().line()), 0, ""},
+                         fmt::format("the frame at {} s lies more than {} ticks after the log's first", frame.t_s, kMaxTicks));
+      }
     }
     truth.t_s = t_end;
     bank.on_tick(t_end, truth, n % trace_every == 0 ? &estimates_csv : nullptr);

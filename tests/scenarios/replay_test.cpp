@@ -125,6 +125,16 @@ TEST_CASE("replay: bad lines of a log are skipped and counted, the frames around
   check_same_estimates(dir, dir.file("replay"));
 }
 
+TEST_CASE("replay: a jump far ahead in a log's times is refused at once, with its line", "[replay]") {
+  test::TempDir dir;
+  const Recorded r = record("truck_udds_hdv", dir);
+  ReplayOptions o = options_for(r, dir, "j1939_truck", "truck_4x2_19t");
+  o.log_path = dir.write("jump.log", "(0.000000) can0 18FEF100#FFFFFFFFFFFFFFFF\n(0.100000) can0 18FEF100#FFFFFFFFFFFFFFFF\n"
+                                     "(1717747200.000000) can0 18FEF100#FFFFFFFFFFFFFFFF\n");
+  std::ostringstream out;
+  CHECK_THROWS_WITH(replay(o, out), Catch::EndsWith("jump.log:3: the frame at 1717747200 s lies more than 1000000000 ticks after the log's first"));
+}
+
 TEST_CASE("replay: the map file's mistakes are named with their file, line and key", "[replay]") {
   test::TempDir dir;
   const Recorded r = record("truck_udds_hdv", dir);
