@@ -256,6 +256,10 @@ CASES = [
     ("decode into a directory", decode_files(), DECODE + ["-o", "."], r"output path '\.' is a directory; expected a file name"),
     ("decode into a missing folder", decode_files(), DECODE + ["-o", "no/such.csv"], r"cannot write the output file 'no/such\.csv'"),
     ("decode without a DBC", decode_files(), ["decode", "bus.log"], r"--dbc is required", False),
+    ("an unknown sensor preset", add_to_scenario('[sensors]\npreset = "perfect"\n'), RUN,
+     S + r"key 'sensors\.preset': unknown sensor preset 'perfect'; known presets: baseline, ideal, production, degraded"),
+    ("a misalignment beyond its range", add_to_scenario('[sensors]\nlongitudinal_accel_misalignment_deg = 20\n'), RUN,
+     S + r"key 'sensors\.longitudinal_accel_misalignment_deg': 20 is outside \[-10, 10\] deg"),
     # --- replay: the map file, the DBC, the log, the vehicle and the options
     ("replay without its map", {"bus.log": LOG, "replay.dbc": REPLAY_DBC}, REPLAY, r"cannot open 'map\.toml'"),
     ("replay of an unknown input", replay_files(r"inputs\.current_gear", "inputs.current_gears"), REPLAY,
