@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "core/parameter_check.hpp"
 #include "core/units.hpp"
+#include "plant/road_position.hpp"
 
 namespace wb {
 namespace {
@@ -802,33 +803,19 @@ TruthSample MultibodyPlant::truth() const {
   TruthSample s;
   s.t_s = t_;
   s.distance_m = e.distance;
-  const RoadPoint at = road_.point(e.distance);
-  s.elevation_m = at.y_m;
-  const GeoPosition where = track_.position(at.x_m);
-  s.latitude_deg = where.latitude_deg;
-  s.longitude_deg = where.longitude_deg;
+  place_on_road(road_, track_, e.distance, s);
   s.speed_mps = e.speed;
   s.accel_mps2 = e.accel;
   s.specific_force_mps2 = e.specific_force;
   s.wheel_speed_radps = e.wheel_speed;
   s.mass_kg = params_.total_mass_kg();
   s.grade_rad = e.grade_rad;
-  s.engine_speed_radps = e.pm_speed;
-  s.engine_torque_nm = e.pm_torque;
-  s.engine_friction_torque_nm = powertrain_.driveline().prime_mover().internal_loss_torque_nm(e.pm_speed, e.pm_torque);
+  powertrain_.report(mode_, controls_, e.pm_speed, e.pm_torque, accessory_nm_, s);
   s.shaft_torque_nm = e.wheel_torque;
-  s.accessory_torque_nm = accessory_nm_;
   s.retarder_force_n = e.retarder_n;
   s.regen_force_n = e.regen_n;
   s.friction_brake_force_n = e.friction_n;
   s.coupling_force_n = e.coupling_n;
-  s.accelerator_pedal = controls_.accelerator_pedal;
-  s.brake_demand = controls_.brake_demand;
-  s.gear = powertrain_.driveline().gearbox().engaged();
-  const bool pedal_clutch = params_.driveline.clutch && params_.driveline.clutch->pedal_operated;
-  s.clutch_depressed = pedal_clutch && (controls_.clutch_depressed || mode_.clutch == ClutchState::kSlipping);
-  s.driveline_engaged = mode_.clutch == ClutchState::kLocked && s.gear > 0;
-  s.brake_applied = controls_.brake_demand > 0.0;
   return s;
 }
 

@@ -109,6 +109,23 @@ PowertrainForces Powertrain::evaluate(const PowertrainMode& mode, const Controls
   return f;
 }
 
+void Powertrain::report(const PowertrainMode& mode, const Controls& controls, double pm_speed_radps, double pm_torque_nm,
+                        double accessory_nm, TruthSample& out) const {
+  out.engine_speed_radps = pm_speed_radps;
+  out.engine_torque_nm = pm_torque_nm;
+  out.engine_friction_torque_nm = driveline_.prime_mover().internal_loss_torque_nm(pm_speed_radps, pm_torque_nm);
+  out.accessory_torque_nm = accessory_nm;
+  out.accelerator_pedal = controls.accelerator_pedal;
+  out.brake_demand = controls.brake_demand;
+  out.gear = driveline_.gearbox().engaged();
+  // The pedal is what CCVS1 reports: pressed by the driver, or held half down through a launch.
+  const std::optional<ClutchParams>& clutch = driveline_.params().clutch;
+  const bool pedal_clutch = clutch && clutch->pedal_operated;
+  out.clutch_depressed = pedal_clutch && (controls.clutch_depressed || mode.clutch == ClutchState::kSlipping);
+  out.driveline_engaged = mode.clutch == ClutchState::kLocked && out.gear > 0;
+  out.brake_applied = controls.brake_demand > 0.0;
+}
+
 double Powertrain::clutch_lock_root(const PowertrainMode& mode, double input_speed_radps) const {
   return mode.clutch == ClutchState::kSlipping ? driveline_.params().clutch->launch_speed_radps - input_speed_radps : 1.0;
 }

@@ -24,6 +24,7 @@
 #include <memory>
 
 #include "core/controls.hpp"
+#include "core/truth_sample.hpp"
 #include "driveline/driveline.hpp"
 #include "plant/energy_ledger.hpp"
 
@@ -113,6 +114,12 @@ class Powertrain {
   /// nothing can pull (open and no clutch to close). `input_speed_radps` is the input's speed in gear.
   WheelTorqueRange wheel_torque_range(const PowertrainMode& mode, const Controls& controls, double input_speed_radps,
                                       double speed_mps, double accessory_nm) const;
+  /// Fills the powertrain's part of the truth in `mode` under `controls`: the prime mover's speed,
+  /// torque and the loss its controller reports, the accessories, the pedals as the driver set them
+  /// (the clutch switch is the driver's pedal, or held down through a launch), the gear engaged and
+  /// whether torque reaches the wheels. Both plants report through it.
+  void report(const PowertrainMode& mode, const Controls& controls, double pm_speed_radps, double pm_torque_nm,
+              double accessory_nm, TruthSample& out) const;
   /// The shafts' mode as λ² + c'·λ + k' = 0 against a wheel-side inertia J2: {k', c'} ({0, 0} when rigid).
   std::pair<double, double> shaft_mode(const PowertrainMode& mode, double wheel_side_inertia_kgm2) const;
 

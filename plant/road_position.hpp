@@ -1,0 +1,21 @@
+#pragma once
+/// @file
+/// Where on the road and on the earth a plant's truth stands: both plants report through it.
+
+#include "core/truth_sample.hpp"
+#include "road_profiles/road_geometry.hpp"
+#include "road_profiles/road_track.hpp"
+
+namespace wb {
+
+/// Sets the truth's elevation (the road's height Y(s) above its start), latitude and longitude
+/// (the track at the horizontal distance X(s)) for a vehicle at distance s along the road.
+inline void place_on_road(const RoadGeometry& geometry, const RoadTrack& track, double distance_m, TruthSample& out) {
+  const RoadPoint at = geometry.point(distance_m);
+  out.elevation_m = at.y_m;
+  const GeoPosition where = track.position(at.x_m);
+  out.latitude_deg = where.latitude_deg;
+  out.longitude_deg = where.longitude_deg;
+}
+
+}  // namespace wb
