@@ -9,14 +9,6 @@
 namespace wb {
 namespace {
 
-RoadPlace place(double latitude_deg, double longitude_deg, double heading_deg) {
-  RoadPlace p;
-  p.start_latitude_deg = latitude_deg;
-  p.start_longitude_deg = longitude_deg;
-  p.heading_deg = heading_deg;
-  return p;
-}
-
 constexpr double kRadToDeg = 1.0 / kDegToRad;
 
 }  // namespace
@@ -26,26 +18,26 @@ TEST_CASE("a road's place defaults to Munich heading east and is validated", "[r
   CHECK(road.place().start_latitude_deg == 48.137);
   CHECK(road.place().start_longitude_deg == 11.575);
   CHECK(road.place().heading_deg == 90.0);
-  CHECK(road.with_place(place(-33.9, 151.2, 0.0)).place().start_longitude_deg == 151.2);
-  CHECK_THROWS_WITH(road.with_place(place(86.0, 0.0, 0.0)), "road.start_latitude_deg = 86 is outside [-85, 85]");
-  CHECK_THROWS_WITH(road.with_place(place(0.0, -181.0, 0.0)), "road.start_longitude_deg = -181 is outside [-180, 180]");
-  CHECK_THROWS_WITH(road.with_place(place(0.0, 0.0, 360.0)), "road.heading_deg = 360 is outside [0, 360)");
-  CHECK_THROWS_AS(road.with_place(place(std::nan(""), 0.0, 0.0)), InputError);
+  CHECK(road.with_place(RoadPlace{-33.9, 151.2, 0.0}).place().start_longitude_deg == 151.2);
+  CHECK_THROWS_WITH(road.with_place(RoadPlace{86.0, 0.0, 0.0}), "road.start_latitude_deg = 86 is outside [-85, 85]");
+  CHECK_THROWS_WITH(road.with_place(RoadPlace{0.0, -181.0, 0.0}), "road.start_longitude_deg = -181 is outside [-180, 180]");
+  CHECK_THROWS_WITH(road.with_place(RoadPlace{0.0, 0.0, 360.0}), "road.heading_deg = 360 is outside [0, 360)");
+  CHECK_THROWS_AS(road.with_place(RoadPlace{std::nan(""), 0.0, 0.0}), InputError);
 }
 
 TEST_CASE("the track is the great circle: east along the equator, north along a meridian", "[road][track]") {
   // 10 km east from the equator is 10000/R rad of longitude, latitude stays 0 (to 1e-12 deg).
-  const RoadTrack east(place(0.0, 0.0, 90.0));
+  const RoadTrack east(RoadPlace{0.0, 0.0, 90.0});
   const GeoPosition e = east.position(10000.0);
   CHECK(e.latitude_deg == Approx(0.0).margin(1e-12));
   CHECK(e.longitude_deg == Approx(10000.0 / kEarthRadiusM * kRadToDeg).epsilon(1e-12));
   // North along the meridian of 11.575° E: latitude grows by X/R, longitude stays.
-  const RoadTrack north(place(48.137, 11.575, 0.0));
+  const RoadTrack north(RoadPlace{48.137, 11.575, 0.0});
   const GeoPosition n = north.position(50000.0);
   CHECK(n.latitude_deg == Approx(48.137 + 50000.0 / kEarthRadiusM * kRadToDeg).epsilon(1e-12));
   CHECK(n.longitude_deg == Approx(11.575).epsilon(1e-12));
   // South, and west behind the start.
-  const RoadTrack south(place(10.0, 20.0, 180.0));
+  const RoadTrack south(RoadPlace{10.0, 20.0, 180.0});
   CHECK(south.position(1000.0).latitude_deg == Approx(10.0 - 1000.0 / kEarthRadiusM * kRadToDeg).epsilon(1e-12));
   CHECK(east.position(-10000.0).longitude_deg == Approx(-10000.0 / kEarthRadiusM * kRadToDeg).epsilon(1e-12));
   // The start itself.
@@ -58,18 +50,18 @@ TEST_CASE("the track off the equator heading east bends south of the parallel, b
   // Spherical trigonometry by hand: at latitude φ₁ heading east, after δ, sin φ = sin φ₁·cos δ and
   // tan Δλ = tan δ / cos φ₁ (tolerance 1e-11 deg).
   const double lat1 = 48.137 * kDegToRad, x = 100000.0, delta = x / kEarthRadiusM;
-  const GeoPosition p = RoadTrack(place(48.137, 11.575, 90.0)).position(x);
+  const GeoPosition p = RoadTrack(RoadPlace{48.137, 11.575, 90.0}).position(x);
   CHECK(p.latitude_deg == Approx(std::asin(std::sin(lat1) * std::cos(delta)) * kRadToDeg).margin(1e-11));
   CHECK(p.longitude_deg == Approx(11.575 + std::atan(std::tan(delta) / std::cos(lat1)) * kRadToDeg).margin(1e-11));
   CHECK(p.latitude_deg < 48.137);
 }
 
 TEST_CASE("the track's longitude wraps at the antimeridian to [-180, 180)", "[road][track]") {
-  const RoadTrack east(place(0.0, 179.99, 90.0));
+  const RoadTrack east(RoadPlace{0.0, 179.99, 90.0});
   const double step_deg = 5000.0 / kEarthRadiusM * kRadToDeg;
   CHECK(east.position(5000.0).longitude_deg == Approx(179.99 + step_deg - 360.0).epsilon(1e-12));
   CHECK(east.position(5000.0).longitude_deg < -179.9);
-  CHECK(RoadTrack(place(0.0, 180.0, 90.0)).position(0.0).longitude_deg == -180.0);
+  CHECK(RoadTrack(RoadPlace{0.0, 180.0, 90.0}).position(0.0).longitude_deg == -180.0);
 }
 
 }  // namespace wb

@@ -141,20 +141,19 @@ std::vector<double> combination_loads_on_grade(const VehicleParams& p, double gr
       beam_loads(a0, k0, std::vector<double>(a0.size(), 0.0), m0 * kGravity + kingpin0, kingpin0 * t.fifth_wheel_position_m, 0.0).loads;
   // the tyres' design loads (with their axles' weight) and the held contacts' longitudinal stiffness
   double hold0 = 0.0, hold1 = 0.0, unsprung0 = 0.0, unsprung1 = 0.0, moment0 = 0.0, moment1 = 0.0;
-  for (std::size_t i = 0; i < p.axles.size(); ++i) {
-    const double wu = p.axles[i].unsprung_mass_kg * kGravity;
-    design0[i] += wu;
-    unsprung0 += wu;
-    moment0 += wu * (c * p.axles[i].position_m - s * radius);
-    hold0 += tyre.slip_stiffness_per_load * design0[i] / tyre.relaxation_length_m;
-  }
-  for (std::size_t j = 0; j < t.axles.size(); ++j) {
-    const double wu = t.axles[j].unsprung_mass_kg * kGravity;
-    design1[j + 1] += wu;
-    unsprung1 += wu;
-    moment1 += wu * (c * t.axles[j].position_m - s * radius);
-    hold1 += tyre.slip_stiffness_per_load * design1[j + 1] / tyre.relaxation_length_m;
-  }
+  // a unit's axles, their loads from design[first] on
+  const auto add_axles = [&](const std::vector<AxleParams>& axles, std::vector<double>& design, std::size_t first,
+                             double& unsprung, double& moment, double& hold) {
+    for (std::size_t i = 0; i < axles.size(); ++i) {
+      const double wu = axles[i].unsprung_mass_kg * kGravity;
+      design[first + i] += wu;
+      unsprung += wu;
+      moment += wu * (c * axles[i].position_m - s * radius);
+      hold += tyre.slip_stiffness_per_load * design[first + i] / tyre.relaxation_length_m;
+    }
+  };
+  add_axles(p.axles, design0, 0, unsprung0, moment0, hold0);
+  add_axles(t.axles, design1, 1, unsprung1, moment1, hold1);  // after the kingpin
   const double w0 = p.body.mass_kg * kGravity, w1 = t.mass_kg * kGravity, kc = t.coupling_stiffness_n_per_m;
   // [K0 + kc, −kc; −kc, K1 + kc]·[x0; x1] = [W0·s − kc·p/2; W1·s + kc·p/2]
   const double r0 = w0 * s - kc * 0.5 * t.coupling_play_m, r1 = w1 * s + kc * 0.5 * t.coupling_play_m;

@@ -32,14 +32,6 @@ PlantOptions options(Fidelity fidelity) {
   return o;
 }
 
-RoadPlace place(double latitude_deg, double longitude_deg, double heading_deg) {
-  RoadPlace p;
-  p.start_latitude_deg = latitude_deg;
-  p.start_longitude_deg = longitude_deg;
-  p.heading_deg = heading_deg;
-  return p;
-}
-
 }  // namespace
 
 TEST_CASE("both plants: the truth's elevation is Y(s) of a graded road and its position the road's track",
@@ -49,7 +41,7 @@ TEST_CASE("both plants: the truth's elevation is Y(s) of a graded road and its p
   const Road road = Road::grade_table({0.0, 150.0, 300.0, 450.0, 600.0},
                                       {grade_pct_to_rad(0.0), grade_pct_to_rad(4.0), grade_pct_to_rad(4.0),
                                        grade_pct_to_rad(-3.0), grade_pct_to_rad(-3.0)})
-                        .with_place(place(48.137, 11.575, 90.0));
+                        .with_place(RoadPlace{48.137, 11.575, 90.0});
   const RoadGeometry geometry(road);
   const RoadTrack track(road.place());
   for (const Fidelity fidelity : {Fidelity::kLongitudinal, Fidelity::kMultibody}) {
@@ -79,7 +71,7 @@ TEST_CASE("both plants on a level road: east from the equator is X/R of longitud
   const ScenarioSpec scenario = shipped("truck_udds_hdv_multibody");
   for (const Fidelity fidelity : {Fidelity::kLongitudinal, Fidelity::kMultibody}) {
     INFO((fidelity == Fidelity::kMultibody ? "multibody" : "longitudinal"));
-    const Road east = Road::constant_grade(0.0).with_place(place(0.0, 0.0, 90.0));
+    const Road east = Road::constant_grade(0.0).with_place(RoadPlace{0.0, 0.0, 90.0});
     const std::unique_ptr<Plant> a = make_plant(scenario.vehicle.params, east, options(fidelity));
     drive(scenario, *a, 60.0, [](const TruthSample&) {});
     const TruthSample ae = a->truth();
@@ -88,7 +80,7 @@ TEST_CASE("both plants on a level road: east from the equator is X/R of longitud
     CHECK(ae.latitude_deg == Approx(0.0).margin(1e-12));
     CHECK(ae.longitude_deg == Approx(ae.distance_m / kEarthRadiusM * kRadToDeg).epsilon(1e-9));
 
-    const Road north = Road::constant_grade(0.0).with_place(place(-33.9, 151.2, 0.0));
+    const Road north = Road::constant_grade(0.0).with_place(RoadPlace{-33.9, 151.2, 0.0});
     const std::unique_ptr<Plant> b = make_plant(scenario.vehicle.params, north, options(fidelity));
     drive(scenario, *b, 60.0, [](const TruthSample&) {});
     const TruthSample be = b->truth();
