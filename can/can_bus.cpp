@@ -52,26 +52,13 @@ std::uint64_t arbitration_key(const CanFrame& f) {
 
 }  // namespace
 
-MessageTiming BusOptions::default_timing(const MessageCatalog& catalog, std::size_t i, double period_s) {
-  // Single-frame and multi-packet messages are spread over their periods apart, so adding a
-  // message of one kind leaves the phases of the other alone.
-  const bool multi = catalog.messages()[i].multi_packet();
-  std::size_t rank = 0;
-  std::size_t count = 0;
-  for (std::size_t j = 0; j < catalog.messages().size(); ++j) {
-    if (catalog.messages()[j].multi_packet() != multi) continue;
-    if (j < i) ++rank;
-    ++count;
-  }
-  const double phase_fraction = static_cast<double>(rank + 1) / static_cast<double>(count + 1);
-  return {period_s, phase_fraction * period_s, /* jitter_s = */ 0.0, /* drop_probability = */ 0.0};
+MessageTiming BusOptions::default_timing(const MessageSpec& message, double period_s) {
+  return {period_s, message.phase_fraction * period_s, /* jitter_s = */ 0.0, /* drop_probability = */ 0.0};
 }
 
 BusOptions BusOptions::defaults(const MessageCatalog& catalog) {
   BusOptions options;
-  for (std::size_t i = 0; i < catalog.messages().size(); ++i) {
-    options.messages.push_back(default_timing(catalog, i, catalog.messages()[i].period_s));
-  }
+  for (const MessageSpec& m : catalog.messages()) options.messages.push_back(default_timing(m, m.period_s));
   return options;
 }
 

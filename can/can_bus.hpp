@@ -94,12 +94,11 @@ struct BusOptions {
   BurstLoss burst_loss;                 ///< bursts of lost frames (off by default)
   std::vector<NodeFault> node_faults;   ///< silent nodes and bus-off periods
 
-  /// The default timing of a catalog: each message at its period, phase (i + 1)/(n + 1) of its
-  /// period where i is its place among the n single-frame (or the n multi-packet) messages (so the
-  /// messages do not all start together), no jitter, no drops, no arbitration, no faults.
+  /// The default timing of a catalog: each message at its period and its phase fraction of it
+  /// (MessageSpec::phase_fraction), no jitter, no drops, no arbitration, no faults.
   static BusOptions defaults(const MessageCatalog& catalog);
-  /// The default timing of catalog message i sent every `period_s`.
-  static MessageTiming default_timing(const MessageCatalog& catalog, std::size_t i, double period_s);
+  /// The default timing of `message` sent every `period_s`: the same share of the period for its phase.
+  static MessageTiming default_timing(const MessageSpec& message, double period_s);
   /// Throws InputError naming the first value outside its range, e.g.
   /// "bus.ccvs1.period_s = -1 is outside (0, 10]".
   void validate(const MessageCatalog& catalog) const;

@@ -47,14 +47,19 @@ SignalSpec j1939_signal(std::string name, int spn, int start_bit, int bit_length
   return s;
 }
 
-SignalSpec j1939_switch(std::string name, int spn, int start_bit, SignalName feeds) {
+// A 2-bit J1939 state (00, 01; 10 error, 11 not available) named by its two states.
+SignalSpec j1939_state(std::string name, int spn, int start_bit, SignalName feeds, std::array<std::string, 2> states) {
   SignalSpec s = j1939_signal(std::move(name), spn, start_bit, 2, 1.0, 0.0, 1.0, "", feeds, 1.0);
-  s.state_names = pedal_states();
+  s.state_names = std::move(states);
   return s;
 }
 
+SignalSpec j1939_switch(std::string name, int spn, int start_bit, SignalName feeds) {
+  return j1939_state(std::move(name), spn, start_bit, feeds, pedal_states());
+}
+
 MessageSpec j1939_message(std::string name, std::string description, std::uint32_t pgn, std::uint8_t priority,
-                          std::uint8_t source_address, std::string transmitter, double period_s,
+                          std::uint8_t source_address, std::string transmitter, double period_s, double phase_fraction,
                           std::vector<SignalSpec> signals) {
   MessageSpec m;
   m.key = name;
@@ -66,8 +71,54 @@ MessageSpec j1939_message(std::string name, std::string description, std::uint32
   m.extended = true;
   m.transmitter = std::move(transmitter);
   m.period_s = period_s;
+  m.phase_fraction = phase_fraction;
   m.signals = std::move(signals);
   return m;
+}
+
+// A field no sensor feeds: always sent as not available.
+constexpr SignalName kNoSensor{"", ""};
+
+// The transmission's, the brakes' and the weight messages ([J1939-71]; research anchors_systems.md
+// §6.1-6.2 for identifiers and rates). ETC1 every 10 ms as the recorded truck log has it; EBC1 and
+// EBC2 every 100 ms from the brake controller (SA 0x0B); CVW, which J1939 sends on request, here
+// once a second from the same controller (the anchors' example identifier 0x18FE700B), as an
+// EBS's load estimate. Their phases fall between the engine messages'.
+std::vector<MessageSpec> j1939_chassis_messages() {
+  constexpr std::uint8_t kTransmission = 0x03, kBrakes = 0x0B;
+  constexpr double kShaftSpeedFactor = 0.125;            // SPN 191, 161 [rpm/bit]
+  constexpr double kRelativeSpeedFactor = 1.0 / 16.0;    // SPN 905-910 [km/h per bit]
+  constexpr double kRelativeSpeedOffset = -7.8125;       // SPN 905-910 [km/h]
+  constexpr double kWeightFactor = 10.0;                 // SPN 1585, 1760 [kg/bit]
+  const auto relative = [&](std::string name, int spn, int start_bit, SignalName feeds) {
+    return j1939_signal(std::move(name), spn, start_bit, 8, kRelativeSpeedFactor, kRelativeSpeedOffset,
+                        kRelativeSpeedOffset + kRelativeSpeedFactor * kByteValidMax, "km/h", feeds, kKmhToMps);
+  };
+  return {
+      j1939_message("ETC1", "Electronic Transmission Controller 1", 61442, 3, kTransmission, "Transmission", 0.010, 0.5,
+                    {j1939_state("TransDrivelineEngaged", 560, 0, bus_signal::kDrivelineEngaged, {"Disengaged", "Engaged"}),
+                     j1939_signal("TransOutputShaftSpeed", 191, 8, 16, kShaftSpeedFactor, 0.0,
+                                  kShaftSpeedFactor * kWordValidMax, "rpm", bus_signal::kOutputShaftSpeed, kRpmToRadPerS),
+                     j1939_signal("TransInputShaftSpeed", 161, 40, 16, kShaftSpeedFactor, 0.0,
+                                  kShaftSpeedFactor * kWordValidMax, "rpm", kNoSensor, kRpmToRadPerS)}),
+      j1939_message("EBC1", "Electronic Brake Controller 1", 61441, 6, kBrakes, "Brakes", 0.100, 0.125,
+                    {j1939_signal("BrakePedalPosition", 521, 8, 8, kPedalFactor, 0.0, kPedalFactor * kByteValidMax, "%",
+                                  bus_signal::kBrakePedal, kPercent)}),
+      j1939_message("EBC2", "Wheel Speed Information", 65215, 6, kBrakes, "Brakes", 0.100, 0.25,
+                    {j1939_signal("FrontAxleSpeed", 904, 0, 16, kWheelSpeedFactor, 0.0, kWheelSpeedFactor * kWordValidMax,
+                                  "km/h", bus_signal::kFrontAxleSpeed, kKmhToMps),
+                     relative("RelativeSpeedFrontAxleLeftWheel", 905, 16, bus_signal::kFrontLeftWheelRelativeSpeed),
+                     relative("RelativeSpeedFrontAxleRightWheel", 906, 24, bus_signal::kFrontRightWheelRelativeSpeed),
+                     relative("RelativeSpeedRearAxle1LeftWheel", 907, 32, bus_signal::kRearLeftWheelRelativeSpeed),
+                     relative("RelativeSpeedRearAxle1RightWheel", 908, 40, bus_signal::kRearRightWheelRelativeSpeed),
+                     relative("RelativeSpeedRearAxle2LeftWheel", 909, 48, kNoSensor),
+                     relative("RelativeSpeedRearAxle2RightWheel", 910, 56, kNoSensor)}),
+      j1939_message("CVW", "Combination Vehicle Weight", 65136, 6, kBrakes, "Brakes", 1.0, 0.9,
+                    {j1939_signal("PoweredVehicleWeight", 1585, 0, 16, kWeightFactor, 0.0, kWeightFactor * kWordValidMax,
+                                  "kg", kNoSensor, 1.0),
+                     j1939_signal("GrossCombinationVehicleWeight", 1760, 16, 16, kWeightFactor, 0.0,
+                                  kWeightFactor * kWordValidMax, "kg", bus_signal::kGrossCombinationWeight, 1.0)}),
+  };
 }
 
 // EC1 (PGN 65251): 40 bytes, so sent by BAM; of its fields only the reference engine torque
@@ -79,39 +130,42 @@ MessageSpec engine_configuration_1() {
   SignalSpec torque = j1939_signal("EngineReferenceTorque", 544, kReferenceTorqueStartBit, 16, 1.0, 0.0, kWordValidMax,
                                    "Nm", bus_signal::kEngineReferenceTorque, 1.0);
   torque.from_calibration = true;
-  MessageSpec m = j1939_message("EC1", "Engine Configuration 1", 65251, 6, 0x00, "Engine", 5.0, {torque});
+  MessageSpec m = j1939_message("EC1", "Engine Configuration 1", 65251, 6, 0x00, "Engine", 5.0, 0.5, {torque});
   m.size_bytes = kEc1Bytes;
   return m;
 }
 
-// The diesel vehicles' J1939 bus ([J1939-71]; bytes there are 1-based).
+// The diesel vehicles' J1939 bus ([J1939-71]; bytes there are 1-based): the engine's messages, ETC2
+// and EC1, then the transmission's, the brakes' and the weight (in the order they were added, which
+// breaks ties between frames due at the same instant).
 std::vector<MessageSpec> j1939_truck_messages() {
-  return {j1939_message("EEC1", "Electronic Engine Controller 1", 61444, 3, 0x00, "Engine", 0.020,
+  std::vector<MessageSpec> messages = {j1939_message("EEC1", "Electronic Engine Controller 1", 61444, 3, 0x00, "Engine", 0.020, 1.0 / 6,
                      {j1939_signal("ActualEnginePercentTorque", 513, 16, 8, 1.0, kPercentOffset,
                                    kPercentOffset + kByteValidMax, "%", bus_signal::kActualEngineTorque, kPercent),
                       j1939_signal("EngineSpeed", 190, 24, 16, kEngineSpeedFactor, 0.0, kEngineSpeedFactor * kWordValidMax,
                                    "rpm", bus_signal::kEngineSpeed, kRpmToRadPerS)}),
-       j1939_message("EEC2", "Electronic Engine Controller 2", 61443, 3, 0x00, "Engine", 0.050,
+       j1939_message("EEC2", "Electronic Engine Controller 2", 61443, 3, 0x00, "Engine", 0.050, 2.0 / 6,
                      {j1939_signal("AccelPedalPos1", 91, 8, 8, kPedalFactor, 0.0, kPedalFactor * kByteValidMax, "%",
                                    bus_signal::kAcceleratorPedal, kPercent)}),
-       j1939_message("EEC3", "Electronic Engine Controller 3", 65247, 6, 0x00, "Engine", 0.250,
+       j1939_message("EEC3", "Electronic Engine Controller 3", 65247, 6, 0x00, "Engine", 0.250, 3.0 / 6,
                      {j1939_signal("NominalFrictionPercentTorque", 514, 0, 8, 1.0, kPercentOffset,
                                    kPercentOffset + kByteValidMax, "%", bus_signal::kNominalFrictionTorque, kPercent)}),
-       j1939_message("CCVS1", "Cruise Control/Vehicle Speed 1", 65265, 6, 0x00, "Engine", 0.100,
+       j1939_message("CCVS1", "Cruise Control/Vehicle Speed 1", 65265, 6, 0x00, "Engine", 0.100, 4.0 / 6,
                      {j1939_signal("WheelBasedVehicleSpeed", 84, 8, 16, kWheelSpeedFactor, 0.0,
                                    kWheelSpeedFactor * kWordValidMax, "km/h", bus_signal::kWheelSpeed, kKmhToMps),
                       j1939_switch("BrakeSwitch", 597, 28, bus_signal::kBrakeSwitch),
                       j1939_switch("ClutchSwitch", 598, 30, bus_signal::kClutchSwitch)}),
-       j1939_message("ETC2", "Electronic Transmission Controller 2", 61445, 6, 0x03, "Transmission", 0.100,
+       j1939_message("ETC2", "Electronic Transmission Controller 2", 61445, 6, 0x03, "Transmission", 0.100, 5.0 / 6,
                      {j1939_signal("TransCurrentGear", 523, 24, 8, 1.0, kGearOffset, kGearOffset + kByteValidMax, "",
                                    bus_signal::kCurrentGear, 1.0)}),
           engine_configuration_1()};
+  for (MessageSpec& m : j1939_chassis_messages()) messages.push_back(std::move(m));
+  return messages;
 }
 
-MessageCatalog make_j1939_truck() { return MessageCatalog("j1939_truck", true, j1939_truck_messages()); }
 
-// A field no sensor feeds: always sent as not available.
-constexpr SignalName kNoSensor{"", ""};
+
+MessageCatalog make_j1939_truck() { return MessageCatalog("j1939_truck", true, j1939_truck_messages()); }
 
 // What a GNSS receiver on the J1939 bus sends, once a second ([J1939-71] VDS and VP; research
 // anchors_systems.md §6). The sender is the navigation node, SA 0x1C (28, J1939's preferred
@@ -126,7 +180,7 @@ std::vector<MessageSpec> j1939_gnss_messages() {
   constexpr double kPositionFactor = 1e-7;          // SPN 584, 585 [deg/bit]
   constexpr double kPositionOffset = -210.0;        // SPN 584, 585 [deg]
   constexpr double kPositionMax = 211.1081215;      // −210 + 1e-7·0xFAFFFFFF, as J1939-71 gives it (the product is 211.10812149999998)
-  return {j1939_message("VDS", "Vehicle Direction/Speed", 65256, 6, kNavigation, "Navigation", 1.0,
+  return {j1939_message("VDS", "Vehicle Direction/Speed", 65256, 6, kNavigation, "Navigation", 1.0, 6.0 / 8,
                         {j1939_signal("CompassBearing", 165, 0, 16, kAngleFactor, 0.0, kAngleFactor * kWordValidMax, "deg",
                                       kNoSensor, 1.0),
                          j1939_signal("NavigationBasedVehicleSpeed", 517, 16, 16, kWheelSpeedFactor, 0.0,
@@ -135,15 +189,14 @@ std::vector<MessageSpec> j1939_gnss_messages() {
                                       kPitchOffset + kAngleFactor * kWordValidMax, "deg", kNoSensor, 1.0),
                          j1939_signal("Altitude", 580, 48, 16, kAltitudeFactor, kAltitudeOffset,
                                       kAltitudeOffset + kAltitudeFactor * kWordValidMax, "m", bus_signal::kGnssAltitude, 1.0)}),
-          j1939_message("VP", "Vehicle Position", 65267, 6, kNavigation, "Navigation", 1.0,
+          j1939_message("VP", "Vehicle Position", 65267, 6, kNavigation, "Navigation", 1.0, 7.0 / 8,
                         {j1939_signal("Latitude", 584, 0, 32, kPositionFactor, kPositionOffset,
                                       kPositionMax, "deg", bus_signal::kGnssLatitude, 1.0),
                          j1939_signal("Longitude", 585, 32, 32, kPositionFactor, kPositionOffset,
                                       kPositionMax, "deg", bus_signal::kGnssLongitude, 1.0)})};
 }
 
-// A truck with a GNSS receiver: the truck's bus and the receiver's messages after it (a catalog of
-// its own, so the truck's messages keep their default phases, BusOptions::default_timing).
+// A truck with a GNSS receiver: the truck's bus and the receiver's messages after it.
 MessageCatalog make_j1939_truck_gnss() {
   std::vector<MessageSpec> messages = j1939_truck_messages();
   for (MessageSpec& m : j1939_gnss_messages()) messages.push_back(std::move(m));
@@ -177,7 +230,7 @@ SignalSpec plain_signal(std::string name, int start_bit, int bit_length, bool is
 }
 
 MessageSpec plain_message(std::string name, std::string description, std::uint32_t can_id, std::string transmitter,
-                          double period_s, std::vector<SignalSpec> signals) {
+                          double period_s, double phase_fraction, std::vector<SignalSpec> signals) {
   MessageSpec m;
   m.key = name;
   for (char& c : m.key) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -187,6 +240,7 @@ MessageSpec plain_message(std::string name, std::string description, std::uint32
   m.extended = false;
   m.transmitter = std::move(transmitter);
   m.period_s = period_s;
+  m.phase_fraction = phase_fraction;
   m.signals = std::move(signals);
   return m;
 }
@@ -200,15 +254,15 @@ MessageCatalog make_shuttle_ev() {
   brake.state_names = pedal_states();
   return MessageCatalog(
       "shuttle_ev", false,
-      {plain_message("INV1", "Inverter: motor torque and speed", 0x110, "Inverter", 0.010,
+      {plain_message("INV1", "Inverter: motor torque and speed", 0x110, "Inverter", 0.010, 1.0 / 5,
                      {plain_signal("MotorTorque", 0, 16, true, 0.1, "Nm", bus_signal::kMotorTorque, 1.0),
                       plain_signal("MotorSpeed", 16, 16, true, 1.0, "rpm", bus_signal::kEngineSpeed, kRpmToRadPerS)}),
-       plain_message("BCU1", "Brake controller: wheel-based speed and brake pedal", 0x220, "BrakeECU", 0.020,
+       plain_message("BCU1", "Brake controller: wheel-based speed and brake pedal", 0x220, "BrakeECU", 0.020, 2.0 / 5,
                      {plain_signal("WheelBasedSpeed", 0, 16, false, 0.01, "km/h", bus_signal::kWheelSpeed, kKmhToMps), brake}),
-       plain_message("VCU1", "Vehicle controller: speed from the motor, accelerator pedal", 0x330, "EVCU", 0.100,
+       plain_message("VCU1", "Vehicle controller: speed from the motor, accelerator pedal", 0x330, "EVCU", 0.100, 3.0 / 5,
                      {plain_signal("VehicleSpeed", 0, 16, false, 0.01, "km/h", bus_signal::kVehicleSpeed, kKmhToMps),
                       plain_signal("AccelPedal", 16, 8, false, 0.4, "%", bus_signal::kAcceleratorPedal, kPercent)}),
-       plain_message("BCU2", "Brake controller: longitudinal acceleration", 0x340, "BrakeECU", 0.100,
+       plain_message("BCU2", "Brake controller: longitudinal acceleration", 0x340, "BrakeECU", 0.100, 4.0 / 5,
                      {plain_signal("LongitudinalAccel", 0, 16, true, 0.001, "m/s2", bus_signal::kLongitudinalAccel, 1.0)})});
 }
 

@@ -85,6 +85,9 @@ struct MessageSpec {
   std::uint32_t pgn = 0;     ///< J1939 parameter group number (0 for a proprietary message)
   std::string transmitter;   ///< DBC node name of the sending ECU
   double period_s = 0.1;     ///< default transmission period [s]; 0 when a DBC gives no GenMsgCycleTime
+  /// Where in its period it is sent by default, a fraction in [0, 1): the messages of a bus do not
+  /// all start together, and adding a message leaves the others' phases alone.
+  double phase_fraction = 0.5;
   std::vector<SignalSpec> signals;  ///< its signals
   /// Its length [bytes], as a DBC's BO_ line gives it: up to 8 a single frame; more (J1939
   /// catalogs only, up to 1785) and the message is sent by the transport protocol's BAM

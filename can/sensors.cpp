@@ -19,7 +19,8 @@ constexpr double kSPerHour = 3600.0;
 using Q = SensorQuantity;
 
 // One sensor as the files name it: the key prefix, the signal it feeds, the unit of its file
-// values and the span of its errors there (σ, |b|, q and r up to it).
+// values and the span of its errors there (σ, |b|, q and r up to it), and its ideal reading.
+// Several signals may share a quantity: one model, and the keys of the first's prefix.
 struct SensorChannel {
   const char* prefix;
   Q quantity;
@@ -29,29 +30,83 @@ struct SensorChannel {
   double si_per_unit;
   double span;
   bool analog;  // has an error model (the switches and the gear do not)
+  SensorReading ideal;
 };
 
 // Errors of a GNSS position are metres; its signals are degrees (converted at the sample).
 constexpr double kMetrePerMetre = 1.0;
 
-const std::array<SensorChannel, kSensorQuantities>& channels() {
-  static const std::array<SensorChannel, kSensorQuantities> table = {{
-      {"wheel_speed", Q::kWheelSpeed, bus_signal::kWheelSpeed, "kmh", "km/h", kKmhToMps, 36.0, true},
-      {"vehicle_speed", Q::kVehicleSpeed, bus_signal::kVehicleSpeed, "kmh", "km/h", kKmhToMps, 36.0, true},
-      {"engine_speed", Q::kEngineSpeed, bus_signal::kEngineSpeed, "rpm", "rpm", kRpmToRadPerS, 1000.0, true},
-      {"actual_torque", Q::kActualEngineTorque, bus_signal::kActualEngineTorque, "pct", "%", kPercent, 50.0, true},
-      {"friction_torque", Q::kNominalFrictionTorque, bus_signal::kNominalFrictionTorque, "pct", "%", kPercent, 50.0, true},
-      {"motor_torque", Q::kMotorTorque, bus_signal::kMotorTorque, "nm", "N·m", 1.0, 1000.0, true},
-      {"longitudinal_accel", Q::kLongitudinalAccel, bus_signal::kLongitudinalAccel, "mps2", "m/s²", 1.0, 10.0, true},
-      {"accelerator_pedal", Q::kAcceleratorPedal, bus_signal::kAcceleratorPedal, "pct", "%", kPercent, 50.0, true},
-      {"brake_switch", Q::kBrakeSwitch, bus_signal::kBrakeSwitch, "", "", 1.0, 0.0, false},
-      {"clutch_switch", Q::kClutchSwitch, bus_signal::kClutchSwitch, "", "", 1.0, 0.0, false},
-      {"current_gear", Q::kCurrentGear, bus_signal::kCurrentGear, "", "", 1.0, 0.0, false},
-      {"gnss_altitude", Q::kGnssAltitude, bus_signal::kGnssAltitude, "m", "m", 1.0, 1000.0, true},
-      {"gnss_latitude", Q::kGnssLatitude, bus_signal::kGnssLatitude, "m", "m", kMetrePerMetre, 1000.0, true},
-      {"gnss_longitude", Q::kGnssLongitude, bus_signal::kGnssLongitude, "m", "m", kMetrePerMetre, 1000.0, true},
-      {"gnss_speed", Q::kGnssSpeed, bus_signal::kGnssSpeed, "kmh", "km/h", kKmhToMps, 36.0, true},
-  }};
+using Truth = TruthSample;
+using Calibration = SensorCalibration;
+using Model = SensorModel;
+
+double wheel_speed(const Truth& x, const Calibration& c, const Model&) { return x.wheel_speed_radps * c.wheel_radius_m; }
+double front_axle_speed(const Truth& x, const Calibration& c, const Model&) { return x.front_wheel_speed_radps * c.wheel_radius_m; }
+double front_wheel_relative(const Truth&, const Calibration&, const Model&) { return 0.0; }
+double rear_wheel_relative(const Truth& x, const Calibration& c, const Model&) {
+  return (x.wheel_speed_radps - x.front_wheel_speed_radps) * c.wheel_radius_m;
+}
+double vehicle_speed(const Truth& x, const Calibration& c, const Model&) { return x.engine_speed_radps * c.speed_per_motor_speed; }
+double engine_speed(const Truth& x, const Calibration&, const Model&) { return x.engine_speed_radps; }
+double actual_torque(const Truth& x, const Calibration& c, const Model&) {
+  return (x.engine_torque_nm + x.engine_friction_torque_nm) / c.reference_torque_nm;
+}
+double friction_torque(const Truth& x, const Calibration& c, const Model&) { return x.engine_friction_torque_nm / c.reference_torque_nm; }
+double motor_torque(const Truth& x, const Calibration&, const Model&) { return x.engine_torque_nm + x.engine_friction_torque_nm; }
+double longitudinal_accel(const Truth& x, const Calibration&, const Model& m) {
+  if (m.misalignment_rad == 0.0) return x.specific_force_mps2;
+  return x.specific_force_mps2 * std::cos(m.misalignment_rad) + kGravity * std::cos(x.grade_rad) * std::sin(m.misalignment_rad);
+}
+double accelerator_pedal(const Truth& x, const Calibration&, const Model&) { return x.accelerator_pedal; }
+double brake_pedal(const Truth& x, const Calibration&, const Model&) { return x.brake_demand; }
+double brake_switch(const Truth& x, const Calibration&, const Model&) { return x.brake_applied ? 1.0 : 0.0; }
+double clutch_switch(const Truth& x, const Calibration&, const Model&) { return x.clutch_depressed ? 1.0 : 0.0; }
+double driveline_engaged(const Truth& x, const Calibration&, const Model&) { return x.driveline_engaged ? 1.0 : 0.0; }
+double current_gear(const Truth& x, const Calibration&, const Model&) { return static_cast<double>(x.gear); }
+double output_shaft_speed(const Truth& x, const Calibration&, const Model&) { return x.output_shaft_speed_radps; }
+double gnss_altitude(const Truth& x, const Calibration&, const Model&) { return x.elevation_m; }
+double gnss_latitude(const Truth& x, const Calibration&, const Model&) { return x.latitude_deg; }
+double gnss_longitude(const Truth& x, const Calibration&, const Model&) { return x.longitude_deg; }
+double gnss_speed(const Truth& x, const Calibration&, const Model&) { return x.speed_mps; }
+double vehicle_mass(const Truth& x, const Calibration&, const Model&) { return x.mass_kg; }
+
+const std::vector<SensorChannel>& channels() {
+  static const std::vector<SensorChannel> table = {
+      {"wheel_speed", Q::kWheelSpeed, bus_signal::kWheelSpeed, "kmh", "km/h", kKmhToMps, 36.0, true, wheel_speed},
+      {"vehicle_speed", Q::kVehicleSpeed, bus_signal::kVehicleSpeed, "kmh", "km/h", kKmhToMps, 36.0, true, vehicle_speed},
+      {"engine_speed", Q::kEngineSpeed, bus_signal::kEngineSpeed, "rpm", "rpm", kRpmToRadPerS, 1000.0, true, engine_speed},
+      {"actual_torque", Q::kActualEngineTorque, bus_signal::kActualEngineTorque, "pct", "%", kPercent, 50.0, true, actual_torque},
+      {"friction_torque", Q::kNominalFrictionTorque, bus_signal::kNominalFrictionTorque, "pct", "%", kPercent, 50.0, true,
+       friction_torque},
+      {"motor_torque", Q::kMotorTorque, bus_signal::kMotorTorque, "nm", "N·m", 1.0, 1000.0, true, motor_torque},
+      {"longitudinal_accel", Q::kLongitudinalAccel, bus_signal::kLongitudinalAccel, "mps2", "m/s²", 1.0, 10.0, true,
+       longitudinal_accel},
+      {"accelerator_pedal", Q::kAcceleratorPedal, bus_signal::kAcceleratorPedal, "pct", "%", kPercent, 50.0, true,
+       accelerator_pedal},
+      {"brake_switch", Q::kBrakeSwitch, bus_signal::kBrakeSwitch, "", "", 1.0, 0.0, false, brake_switch},
+      {"clutch_switch", Q::kClutchSwitch, bus_signal::kClutchSwitch, "", "", 1.0, 0.0, false, clutch_switch},
+      {"current_gear", Q::kCurrentGear, bus_signal::kCurrentGear, "", "", 1.0, 0.0, false, current_gear},
+      {"gnss_altitude", Q::kGnssAltitude, bus_signal::kGnssAltitude, "m", "m", 1.0, 1000.0, true, gnss_altitude},
+      {"gnss_latitude", Q::kGnssLatitude, bus_signal::kGnssLatitude, "m", "m", kMetrePerMetre, 1000.0, true, gnss_latitude},
+      {"gnss_longitude", Q::kGnssLongitude, bus_signal::kGnssLongitude, "m", "m", kMetrePerMetre, 1000.0, true, gnss_longitude},
+      {"gnss_speed", Q::kGnssSpeed, bus_signal::kGnssSpeed, "kmh", "km/h", kKmhToMps, 36.0, true, gnss_speed},
+      {"output_shaft_speed", Q::kOutputShaftSpeed, bus_signal::kOutputShaftSpeed, "rpm", "rpm", kRpmToRadPerS, 1000.0, true,
+       output_shaft_speed},
+      {"driveline_engaged", Q::kDrivelineEngaged, bus_signal::kDrivelineEngaged, "", "", 1.0, 0.0, false, driveline_engaged},
+      {"brake_pedal", Q::kBrakePedal, bus_signal::kBrakePedal, "pct", "%", kPercent, 50.0, true, brake_pedal},
+      {"front_axle_speed", Q::kFrontAxleSpeed, bus_signal::kFrontAxleSpeed, "kmh", "km/h", kKmhToMps, 36.0, true,
+       front_axle_speed},
+      {"wheel_relative_speed", Q::kWheelRelativeSpeed, bus_signal::kFrontLeftWheelRelativeSpeed, "kmh", "km/h", kKmhToMps, 7.0,
+       true, front_wheel_relative},
+      {"wheel_relative_speed", Q::kWheelRelativeSpeed, bus_signal::kFrontRightWheelRelativeSpeed, "kmh", "km/h", kKmhToMps, 7.0,
+       true, front_wheel_relative},
+      {"wheel_relative_speed", Q::kWheelRelativeSpeed, bus_signal::kRearLeftWheelRelativeSpeed, "kmh", "km/h", kKmhToMps, 7.0,
+       true, rear_wheel_relative},
+      {"wheel_relative_speed", Q::kWheelRelativeSpeed, bus_signal::kRearRightWheelRelativeSpeed, "kmh", "km/h", kKmhToMps, 7.0,
+       true, rear_wheel_relative},
+      {"gross_combination_weight", Q::kGrossCombinationWeight, bus_signal::kGrossCombinationWeight, "kg", "kg", 1.0, 10000.0,
+       true, vehicle_mass},
+  };
   return table;
 }
 
@@ -61,8 +116,10 @@ bool is_gnss(Q q) { return q == Q::kGnssAltitude || q == Q::kGnssLatitude || q =
 // multiple for the unit-bearing ones).
 std::vector<SensorOptionField> build_fields() {
   std::vector<SensorOptionField> fields;
+  std::vector<Q> done;
   for (const SensorChannel& c : channels()) {
-    if (!c.analog) continue;
+    if (!c.analog || std::find(done.begin(), done.end(), c.quantity) != done.end()) continue;
+    done.push_back(c.quantity);
     const std::string p = c.prefix, u = c.unit, shown = c.display;
     const auto add = [&](std::string key, double SensorModel::*member, double si_per_unit, double lo, double hi,
                          std::string unit) {
@@ -83,14 +140,17 @@ std::vector<SensorOptionField> build_fields() {
 }
 
 // The presets. baseline: what the studies so far assumed, white noise at the level of series
-// sensors (0.02 m/s wheel speed, 1 rpm, 1 % torque, 1 N·m, 0.02 m/s² acceleration). production
+// sensors (0.02 m/s wheel speeds, 1 rpm, 1 % torque, 1 N·m, 0.02 m/s² acceleration). production
 // and degraded add what series and worn or badly fitted sensors add; the values and their sources
 // are tabled in docs/can_bus.md.
 SensorOptions baseline() {
   SensorOptions o = SensorOptions::preset("ideal");
   o.preset_name = "baseline";
   o.model(Q::kWheelSpeed).sigma = 0.02;
+  o.model(Q::kFrontAxleSpeed).sigma = 0.02;
+  o.model(Q::kWheelRelativeSpeed).sigma = 0.02;
   o.model(Q::kEngineSpeed).sigma = 1.0 * kRpmToRadPerS;
+  o.model(Q::kOutputShaftSpeed).sigma = 1.0 * kRpmToRadPerS;
   o.model(Q::kActualEngineTorque).sigma = 0.01;
   o.model(Q::kMotorTorque).sigma = 1.0;
   o.model(Q::kLongitudinalAccel).sigma = 0.02;
@@ -124,6 +184,12 @@ SensorOptions field_sensors(const std::string& name, double factor) {
   set(Q::kMotorTorque, {1.0, 0.0, 0.0, 0.02, 0.0, 0.005, 0.0, 0.0, 0.0, 0.0});
   set(Q::kLongitudinalAccel, {0.02, 0.02, 0.0005, 0.01, 0.0, 0.01, 0.0, 0.25 * kDegToRad, 0.0, 0.0});
   set(Q::kAcceleratorPedal, {0.0, 0.0, 0.0, 0.0, 0.0, 0.01, 0.0, 0.0, 0.0, 0.0});
+  set(Q::kBrakePedal, {0.0, 0.0, 0.0, 0.0, 0.0, 0.01, 0.0, 0.0, 0.0, 0.0});
+  set(Q::kFrontAxleSpeed, {0.02, 0.0, 0.0, 0.01, 0.0, 0.02, 0.0, 0.0, 0.0, 0.0});
+  set(Q::kWheelRelativeSpeed, {0.02, 0.0, 0.0, 0.0, 0.0, 0.02, 0.0, 0.0, 0.0, 0.0});
+  set(Q::kOutputShaftSpeed, {1.0 * kRpmToRadPerS, 0.0, 0.0, 0.0, 0.0, 0.01, 0.0, 0.0, 0.0, 0.0});
+  // An EBS's load estimate: a few percent off, refreshed every few seconds.
+  set(Q::kGrossCombinationWeight, {0.0, 0.0, 0.0, 0.03, 0.0, 0.0, 5.0, 0.0, 0.0, 0.0});
   const double outage_rate = 2.0 / kSPerHour, outage_mean = 30.0;
   set(Q::kGnssAltitude, {3.0, 0.0, 0.3, 0.0, 0.0, 0.1, 1.0, 0.0, outage_rate, outage_mean});
   set(Q::kGnssLatitude, {2.0, 0.0, 0.1, 0.0, 0.0, 0.1, 1.0, 0.0, outage_rate, outage_mean});
@@ -219,6 +285,7 @@ Sensors::Sensors(const SignalSet& signals, const SensorOptions& options, const S
              "a percent torque signal needs a reference torque");
     const std::string stream = "sensor." + signals.name(i);
     Channel c{it->quantity,
+              it->ideal,
               options_.model(it->quantity),
               RandomStream(run_seed, stream),
               RandomStream(run_seed, stream + ".drift"),
@@ -232,31 +299,6 @@ double Sensors::horizon_s() const {
   double h = 0.0;
   for (const Channel& c : channels_) h = std::max(h, c.model.latency_s + c.model.period_s);
   return h;
-}
-
-double Sensors::ideal(SensorQuantity q, const TruthSample& truth, const SensorModel& model) const {
-  switch (q) {
-    case Q::kWheelSpeed: return truth.wheel_speed_radps * calibration_.wheel_radius_m;
-    case Q::kVehicleSpeed: return truth.engine_speed_radps * calibration_.speed_per_motor_speed;
-    case Q::kEngineSpeed: return truth.engine_speed_radps;
-    case Q::kActualEngineTorque:
-      return (truth.engine_torque_nm + truth.engine_friction_torque_nm) / calibration_.reference_torque_nm;
-    case Q::kNominalFrictionTorque: return truth.engine_friction_torque_nm / calibration_.reference_torque_nm;
-    case Q::kMotorTorque: return truth.engine_torque_nm + truth.engine_friction_torque_nm;
-    case Q::kLongitudinalAccel:
-      if (model.misalignment_rad == 0.0) return truth.specific_force_mps2;
-      return truth.specific_force_mps2 * std::cos(model.misalignment_rad) +
-             kGravity * std::cos(truth.grade_rad) * std::sin(model.misalignment_rad);
-    case Q::kAcceleratorPedal: return truth.accelerator_pedal;
-    case Q::kBrakeSwitch: return truth.brake_applied ? 1.0 : 0.0;
-    case Q::kClutchSwitch: return truth.clutch_depressed ? 1.0 : 0.0;
-    case Q::kCurrentGear: return static_cast<double>(truth.gear);
-    case Q::kGnssAltitude: return truth.elevation_m;
-    case Q::kGnssLatitude: return truth.latitude_deg;
-    case Q::kGnssLongitude: return truth.longitude_deg;
-    case Q::kGnssSpeed: return truth.speed_mps;
-  }
-  WB_CHECK(false, "sensor quantity out of range");
 }
 
 bool Sensors::in_outage(Channel& c, double t_s) {
@@ -281,7 +323,7 @@ double Sensors::sample(Channel& c, double t_s, const TruthHistory& history) {
     if (c.drift_t_s >= 0.0) c.drift_value += m.drift_per_sqrt_s * std::sqrt(t_s - c.drift_t_s) * c.drift.normal();
     c.drift_t_s = t_s;
   }
-  const double x = ideal(c.quantity, truth, m);
+  const double x = c.ideal(truth, calibration_, m);
   const double scaled = m.scale_error == 0.0 ? x : (1.0 + m.scale_error) * x;
   const double error = m.bias + c.drift_value + c.noise.normal(m.sigma);
   return quantised(scaled + error_in_signal_units(c.quantity, error, truth), m.resolution);

@@ -29,7 +29,12 @@
 /// - longitudinal acceleration: the specific force along the sensor's axis, mounted pitched by δ
 ///   from the body's: f_x·cos δ + f_z·sin δ, f_z ≈ g·cos θ the normal part (heave and the body's
 ///   pitch against the road are second order in δ)
-/// - GNSS altitude, latitude, longitude and speed over ground: the truth's position and speed.
+/// - GNSS altitude, latitude, longitude and speed over ground: the truth's position and speed
+/// - output shaft speed: the truth's; driveline engaged (0/1); brake pedal = the brake demand
+/// - front axle speed = front_wheel_speed_radps·r_cal; a wheel's relative speed is its speed less
+///   the front axle's: 0 for the front wheels (the plants drive straight), (ω_w − ω_front)·r_cal for
+///   the driven rear axle's, the driven wheels' slip
+/// - gross combination weight: the truth's mass (an EBS's own estimate: its errors are the model's).
 /// The scale error applies to the ideal reading, so a wheel-speed scale error is a radius error.
 
 #include <array>
@@ -51,9 +56,12 @@ enum class SensorQuantity {
   kWheelSpeed, kVehicleSpeed, kEngineSpeed, kActualEngineTorque, kNominalFrictionTorque, kMotorTorque,
   kLongitudinalAccel, kAcceleratorPedal, kBrakeSwitch, kClutchSwitch, kCurrentGear,
   kGnssAltitude, kGnssLatitude, kGnssLongitude, kGnssSpeed,
+  kOutputShaftSpeed, kDrivelineEngaged, kBrakePedal, kFrontAxleSpeed,
+  kWheelRelativeSpeed,  ///< one model for the four wheels' relative speeds (each its own streams)
+  kGrossCombinationWeight,
 };
 /// Number of SensorQuantity values.
-inline constexpr std::size_t kSensorQuantities = 15;
+inline constexpr std::size_t kSensorQuantities = 21;
 
 /// How one sensor errs, in its signal's SI unit (see the file comment). Ranges: sensor_option_fields().
 struct SensorModel {
@@ -122,6 +130,9 @@ struct SensorCalibration {
   void validate() const;
 };
 
+/// The ideal reading of one signal (the file comment's list), from the truth and the calibration.
+using SensorReading = double (*)(const TruthSample& truth, const SensorCalibration& calibration, const SensorModel& model);
+
 /// The recent truth, for sensors that report it late or at their own instants: the samples of
 /// the last `horizon_s` seconds, linearly interpolated between (interpolate_truth).
 class TruthHistory {
@@ -158,6 +169,7 @@ class Sensors {
  private:
   struct Channel {
     SensorQuantity quantity;
+    SensorReading ideal;
     SensorModel model;
     RandomStream noise, drift, outage;
     double drift_value = 0.0;
@@ -167,7 +179,6 @@ class Sensors {
     double outage_start_s = 0.0;    // the next (or current) outage
     double outage_end_s = 0.0;
   };
-  double ideal(SensorQuantity q, const TruthSample& truth, const SensorModel& model) const;
   double sample(Channel& c, double t_s, const TruthHistory& truth);
   bool in_outage(Channel& c, double t_s);
 

@@ -10,7 +10,11 @@ const std::vector<SignalName>& bus_signal::all() {
   static const std::vector<SignalName> names = {kWheelSpeed,   kEngineSpeed,       kActualEngineTorque, kNominalFrictionTorque,
                                                 kAcceleratorPedal, kBrakeSwitch,   kClutchSwitch,       kCurrentGear,
                                                 kMotorTorque,  kVehicleSpeed,      kLongitudinalAccel,  kGnssAltitude,
-                                                kGnssLatitude, kGnssLongitude,     kGnssSpeed,          kEngineReferenceTorque};
+                                                kGnssLatitude, kGnssLongitude,     kGnssSpeed,          kEngineReferenceTorque,
+                                                kOutputShaftSpeed, kDrivelineEngaged, kBrakePedal, kFrontAxleSpeed,
+                                                kFrontLeftWheelRelativeSpeed, kFrontRightWheelRelativeSpeed,
+                                                kRearLeftWheelRelativeSpeed, kRearRightWheelRelativeSpeed,
+                                                kGrossCombinationWeight};
   return names;
 }
 

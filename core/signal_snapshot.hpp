@@ -47,6 +47,20 @@ inline constexpr SignalName kGnssLongitude{"gnss_longitude", "deg"}; ///< GNSS l
 inline constexpr SignalName kGnssSpeed{"gnss_speed", "m/s"};         ///< navigation-based vehicle speed (SPN 517)
 /// engine reference torque (SPN 544, EC1 by the J1939 transport protocol): what SPN 513's 100 % is
 inline constexpr SignalName kEngineReferenceTorque{"engine_reference_torque", "N*m"};
+/// transmission output shaft speed (SPN 191)
+inline constexpr SignalName kOutputShaftSpeed{"output_shaft_speed", "rad/s"};
+/// transmission driveline engaged, 1 = a gear in and the clutch closed (SPN 560)
+inline constexpr SignalName kDrivelineEngaged{"driveline_engaged", "1"};
+inline constexpr SignalName kBrakePedal{"brake_pedal", "1"};  ///< brake pedal position [0, 1] (SPN 521)
+/// the front axle's mean wheel speed from the brake ECU's wheel sensors (SPN 904)
+inline constexpr SignalName kFrontAxleSpeed{"front_axle_speed", "m/s"};
+/// each wheel's speed less the front axle speed (SPN 905, 906, 907, 908): the driven wheels' slip shows here
+inline constexpr SignalName kFrontLeftWheelRelativeSpeed{"front_left_wheel_relative_speed", "m/s"};
+inline constexpr SignalName kFrontRightWheelRelativeSpeed{"front_right_wheel_relative_speed", "m/s"};  ///< SPN 906
+inline constexpr SignalName kRearLeftWheelRelativeSpeed{"rear_left_wheel_relative_speed", "m/s"};      ///< SPN 907
+inline constexpr SignalName kRearRightWheelRelativeSpeed{"rear_right_wheel_relative_speed", "m/s"};    ///< SPN 908
+/// gross combination vehicle weight as the vehicle's own ECU estimates it, as a mass (SPN 1760)
+inline constexpr SignalName kGrossCombinationWeight{"gross_combination_weight", "kg"};
 /// Every one of them, in the order above.
 const std::vector<SignalName>& all();
 }  // namespace bus_signal

@@ -13,6 +13,8 @@ TruthSample interpolate_truth(const TruthSample& a, const TruthSample& b, double
   out.accel_mps2 = lerp(a.accel_mps2, b.accel_mps2);
   out.specific_force_mps2 = lerp(a.specific_force_mps2, b.specific_force_mps2);
   out.wheel_speed_radps = lerp(a.wheel_speed_radps, b.wheel_speed_radps);
+  out.front_wheel_speed_radps = lerp(a.front_wheel_speed_radps, b.front_wheel_speed_radps);
+  out.output_shaft_speed_radps = lerp(a.output_shaft_speed_radps, b.output_shaft_speed_radps);
   out.mass_kg = lerp(a.mass_kg, b.mass_kg);
   out.grade_rad = lerp(a.grade_rad, b.grade_rad);
   out.elevation_m = lerp(a.elevation_m, b.elevation_m);

@@ -19,6 +19,10 @@ struct TruthSample {
   double accel_mps2 = 0.0;              ///< longitudinal acceleration dv/dt [m/s²] (not specific force)
   double specific_force_mps2 = 0.0;     ///< what a body-fixed accelerometer reads: dv/dt + g·sin θ [m/s²]
   double wheel_speed_radps = 0.0;       ///< driven wheels' (or sprockets') angular speed [rad/s]
+  /// the first axle's wheels' angular speed [rad/s]: the steered axle's, undriven on the trucks; a
+  /// tracked vehicle has no wheel rolling free: its speed over ground on the sprocket's radius
+  double front_wheel_speed_radps = 0.0;
+  double output_shaft_speed_radps = 0.0;  ///< gearbox output shaft: the driven wheels' speed times the final drive [rad/s]
   double mass_kg = 0.0;                 ///< true total vehicle mass [kg]
   double grade_rad = 0.0;               ///< road grade angle at the vehicle, positive uphill [rad]
   double elevation_m = 0.0;             ///< height of the road under the vehicle above its start [m]

@@ -445,6 +445,7 @@ TruthSample LongitudinalPlant::truth() const {
   s.accel_mps2 = at_rest_ ? 0.0 : e.accel;
   s.specific_force_mps2 = s.accel_mps2 + kGravity * std::sin(e.grade_rad);
   s.wheel_speed_radps = e.wheel_speed;
+  s.front_wheel_speed_radps = s.speed_mps / radius_m_;  // an undriven wheel rolls without slip here
   s.mass_kg = params_.total_mass_kg();
   s.grade_rad = e.grade_rad;
   place_on_road(geometry_, track_, s.distance_m, s);

@@ -808,6 +808,9 @@ TruthSample MultibodyPlant::truth() const {
   s.accel_mps2 = e.accel;
   s.specific_force_mps2 = e.specific_force;
   s.wheel_speed_radps = e.wheel_speed;
+  // A track has no wheel that rolls free: its speed over ground on the sprocket's radius, as the
+  // longitudinal plant gives it.
+  s.front_wheel_speed_radps = model_->tracks ? e.speed / model_->radius_m : y_[static_cast<std::size_t>(model_->groups.front().omega)];
   s.mass_kg = params_.total_mass_kg();
   s.grade_rad = e.grade_rad;
   powertrain_.report(mode_, controls_, e.pm_speed, e.pm_torque, accessory_nm_, s);

@@ -117,7 +117,8 @@ class Powertrain {
   /// Fills the powertrain's part of the truth in `mode` under `controls`: the prime mover's speed,
   /// torque and the loss its controller reports, the accessories, the pedals as the driver set them
   /// (the clutch switch is the driver's pedal, or held down through a launch), the gear engaged and
-  /// whether torque reaches the wheels. Both plants report through it.
+  /// whether torque reaches the wheels, and the gearbox output shaft's speed from the driven wheels'
+  /// (`out.wheel_speed_radps`, which the plant sets first). Both plants report through it.
   void report(const PowertrainMode& mode, const Controls& controls, double pm_speed_radps, double pm_torque_nm,
               double accessory_nm, TruthSample& out) const;
   /// The shafts' mode as λ² + c'·λ + k' = 0 against a wheel-side inertia J2: {k', c'} ({0, 0} when rigid).

@@ -29,6 +29,8 @@ namespace {
 constexpr double kStandardGravity = 9.80665;  // the "g" of an accelerometer's datasheet [m/s²]
 constexpr double kMetrePerFoot = 0.3048;
 constexpr double kMpsPerMph = 0.44704;
+constexpr double kKgPerTonne = 1000.0;
+constexpr double kKgPerPound = 0.45359237;
 constexpr double kMaxTicks = 1e9;  // a tick of 0.01 s: 116 days of log
 
 // The units a log's signal may be in for an input of SI unit `si`, with their SI value per unit.
@@ -41,6 +43,7 @@ const std::vector<std::pair<std::string, double>>& accepted_units(const std::str
       {"m/s^2", {{"m/s^2", 1.0}, {"m/s2", 1.0}, {"m/s²", 1.0}, {"g", kStandardGravity}}},
       {"m", {{"m", 1.0}, {"ft", kMetrePerFoot}}},
       {"deg", {{"deg", 1.0}, {"°", 1.0}, {"rad", 1.0 / kDegToRad}}},
+      {"kg", {{"kg", 1.0}, {"t", kKgPerTonne}, {"lb", kKgPerPound}}},
   };
   const auto it = table.find(si);
   WB_CHECK(it != table.end(), "no units known for the SI unit '" + si + "'");

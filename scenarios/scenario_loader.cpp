@@ -440,7 +440,7 @@ void read_bus(TomlTable& t, const MessageCatalog& catalog, BusOptions& bus) {
       MessageTiming& timing = bus.messages[i];
       timing.period_s = mt.number_or("period_s", timing.period_s, 0.001, 10.0, "s");
       // Unless given, the phase keeps its share of the period, whatever period the file chose.
-      const double phase_s = BusOptions::default_timing(catalog, i, timing.period_s).phase_s;
+      const double phase_s = BusOptions::default_timing(catalog.messages()[i], timing.period_s).phase_s;
       timing.phase_s = mt.number_or("phase_s", phase_s, 0.0, timing.period_s, "s");
       if (timing.phase_s >= timing.period_s) throw InputError(mt.where("phase_s"), "must be below period_s");
       timing.jitter_s = mt.number_or("jitter_s", timing.jitter_s, 0.0, 0.5 * timing.period_s, "s");

@@ -355,6 +355,9 @@ def load_scenario(path):
         "actual_torque_sigma": sensor("actual_torque_sigma_pct", 0.01, PERCENT),
         "actual_torque_bias": sensor("actual_torque_bias_pct", 0.0, PERCENT),
         "accelerator_pedal_sigma": sensor("accelerator_pedal_sigma_pct", 0.0, PERCENT),
+        "output_shaft_speed_sigma_radps": sensor("output_shaft_speed_sigma_rpm", 1.0 * RPM, RPM),
+        "front_axle_speed_sigma_mps": sensor("front_axle_speed_sigma_kmh", 0.02, KMH),
+        "wheel_relative_speed_sigma_mps": sensor("wheel_relative_speed_sigma_kmh", 0.02, KMH),
     }
     for key in ("motor_torque_sigma_nm", "longitudinal_accel_sigma_mps2"):  # signals J1939 does not carry
         se.data.pop(key, None)
@@ -446,8 +449,9 @@ MAX_STEP_S = 0.01
 
 class Truth:
     """core/truth_sample.hpp: the fields the driver, sensors and metrics read."""
-    __slots__ = ("t", "s", "v", "accel", "specific_force", "wheel_speed", "grade", "engine_speed",
-                 "engine_torque", "friction", "pedal", "brake_demand", "gear", "clutch_depressed", "brake_applied")
+    __slots__ = ("t", "s", "v", "accel", "specific_force", "wheel_speed", "front_wheel_speed", "output_shaft_speed",
+                 "mass", "grade", "engine_speed", "engine_torque", "friction", "pedal", "brake_demand", "gear",
+                 "clutch_depressed", "driveline_engaged", "brake_applied")
 
 
 class RigidPlant:
@@ -467,6 +471,7 @@ class RigidPlant:
         self.j_gb = p["gearbox_inertia_kgm2"]
         self.j_w = p["wheel_inertia_kgm2"]
         i0, eta0 = p["final_drive_ratio"], p["final_drive_efficiency"]
+        self.i0 = i0
         self.ratios = [0.0] + [ig * i0 for ig in p["gear_ratios"]]    # R = i_g·i_0, index = gear
         self.etas = [1.0] + [eg * eta0 for eg in p["gear_efficiencies"]]
         self.gearbox = Gearbox(p["shift_time_s"])
@@ -657,6 +662,8 @@ class RigidPlant:
         x.accel = 0.0 if self.at_rest else accel
         x.specific_force = x.accel + G * math.sin(grade)
         x.wheel_speed = wheel_speed
+        x.front_wheel_speed = x.v / self.r  # an undriven wheel rolls without slip
+        x.mass = self.mass
         x.grade = grade
         x.engine_speed = pm_speed
         x.engine_torque = pm_torque
@@ -666,7 +673,9 @@ class RigidPlant:
         x.gear = self.gearbox.engaged
         # The pedal clutch CCVS1 reports: pressed by the driver, or held half down through a launch.
         x.clutch_depressed = self.clutch_pedal or self.clutch == SLIPPING
+        x.driveline_engaged = self.clutch == LOCKED and x.gear > 0
         x.brake_applied = self.brake > 0.0
+        x.output_shaft_speed = x.wheel_speed * self.i0  # Powertrain::report
         return x
 
     def wheel_force_range(self):
@@ -762,9 +771,11 @@ class Driver:
 # ---------------------------------------------------------------------------------------------
 # can/message_catalog.cpp ("j1939_truck"), can/sensors.cpp, can/can_bus.cpp, can/j1939_codec.cpp.
 
-# core/signal_snapshot.hpp SignalId values.
-WHEEL_SPEED, ENGINE_SPEED, ACTUAL_TORQUE, FRICTION_TORQUE, PEDAL, BRAKE_SWITCH, CLUTCH_SWITCH, GEAR = range(8)
-SIGNAL_COUNT = 11
+# The signals the j1939_truck catalog carries (the yardstick's own numbering of its snapshot).
+(WHEEL_SPEED, ENGINE_SPEED, ACTUAL_TORQUE, FRICTION_TORQUE, PEDAL, BRAKE_SWITCH, CLUTCH_SWITCH, GEAR,
+ DRIVELINE_ENGAGED, OUTPUT_SHAFT_SPEED, BRAKE_PEDAL, FRONT_AXLE_SPEED, FRONT_LEFT_RELATIVE, FRONT_RIGHT_RELATIVE,
+ REAR_LEFT_RELATIVE, REAR_RIGHT_RELATIVE, GROSS_WEIGHT) = range(17)
+SIGNAL_COUNT = 17
 
 
 class Signal:
@@ -781,10 +792,11 @@ class Signal:
 
 
 class Message:
-    __slots__ = ("name", "pgn", "can_id", "period", "signals", "size")
+    __slots__ = ("name", "pgn", "can_id", "period", "phase", "signals", "size")
 
-    def __init__(self, name, pgn, priority, source, period, signals, size=8):
+    def __init__(self, name, pgn, priority, source, period, phase_fraction, signals, size=8):
         self.name, self.pgn, self.period, self.signals, self.size = name, pgn, period, signals, size
+        self.phase = phase_fraction * period  # BusOptions::default_timing
         self.can_id = priority << 26 | pgn << 8 | source
 
 
@@ -795,18 +807,31 @@ EC1_PGN, EC1_SIZE, EC1_PERIOD, TP_CM_PGN, TP_DT_PGN, BAM_PACKET_INTERVAL = 65251
 
 def j1939_truck():
     byte_max, word_max = 250.0, 64255.0
+
+    def relative(sid, start):  # SPN 905-908: 1/16 km/h per bit, −7.8125 km/h
+        return Signal(sid, start, 8, 1.0 / 16.0, -7.8125, -7.8125 + 1.0 / 16.0 * byte_max, KMH)
+
     return [
-        Message("EEC1", 61444, 3, 0x00, 0.020, [
+        Message("EEC1", 61444, 3, 0x00, 0.020, 1.0 / 6, [
             Signal(ACTUAL_TORQUE, 16, 8, 1.0, -125.0, -125.0 + byte_max, PERCENT),
             Signal(ENGINE_SPEED, 24, 16, 0.125, 0.0, 0.125 * word_max, RPM)]),
-        Message("EEC2", 61443, 3, 0x00, 0.050, [Signal(PEDAL, 8, 8, 0.4, 0.0, 0.4 * byte_max, PERCENT)]),
-        Message("EEC3", 65247, 6, 0x00, 0.250, [Signal(FRICTION_TORQUE, 0, 8, 1.0, -125.0, -125.0 + byte_max, PERCENT)]),
-        Message("CCVS1", 65265, 6, 0x00, 0.100, [
+        Message("EEC2", 61443, 3, 0x00, 0.050, 2.0 / 6, [Signal(PEDAL, 8, 8, 0.4, 0.0, 0.4 * byte_max, PERCENT)]),
+        Message("EEC3", 65247, 6, 0x00, 0.250, 3.0 / 6, [Signal(FRICTION_TORQUE, 0, 8, 1.0, -125.0, -125.0 + byte_max, PERCENT)]),
+        Message("CCVS1", 65265, 6, 0x00, 0.100, 4.0 / 6, [
             Signal(WHEEL_SPEED, 8, 16, 1.0 / 256.0, 0.0, 1.0 / 256.0 * word_max, KMH),
             Signal(BRAKE_SWITCH, 28, 2, 1.0, 0.0, 1.0, 1.0),
             Signal(CLUTCH_SWITCH, 30, 2, 1.0, 0.0, 1.0, 1.0)]),
-        Message("ETC2", 61445, 6, 0x03, 0.100, [Signal(GEAR, 24, 8, 1.0, -125.0, -125.0 + byte_max, 1.0)]),
-        Message("EC1", EC1_PGN, 6, 0x00, EC1_PERIOD, [], size=EC1_SIZE),
+        Message("ETC2", 61445, 6, 0x03, 0.100, 5.0 / 6, [Signal(GEAR, 24, 8, 1.0, -125.0, -125.0 + byte_max, 1.0)]),
+        Message("EC1", EC1_PGN, 6, 0x00, EC1_PERIOD, 0.5, [], size=EC1_SIZE),
+        Message("ETC1", 61442, 3, 0x03, 0.010, 0.5, [
+            Signal(DRIVELINE_ENGAGED, 0, 2, 1.0, 0.0, 1.0, 1.0),
+            Signal(OUTPUT_SHAFT_SPEED, 8, 16, 0.125, 0.0, 0.125 * word_max, RPM)]),
+        Message("EBC1", 61441, 6, 0x0B, 0.100, 0.125, [Signal(BRAKE_PEDAL, 8, 8, 0.4, 0.0, 0.4 * byte_max, PERCENT)]),
+        Message("EBC2", 65215, 6, 0x0B, 0.100, 0.25, [
+            Signal(FRONT_AXLE_SPEED, 0, 16, 1.0 / 256.0, 0.0, 1.0 / 256.0 * word_max, KMH),
+            relative(FRONT_LEFT_RELATIVE, 16), relative(FRONT_RIGHT_RELATIVE, 24),
+            relative(REAR_LEFT_RELATIVE, 32), relative(REAR_RIGHT_RELATIVE, 40)]),
+        Message("CVW", 65136, 6, 0x0B, 1.0, 0.9, [Signal(GROSS_WEIGHT, 16, 16, 10.0, 0.0, 10.0 * word_max, 1.0)]),
     ]
 
 
@@ -822,11 +847,16 @@ def interpolate(a, b, t):
     x = Truth()
     x.t = t
     x.wheel_speed = a.wheel_speed + w * (b.wheel_speed - a.wheel_speed)
+    x.front_wheel_speed = a.front_wheel_speed + w * (b.front_wheel_speed - a.front_wheel_speed)
+    x.output_shaft_speed = a.output_shaft_speed + w * (b.output_shaft_speed - a.output_shaft_speed)
+    x.mass = a.mass + w * (b.mass - a.mass)
     x.engine_speed = a.engine_speed + w * (b.engine_speed - a.engine_speed)
     x.engine_torque = a.engine_torque + w * (b.engine_torque - a.engine_torque)
     x.friction = a.friction + w * (b.friction - a.friction)
     x.pedal = a.pedal + w * (b.pedal - a.pedal)
+    x.brake_demand = a.brake_demand + w * (b.brake_demand - a.brake_demand)
     x.gear, x.clutch_depressed, x.brake_applied = b.gear, b.clutch_depressed, b.brake_applied
+    x.driveline_engaged = b.driveline_engaged
     return x
 
 
@@ -841,6 +871,11 @@ class Sensors:
         self.engine_noise = RandomStream(seed, "sensor.engine_speed")
         self.torque_noise = RandomStream(seed, "sensor.actual_engine_torque")
         self.pedal_noise = RandomStream(seed, "sensor.accelerator_pedal")
+        self.shaft_noise = RandomStream(seed, "sensor.output_shaft_speed")
+        self.front_noise = RandomStream(seed, "sensor.front_axle_speed")
+        self.relative_noise = {sid: RandomStream(seed, "sensor." + name) for sid, name in (
+            (FRONT_LEFT_RELATIVE, "front_left_wheel_relative_speed"), (FRONT_RIGHT_RELATIVE, "front_right_wheel_relative_speed"),
+            (REAR_LEFT_RELATIVE, "rear_left_wheel_relative_speed"), (REAR_RIGHT_RELATIVE, "rear_right_wheel_relative_speed"))}
 
     def measure(self, sid, x):
         o = self.o
@@ -860,22 +895,34 @@ class Sensors:
             return 1.0 if x.brake_applied else 0.0
         if sid == CLUTCH_SWITCH:
             return 1.0 if x.clutch_depressed else 0.0
-        return float(x.gear)
+        if sid == GEAR:
+            return float(x.gear)
+        if sid == DRIVELINE_ENGAGED:
+            return 1.0 if x.driveline_engaged else 0.0
+        if sid == OUTPUT_SHAFT_SPEED:
+            return x.output_shaft_speed + self.shaft_noise.normal_sigma(o["output_shaft_speed_sigma_radps"])
+        if sid == BRAKE_PEDAL:
+            return x.brake_demand
+        if sid == FRONT_AXLE_SPEED:
+            return x.front_wheel_speed * self.radius + self.front_noise.normal_sigma(o["front_axle_speed_sigma_mps"])
+        if sid in (FRONT_LEFT_RELATIVE, FRONT_RIGHT_RELATIVE):  # the plant drives straight
+            return 0.0 + self.relative_noise[sid].normal_sigma(o["wheel_relative_speed_sigma_mps"])
+        if sid in (REAR_LEFT_RELATIVE, REAR_RIGHT_RELATIVE):  # the driven wheels' slip
+            return ((x.wheel_speed - x.front_wheel_speed) * self.radius +
+                    self.relative_noise[sid].normal_sigma(o["wheel_relative_speed_sigma_mps"]))
+        return x.mass  # GROSS_WEIGHT
 
 
 class CanBus:
-    """can/can_bus.cpp with the default timing: single-frame message i of n at phase (i + 1)/(n + 1)
-    of its period (multi-packet ones likewise among themselves), no jitter, no drops; frames in
+    """can/can_bus.cpp with the default timing: each message at its catalog phase, no jitter, no
+    drops; frames in
     global time order (ties in catalog order, then BAM packets); EC1 broadcast by BAM."""
 
     def __init__(self, messages, sensors):
         self.messages = messages
         self.sensors = sensors
         n = len(messages)
-        self.phase = []
-        for i, m in enumerate(messages):
-            same = [j for j, o in enumerate(messages) if (o.size > 8) == (m.size > 8)]
-            self.phase.append((same.index(i) + 1) / (len(same) + 1) * m.period)
+        self.phase = [m.phase for m in messages]
         self.next_k = [0] * n
         self.next_t = [max(0.0, 0 * m.period + ph) for m, ph in zip(messages, self.phase)]
         self.packets = []  # BAM frames due later, in time order

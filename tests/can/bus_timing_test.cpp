@@ -130,13 +130,14 @@ TEST_CASE("the measured bus load is the computed one", "[can][timing]") {
     CHECK(bus.bus_load() == Approx(computed).epsilon(0.01));
     CHECK(std::abs(bus.bus_load() - computed) < 0.1 * computed);
   }
-  // The truck's default bus at 250 kbit/s: about 96 frames a second, some 6 % of the wire.
+  // The truck's default bus at 250 kbit/s: about 216 frames a second (half of them ETC1's), some
+  // 12 % of the wire.
   BusOptions wire = test::truck_bus_options();
   wire.arbitration = true;
   CanBus exact = test::truck_bus(wire, test::noise_free(), kReferenceTorqueNm, kSeed);
   test::run_bus(exact, kDurationS, kTickS);
-  CHECK(exact.bus_load() > 0.04);
-  CHECK(exact.bus_load() < 0.07);
+  CHECK(exact.bus_load() > 0.10);
+  CHECK(exact.bus_load() < 0.14);
 }
 
 TEST_CASE("burst losses: the loss rate and the mean burst length match the Gilbert model's", "[can][faults]") {
@@ -194,7 +195,7 @@ TEST_CASE("a silent node's frames are absent exactly in its interval, or for goo
 TEST_CASE("bus-off: the node's queue is discarded, it sends nothing for the period, then recovers", "[can][faults]") {
   const double bit_s = 1.0 / 250000.0;
   BusOptions options = burst_every_100ms(250000.0);
-  // Bus-off during the second frame of the burst at 0.05 s: EEC2 has gone, EEC1 is on the wire.
+  // Bus-off during the second frame of the burst at 0.05 s: ETC1 has gone, EEC2 is on the wire.
   const double start = 0.05 + 240.0 * bit_s;
   options.node_faults.push_back({NodeFault::Kind::kBusOff, "Engine", start, 1.0});
   CanBus bus = test::truck_bus(options, test::noise_free(), kReferenceTorqueNm, kSeed);
@@ -204,11 +205,12 @@ TEST_CASE("bus-off: the node's queue is discarded, it sends nothing for the peri
   for (const CanFrame& f : frames) {
     const MessageSpec& m = test::truck_catalog().messages()[test::message_of(f)];
     if (f.t_s > 0.05 && f.t_s < 0.06) first_burst.push_back(m.name);
-    // (EEC1, on the wire when the controller went bus-off, ends its frame: ISO 11898-1 counts errors
+    // (EEC2, on the wire when the controller went bus-off, ends its frame: ISO 11898-1 counts errors
     // per frame; it is the first burst's and checked above.)
     if (m.transmitter == "Engine" && f.t_s > 0.06) (f.t_s < 1.0 ? engine_inside : engine_after)++;
   }
-  CHECK(first_burst == std::vector<std::string>{"EEC2", "EEC1", "ETC2"});  // EEC3 and CCVS1 were queued: gone
+  // EEC1, EEC3 and CCVS1 were queued: gone; the transmission's and the brakes' go on.
+  CHECK(first_burst == std::vector<std::string>{"ETC1", "EEC2", "EBC1", "ETC2", "CVW", "EBC2"});
   CHECK(engine_inside == 0);
   CHECK(engine_after > 0);  // it recovered: its frames from 1.0 s on
   CHECK(bus.silenced_frames() >= 2);

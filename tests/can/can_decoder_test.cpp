@@ -121,8 +121,8 @@ TEST_CASE("a catalog PGN from another source address is taken only when the opti
   ccvs.t_s = 2.5;
   ccvs.id = 0x18FEF131;  // CCVS1 from SA 0x31, as a second node sends it on real trucks
   ccvs.data = {0xFF, 0x00, 0x14, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF};  // 20 km/h, switches n/a
-  CanFrame ebc1 = ccvs;
-  ebc1.id = 0x18F0010B;  // EBC1: not in the catalog
+  CanFrame erc1 = ccvs;
+  erc1.id = 0x18F00010;  // ERC1 (the retarder's): not in the catalog
   CanFrame standard = ccvs;
   standard.extended = false;
   standard.id = 0x0F1;
@@ -131,7 +131,7 @@ TEST_CASE("a catalog PGN from another source address is taken only when the opti
     CanDecoder decoder(test::truck_catalog());
     test::NamedSnapshot snapshot;
     decoder.decode(ccvs, snapshot);
-    decoder.decode(ebc1, snapshot);
+    decoder.decode(erc1, snapshot);
     decoder.decode(standard, snapshot);
     CHECK(decoder.unknown_frames() == 2);
     CHECK(decoder.other_source_frames() == 1);
@@ -144,7 +144,7 @@ TEST_CASE("a catalog PGN from another source address is taken only when the opti
     CanDecoder decoder(test::truck_catalog(), DecoderOptions::every_signal(DecoderOptions::kAnySender));
     test::NamedSnapshot snapshot;
     decoder.decode(ccvs, snapshot);
-    decoder.decode(ebc1, snapshot);
+    decoder.decode(erc1, snapshot);
     decoder.decode(standard, snapshot);
     CHECK(snapshot.value(bus_signal::kWheelSpeed) == Approx(20.0 * kKmhToMps));
     CHECK(snapshot.get(bus_signal::kWheelSpeed).t_s == 2.5);

@@ -17,7 +17,7 @@ TEST_CASE("DBC carries the catalog with extended ids and J1939 attributes", "[ca
     INFO(line);
     CHECK(dbc.find(line) != std::string::npos);
   };
-  has("BU_: Engine Transmission\n");
+  has("BU_: Engine Transmission Brakes\n");
   has("BO_ 2364539904 EEC1: 8 Engine\n");  // 0x0CF00400 | 0x80000000
   has(" SG_ EngineSpeed : 24|16@1+ (0.125,0) [0|8031.875] \"rpm\" Vector__XXX\n");
   has(" SG_ ActualEnginePercentTorque : 16|8@1+ (1,-125) [-125|125] \"%\" Vector__XXX\n");

@@ -34,7 +34,7 @@ TEST_CASE("PGN of an id: PDU2 keeps PS, PDU1 masks the destination address", "[c
 
 TEST_CASE("a J1939 catalog finds messages by PGN from any sender, a proprietary one by its exact id", "[can][catalog]") {
   CHECK(j1939().find(0x18FEF131u, true) == j1939().find_key("ccvs1"));  // CCVS1 from SA 0x31
-  CHECK(j1939().find(0x18F00131u, true) == MessageCatalog::kNone);      // EBC1 is not in the catalog
+  CHECK(j1939().find(0x18F00010u, true) == MessageCatalog::kNone);      // ERC1 is not in the catalog
   CHECK(j1939().find(0x0CF00400u, false) == MessageCatalog::kNone);     // an 11-bit frame is not J1939
   CHECK(shuttle().find(0x110u, false) == shuttle().find_key("inv1"));
   CHECK(shuttle().find(0x110u, true) == MessageCatalog::kNone);
