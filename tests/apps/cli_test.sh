@@ -124,7 +124,7 @@ vp=$(grep -c " can0 18FEF31C#" "$work/gnss/bus.log")
 [ "$vp" -eq "$vds" ] || fail "GNSS run: $vp VP frames against $vds VDS"
 grep -q "^BO_ 2566842396 VDS: 8 Navigation" "$work/gnss/bus.dbc" || fail "GNSS run: bus.dbc lacks VDS"
 grep -q "^BO_ 2566845212 VP: 8 Navigation" "$work/gnss/bus.dbc" || fail "GNSS run: bus.dbc lacks VP"
-head -1 "$work/gnss/truth.csv" | grep -q ",elevation_m,latitude_deg,longitude_deg$" || fail "GNSS run: truth.csv lacks the position"
+head -1 "$work/gnss/truth.csv" | grep -q ",elevation_m,latitude_deg,longitude_deg," || fail "GNSS run: truth.csv lacks the position"
 expect_exit 0 "rerun the GNSS run's resolved scenario" "$wb" run "$work/gnss/scenario.resolved.toml" -o "$work/gnss_again"
 cmp -s "$work/gnss/bus.log" "$work/gnss_again/bus.log" || fail "GNSS run: the resolved scenario gives another bus.log"
 

@@ -9,6 +9,7 @@ add_executable(wb_can_tests
   dbc_writer_test.cpp
   dbc_reader_test.cpp
   signal_table_test.cpp
+  chassis_messages_test.cpp
   gnss_catalog_test.cpp
   j1939_transport_test.cpp
   bus_timing_test.cpp)

@@ -39,12 +39,8 @@ class AllSensors {
   static const SignalSet& signals() {
     static const SignalSet set = [] {
       SignalSet all;
-      for (const SignalName s : {bus_signal::kWheelSpeed, bus_signal::kVehicleSpeed, bus_signal::kEngineSpeed,
-                                 bus_signal::kActualEngineTorque, bus_signal::kNominalFrictionTorque, bus_signal::kMotorTorque,
-                                 bus_signal::kLongitudinalAccel, bus_signal::kAcceleratorPedal, bus_signal::kBrakeSwitch,
-                                 bus_signal::kClutchSwitch, bus_signal::kCurrentGear, bus_signal::kGnssAltitude,
-                                 bus_signal::kGnssLatitude, bus_signal::kGnssLongitude, bus_signal::kGnssSpeed}) {
-        all.add(s);
+      for (const SignalName s : bus_signal::all()) {
+        if (s.name != bus_signal::kEngineReferenceTorque.name) all.add(s);  // a calibration constant: no sensor
       }
       return all;
     }();
@@ -62,6 +58,11 @@ TruthSample cruising_truth() {
   truth.t_s = 3.0;
   truth.speed_mps = 20.0;
   truth.wheel_speed_radps = 40.0;
+  truth.front_wheel_speed_radps = 40.0;
+  truth.output_shaft_speed_radps = 40.0 * 4.1;
+  truth.mass_kg = 18250.0;
+  truth.brake_demand = 0.25;
+  truth.driveline_engaged = true;
   truth.specific_force_mps2 = 0.3;
   truth.engine_speed_radps = 150.0;
   truth.engine_torque_nm = 600.0;
@@ -101,6 +102,13 @@ TEST_CASE("an ideal sensor measures the truth exactly", "[can][sensors]") {
   AllSensors sensors(ideal(), kCalibration, kSeed);
   const TruthSample truth = cruising_truth();
   CHECK(sensors.measure(bus_signal::kWheelSpeed, truth) == 20.0);
+  CHECK(sensors.measure(bus_signal::kFrontAxleSpeed, truth) == 20.0);
+  CHECK(sensors.measure(bus_signal::kFrontLeftWheelRelativeSpeed, truth) == 0.0);
+  CHECK(sensors.measure(bus_signal::kRearRightWheelRelativeSpeed, truth) == 0.0);
+  CHECK(sensors.measure(bus_signal::kOutputShaftSpeed, truth) == 40.0 * 4.1);
+  CHECK(sensors.measure(bus_signal::kDrivelineEngaged, truth) == 1.0);
+  CHECK(sensors.measure(bus_signal::kBrakePedal, truth) == 0.25);
+  CHECK(sensors.measure(bus_signal::kGrossCombinationWeight, truth) == 18250.0);
   CHECK(sensors.measure(bus_signal::kEngineSpeed, truth) == 150.0);
   // indicated torque = (brake + friction) / reference = 700 / 2000
   CHECK(sensors.measure(bus_signal::kActualEngineTorque, truth) == 0.35);
@@ -125,6 +133,12 @@ TEST_CASE("the wheel-based speed is what the wheels turn times the calibrated ra
   TruthSample truth = cruising_truth();
   truth.wheel_speed_radps = 42.0;
   CHECK(sensors.measure(bus_signal::kWheelSpeed, truth) == Approx(21.0));
+  CHECK(sensors.measure(bus_signal::kFrontAxleSpeed, truth) == Approx(20.0));  // the undriven axle: no slip
+  // Relative to the front axle: the front wheels 0 (the plants drive straight), the driven ones their slip.
+  CHECK(sensors.measure(bus_signal::kFrontLeftWheelRelativeSpeed, truth) == 0.0);
+  CHECK(sensors.measure(bus_signal::kFrontRightWheelRelativeSpeed, truth) == 0.0);
+  CHECK(sensors.measure(bus_signal::kRearLeftWheelRelativeSpeed, truth) == Approx(1.0));
+  CHECK(sensors.measure(bus_signal::kRearRightWheelRelativeSpeed, truth) == Approx(1.0));
 }
 
 TEST_CASE("bias adds, the scale error multiplies, the resolution rounds", "[can][sensors]") {
@@ -186,6 +200,10 @@ TEST_CASE("noise has the configured standard deviation", "[can][sensors]") {
   options.model(SensorQuantity::kActualEngineTorque).sigma = 0.01;
   options.model(SensorQuantity::kAcceleratorPedal).sigma = 0.004;
   options.model(SensorQuantity::kGnssAltitude).sigma = 3.0;
+  options.model(SensorQuantity::kFrontAxleSpeed).sigma = 0.03;
+  options.model(SensorQuantity::kWheelRelativeSpeed).sigma = 0.02;
+  options.model(SensorQuantity::kOutputShaftSpeed).sigma = 0.5;
+  options.model(SensorQuantity::kGrossCombinationWeight).sigma = 300.0;
   AllSensors sensors(options, kCalibration, kSeed);
   const TruthSample truth = cruising_truth();
   const struct {
@@ -196,7 +214,12 @@ TEST_CASE("noise has the configured standard deviation", "[can][sensors]") {
                {bus_signal::kEngineSpeed, 150.0, 2.0},
                {bus_signal::kActualEngineTorque, 0.35, 0.01},
                {bus_signal::kAcceleratorPedal, 0.45, 0.004},
-               {bus_signal::kGnssAltitude, 312.5, 3.0}};
+               {bus_signal::kGnssAltitude, 312.5, 3.0},
+               {bus_signal::kFrontAxleSpeed, 20.0, 0.03},
+               {bus_signal::kFrontLeftWheelRelativeSpeed, 0.0, 0.02},
+               {bus_signal::kRearRightWheelRelativeSpeed, 0.0, 0.02},
+               {bus_signal::kOutputShaftSpeed, 40.0 * 4.1, 0.5},
+               {bus_signal::kGrossCombinationWeight, 18250.0, 300.0}};
   for (const auto& c : cases) {
     INFO(c.id.name);
     std::vector<double> e;

@@ -366,4 +366,35 @@ TEST_CASE("multibody and longitudinal agree where their physics overlap: speed w
   }
 }
 
+TEST_CASE("both plants report the front axle's and the output shaft's speeds: ETC1's and EBC2's truth", "[multibody]") {
+  const ScenarioSpec s = shipped("truck_udds_hdv");
+  const VehicleParams p = true_vehicle(s);
+  const double r = std::get<WheelsParams>(p.running_gear).radius_m;
+  const double i0 = p.driveline.final_drive_ratio;
+  const Road road = Road::constant_grade(grade_pct_to_rad(2.0), surface_named(s.road_surface));
+  LongitudinalPlant longitudinal(p, road);
+  MultibodyPlant multi(p, road, multibody());
+  drive(s, longitudinal, 200.0, [&](const TruthSample& x) {
+    CHECK(x.output_shaft_speed_radps == x.wheel_speed_radps * i0);
+    CHECK(x.front_wheel_speed_radps == x.speed_mps / r);  // the undriven axle rolls without slip here
+  });
+  // The multibody truck's steer axle spins on its own: a second off the brakes (its slip relaxed),
+  // at the speed over ground within its rolling resistance's slip (f_0·F_z over the slip stiffness
+  // per load: well under 1 %) and the hub's own motion as the body pitches (the pitch rate, up to
+  // about 0.1 rad/s in a shift, times the centre of mass's height over the hubs: under 0.1 m/s),
+  // while the driven axle pulling hard (10 kN and more) up 2 % turns faster by its traction slip.
+  double pulling = 0.0, ahead = 0.0, braked_s = 0.0;
+  drive(s, multi, 200.0, [&](const TruthSample& x) {
+    CHECK(x.output_shaft_speed_radps == x.wheel_speed_radps * i0);
+    if (x.brake_demand > 0.0) braked_s = x.t_s;
+    if (x.speed_mps < 5.0 || x.t_s - braked_s < 1.0) return;
+    CHECK(x.front_wheel_speed_radps * r == Approx(x.speed_mps).epsilon(0.01).margin(0.1));
+    if (x.shaft_torque_nm < 10000.0 * r) return;
+    ++pulling;
+    if (x.wheel_speed_radps > x.front_wheel_speed_radps) ++ahead;
+  });
+  REQUIRE(pulling > 100.0);
+  CHECK(ahead == pulling);
+}
+
 }  // namespace wb
