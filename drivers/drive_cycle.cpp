@@ -1,29 +1,20 @@
 #include "drivers/drive_cycle.hpp"
 
-#include <charconv>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <vector>
 
 #include "core/error.hpp"
 #include "core/parameter_check.hpp"
-#include "core/text_excerpt.hpp"
+#include "core/time_series_csv.hpp"
 #include "core/units.hpp"
 
 namespace wb {
 namespace {
 
-constexpr std::string_view kHeader = "t_s,speed_kmh";
-constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";  // what a spreadsheet puts before the header
-
-bool parse_double(std::string_view text, double& out) {
-  const char* first = text.data();
-  const char* last = text.data() + text.size();
-  while (first < last && *first == ' ') ++first;
-  while (last > first && last[-1] == ' ') --last;
-  const auto result = std::from_chars(first, last, out);
-  return result.ec == std::errc() && result.ptr == last;
+// The format of the published cycles.
+const TimeSeriesCsv& cycle_format() {
+  static const TimeSeriesCsv format("t_s,speed_kmh", "drive cycle", /* min_rows = */ 2);
+  return format;
 }
 
 std::string stem(const std::string& path) {
@@ -38,59 +29,29 @@ std::string stem(const std::string& path) {
 DriveCycle::DriveCycle(std::string name, LinearTable speed_mps, std::string source_text)
     : name_(std::move(name)), speed_(std::move(speed_mps)), source_text_(std::move(source_text)) {}
 
-DriveCycle DriveCycle::load_csv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(SourceLocation{path, 0, 0, ""}, "cannot open the drive cycle file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_csv(text.str(), path);
-}
+DriveCycle DriveCycle::load_csv(const std::string& path) { return parse_csv(cycle_format().read_file(path), path); }
 
 DriveCycle DriveCycle::parse_csv(std::string text, const std::string& path) {
-  std::string_view rest(text);
-  if (rest.substr(0, kUtf8Bom.size()) == kUtf8Bom) rest.remove_prefix(kUtf8Bom.size());
-  std::vector<double> t, v;
-  int line_number = 0;
-  const auto fail = [&](int column, const std::string& what) {
-    throw InputError(SourceLocation{path, line_number, column, ""}, what);
+  const auto check = [&](const TimeSeriesRow& row, const std::vector<TimeSeriesRow>& before) {
+    if (!(row.value >= 0.0 && row.value < kMaxSpeedKmh)) {
+      TimeSeriesCsv::fail(path, row.line, row.value_column,
+                          "speed_kmh = " + format_number(row.value) + " is outside [0, " + format_number(kMaxSpeedKmh) + ")");
+    }
+    if (before.empty() && row.t_s != 0.0) {
+      TimeSeriesCsv::fail(path, row.line, 1, "t_s = " + format_number(row.t_s) + " in the first row; a drive cycle starts at t_s = 0");
+    }
+    if (!std::isfinite(row.t_s) || row.t_s > kMaxDurationS) {
+      TimeSeriesCsv::fail(path, row.line, 1, "t_s = " + format_number(row.t_s) + " is outside [0, " + format_number(kMaxDurationS) + "]");
+    }
   };
-  while (!rest.empty()) {
-    const std::size_t end = rest.find('\n');
-    std::string_view line = rest.substr(0, end);
-    rest.remove_prefix(end == std::string_view::npos ? rest.size() : end + 1);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    ++line_number;
-    if (line_number == 1) {
-      if (line.substr(0, kHeader.size()) != kHeader) {
-        fail(1, "expected the header '" + std::string(kHeader) + "', found " + quoted_excerpt(line));
-      }
-      continue;
-    }
-    if (line.empty()) continue;
-    const auto comma = line.find(',');
-    double time_s = 0.0, speed_kmh = 0.0;
-    if (comma == std::string_view::npos || !parse_double(line.substr(0, comma), time_s) ||
-        !parse_double(line.substr(comma + 1), speed_kmh)) {
-      fail(1, "expected 't_s,speed_kmh' as two numbers, found " + quoted_excerpt(line));
-    }
-    const int speed_column = static_cast<int>(comma) + 2;
-    if (!(speed_kmh >= 0.0 && speed_kmh < kMaxSpeedKmh)) {
-      fail(speed_column, "speed_kmh = " + format_number(speed_kmh) + " is outside [0, " + format_number(kMaxSpeedKmh) + ")");
-    }
-    if (t.empty() && time_s != 0.0) {
-      fail(1, "t_s = " + format_number(time_s) + " in the first row; a drive cycle starts at t_s = 0");
-    }
-    if (!std::isfinite(time_s) || time_s > kMaxDurationS) {
-      fail(1, "t_s = " + format_number(time_s) + " is outside [0, " + format_number(kMaxDurationS) + "]");
-    }
-    if (!t.empty() && !(time_s > t.back())) {
-      fail(1, "t_s = " + format_number(time_s) + " does not increase (the row before has " + format_number(t.back()) + ")");
-    }
-    t.push_back(time_s);
-    v.push_back(speed_kmh * kKmhToMps);
+  const std::vector<TimeSeriesRow> rows = cycle_format().parse(text, path, check);
+  std::vector<double> t, v;
+  t.reserve(rows.size());
+  v.reserve(rows.size());
+  for (const TimeSeriesRow& row : rows) {
+    t.push_back(row.t_s);
+    v.push_back(row.value * kKmhToMps);
   }
-  if (line_number == 0) throw InputError(SourceLocation{path, 0, 0, ""}, "the drive cycle file is empty");
-  if (t.size() < 2) fail(0, "a drive cycle needs at least two rows");
   return DriveCycle(stem(path), LinearTable(std::move(t), std::move(v)), std::move(text));
 }
 
