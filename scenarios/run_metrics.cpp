@@ -33,7 +33,9 @@ void MetricsAccumulator::add(const TruthSample& truth, const Estimate& estimate)
   ++valid_;
   sum_sq_mass_ += error_pct * error_pct;
   if (std::abs(error_pct) <= 10.0) ++within_10_;
-  if (std::isfinite(estimate.grade_rad) && std::isfinite(truth.grade_rad)) {  // a replay may have no grade reference
+  if (!std::isfinite(estimate.grade_rad)) return;
+  ++grade_estimated_;
+  if (std::isfinite(truth.grade_rad)) {  // a replay's grade reference may not cover this tick
     const double grade_error_deg = (estimate.grade_rad - truth.grade_rad) / kDegToRad;
     sum_sq_grade_ += grade_error_deg * grade_error_deg;
     ++grade_count_;
@@ -59,7 +61,11 @@ EstimatorMetrics MetricsAccumulator::result() const {
     m.nan_reasons["time_to_5pct_s"] =
         !ever_valid_ ? never : !valid_at_end ? "not valid at the end of the run" : "outside ±5 % at the end of the run";
   }
-  if (std::isnan(m.grade_rms_error_deg)) m.nan_reasons["grade_rms_error_deg"] = valid_ == 0 ? not_scored : "the estimator gives no grade";
+  if (std::isnan(m.grade_rms_error_deg)) {
+    m.nan_reasons["grade_rms_error_deg"] = valid_ == 0              ? not_scored
+                                           : grade_estimated_ == 0 ? "the estimator gives no grade"
+                                                                   : "no true grade on the valid scored ticks (no grade reference there)";
+  }
   return m;
 }
 

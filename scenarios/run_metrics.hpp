@@ -6,6 +6,8 @@
 /// mass: e = (m̂ − m)/m·100 %. A tick whose estimate is not valid counts as outside every band.
 /// time_to_5pct_s counts from the start of the run, whatever the scored window: it says how long an
 /// estimator takes, not how it does once scored. Every metric that is NaN comes with its reason.
+/// A tick whose truth grade is NaN (a replay without a grade reference, or outside the reference's
+/// rows) is left out of the grade error only; it counts for every mass metric.
 
 #include <cmath>
 #include <map>
@@ -55,7 +57,8 @@ class MetricsAccumulator {
   long scored_ = 0;
   long valid_ = 0;
   long within_10_ = 0;
-  long grade_count_ = 0;
+  long grade_estimated_ = 0;  // valid scored ticks whose estimate has a grade
+  long grade_count_ = 0;      // ... and whose truth has one too (a replay's reference may not)
   double sum_sq_mass_ = 0.0;
   double sum_sq_grade_ = 0.0;
   double last_error_pct_ = std::nan("");

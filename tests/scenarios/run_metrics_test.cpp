@@ -2,6 +2,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include "core/units.hpp"
 
 namespace wb {
@@ -48,6 +50,32 @@ TEST_CASE("an estimate that ends outside ±5 % has no time to 5 %, invalid ticks
   CHECK(std::isnan(r.final_mass_error_pct));
   CHECK(r.share_within_10pct == Approx(0.5));
   CHECK(r.valid_share == Approx(0.5));
+}
+
+TEST_CASE("ticks without a true grade are left out of the grade error only", "[scenarios]") {
+  // A replay's grade reference covering 10-19 s of a 0-29 s log: the grade is scored there alone,
+  // the mass over every tick.
+  MetricsAccumulator m(MetricsOptions{});
+  for (int t = 0; t < 30; ++t) {
+    TruthSample truth = truth_at(t);
+    if (t < 10 || t >= 20) truth.grade_rad = std::nan("");
+    m.add(truth, estimate(t < 20 ? 10500.0 : 11000.0, 0.01 + (t < 10 ? 5.0 : 2.0) * kDegToRad));
+  }
+  const EstimatorMetrics r = m.result();
+  CHECK(r.grade_rms_error_deg == Approx(2.0));
+  CHECK(r.rms_mass_error_pct == Approx(std::sqrt((20 * 25.0 + 10 * 100.0) / 30.0)));
+  CHECK(r.valid_share == Approx(1.0));
+  CHECK(r.nan_reasons.count("grade_rms_error_deg") == 0);
+
+  MetricsAccumulator none(MetricsOptions{});
+  TruthSample no_grade = truth_at(1.0);
+  no_grade.grade_rad = std::nan("");
+  none.add(no_grade, estimate(10000.0, 0.01));
+  CHECK(std::isnan(none.result().grade_rms_error_deg));
+  CHECK(none.result().nan_reasons.at("grade_rms_error_deg") == "no true grade on the valid scored ticks (no grade reference there)");
+  MetricsAccumulator no_estimate(MetricsOptions{});
+  no_estimate.add(truth_at(1.0), estimate(10000.0, std::nan("")));
+  CHECK(no_estimate.result().nan_reasons.at("grade_rms_error_deg") == "the estimator gives no grade");
 }
 
 }  // namespace wb
