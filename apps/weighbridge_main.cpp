@@ -258,6 +258,8 @@ int main(int argc, char** argv) {
                      "a TOML file of [[estimator]] tables with options (a scenario file will do)");
   replay->add_option("-o,--output", out_dir, "output directory (replaced when the replay completes)")->required();
   replay->add_option("--true-mass-kg", true_mass_kg, "the weighbridge ticket: scores the estimates in metrics.json");
+  replay->add_option("--grade-reference", replay_options.grade_reference_path,
+                     "CSV t_s,grade_pct of the road's grade against the log's time: scores the grade too (needs --true-mass-kg)");
   replay->add_option("--tick-s", replay_options.tick_s, "the estimates are read every tick [s] (default 0.01)");
   replay->add_option("--trace-period-s", replay_options.trace_period_s, "estimates.csv rows every [s] (default 0.1)");
   replay->add_option("--score-after-s", replay_options.score_after_s, "the scored window starts this long after the log [s]");

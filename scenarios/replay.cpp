@@ -82,6 +82,7 @@ nlohmann::json metrics_json(const ReplayOptions& o, const ReplayResult& r) {
   j["unknown_frames"] = r.unknown_frames;
   j["duration_s"] = r.duration_s;
   j["true_mass_kg"] = o.true_mass_kg ? nlohmann::json(*o.true_mass_kg) : nlohmann::json(nullptr);
+  j["grade_reference"] = o.grade_reference_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.grade_reference_path);
   j["estimators"] = estimators_json(r.estimator_names, r.metrics);
   return j;
 }
@@ -152,6 +153,8 @@ void ReplayOptions::validate() const {
   require_in("--trace-period-s", trace_period_s, Interval::closed(tick_s, 100.0));
   require_in("--score-after-s", score_after_s, Interval::closed(0.0, 1e7));
   if (true_mass_kg) require_in("--true-mass-kg", *true_mass_kg, Interval::closed(1.0, 1e6));
+  require_input(grade_reference_path.empty() || true_mass_kg,
+                "--grade-reference scores the grade beside the mass: give the --true-mass-kg of the weighbridge ticket too");
   require_input(!estimators.empty() || !estimators_path.empty(), "give at least one --estimator or an --estimators file");
   for (std::size_t i = 0; i < estimators.size(); ++i) {
     std::string known;
@@ -162,8 +165,15 @@ void ReplayOptions::validate() const {
   }
 }
 
-ReplayResult replay(const ReplayOptions& options, std::ostream& estimates_csv) {
-  options.validate();
+namespace {
+
+std::optional<GradeReference> load_grade_reference(const ReplayOptions& options) {
+  if (options.grade_reference_path.empty()) return std::nullopt;
+  return GradeReference::load(options.grade_reference_path);
+}
+
+// replay() once the options are checked and the grade reference (if any) read.
+ReplayResult replay_checked(const ReplayOptions& options, const GradeReference* grade_reference, std::ostream& estimates_csv) {
   const SignalMap map = load_signal_map(options.map_path);
   DecoderOptions decoder;
   const MessageCatalog catalog = mapped_catalog(read_dbc_file(options.dbc_path), map, decoder);
@@ -193,7 +203,7 @@ ReplayResult replay(const ReplayOptions& options, std::ostream& estimates_csv) {
   const long long trace_every = std::max(1LL, std::llround(options.trace_period_s / tick));
   TruthSample truth;
   truth.mass_kg = options.true_mass_kg.value_or(std::numeric_limits<double>::quiet_NaN());
-  truth.grade_rad = std::numeric_limits<double>::quiet_NaN();  // no grade reference
+  truth.grade_rad = std::numeric_limits<double>::quiet_NaN();  // without a reference, never scored
   for (long long n = first_tick + 1; more; ++n) {
     check_interrupt();
     const double t_end = static_cast<double>(n) * tick;
@@ -207,6 +217,7 @@ ReplayResult replay(const ReplayOptions& options, std::ostream& estimates_csv) {
       }
     }
     truth.t_s = t_end;
+    if (grade_reference) truth.grade_rad = grade_reference->grade_rad_at(t_end);  // NaN outside its rows
     bank.on_tick(t_end, truth, n % trace_every == 0 ? &estimates_csv : nullptr);
     result.duration_s = t_end;
   }
@@ -218,10 +229,20 @@ ReplayResult replay(const ReplayOptions& options, std::ostream& estimates_csv) {
   return result;
 }
 
+}  // namespace
+
+ReplayResult replay(const ReplayOptions& options, std::ostream& estimates_csv) {
+  options.validate();
+  const std::optional<GradeReference> grade_reference = load_grade_reference(options);
+  return replay_checked(options, grade_reference ? &*grade_reference : nullptr, estimates_csv);
+}
+
 ReplayResult replay_to_directory(const ReplayOptions& options, const std::string& directory) {
+  options.validate();
+  const std::optional<GradeReference> grade_reference = load_grade_reference(options);  // before anything is written
   StagedDirectory dir(directory, {"estimates.csv", "metrics.json"});
   std::ofstream estimates = dir.open("estimates.csv");
-  const ReplayResult result = replay(options, estimates);
+  const ReplayResult result = replay_checked(options, grade_reference ? &*grade_reference : nullptr, estimates);
   dir.close(estimates, "estimates.csv");
   dir.write("metrics.json", [&](std::ostream& out) { out << metrics_json(options, result).dump(2) << '\n'; });
   dir.commit();

@@ -24,6 +24,7 @@
 #include "can/can_decoder.hpp"
 #include "core/error.hpp"
 #include "can/message_catalog.hpp"
+#include "scenarios/grade_reference.hpp"
 #include "scenarios/run_metrics.hpp"
 #include "scenarios/scenario.hpp"
 #include "scenarios/toml_reader.hpp"
@@ -68,6 +69,7 @@ struct ReplayOptions {
   double tick_s = 0.01;                   ///< the estimates are read at the end of each tick [s]
   double trace_period_s = 0.1;            ///< estimates.csv rows every this long [s], whole ticks
   std::optional<double> true_mass_kg;     ///< a weighbridge ticket: then metrics are scored
+  std::string grade_reference_path;       ///< CSV `t_s,grade_pct` (scenarios/grade_reference.hpp) scoring the grade; needs true_mass_kg (may be empty)
   double score_after_s = 0.0;             ///< the scored window starts here [s]
   /// Throws InputError naming the first option outside its range.
   void validate() const;
@@ -84,10 +86,14 @@ struct ReplayResult {
   std::vector<EstimatorMetrics> metrics;  ///< per estimator, when a true mass was given
 };
 
-/// Replays the log into the estimators, writing estimates.csv rows to `estimates_csv`.
+/// Replays the log into the estimators, writing estimates.csv rows to `estimates_csv`. With a grade
+/// reference, each tick's truth grade is the reference's at the tick's end (NaN, so not scored,
+/// outside the reference's rows).
 ReplayResult replay(const ReplayOptions& options, std::ostream& estimates_csv);
 
-/// Replays and writes estimates.csv and metrics.json into `directory` (all or nothing).
+/// Replays and writes estimates.csv and metrics.json into `directory` (all or nothing: the options
+/// and the grade reference are checked before the directory is staged, and any later error leaves
+/// no trace).
 ReplayResult replay_to_directory(const ReplayOptions& options, const std::string& directory);
 
 }  // namespace wb
