@@ -90,6 +90,15 @@ def replay_files(map_pattern=None, replacement=None):
 REPLAY = ["replay", "bus.log", "--dbc", "replay.dbc", "--map", "map.toml", "--vehicle", "vehicle.toml",
           "--estimator", "rls_mff", "-o", "out"]
 RUN = ["run", "scenario.toml", "-o", "out"]
+
+
+def graded(path="grade.csv"):
+    """replay's options that score a grade reference beside a true mass."""
+    return ["--true-mass-kg", "18500", "--grade-reference", path]
+
+
+def grade_files(text):
+    return {**replay_files(), "grade.csv": text}
 DECODE = ["decode", "bus.log", "--dbc", "bus.dbc"]
 SWEEP = ["sweep", "study.toml", "-o", "out"]
 S, V, C, T = r"scenario\.toml:\d+:\d+: ", r"vehicle\.toml:\d+:\d+: ", r"cycle\.csv:\d+:\d+: ", r"study\.toml:\d+:\d+: "
@@ -280,6 +289,29 @@ CASES = [
     ("replay of a missing vehicle", replay_files(), [a if a != "vehicle.toml" else "none.toml" for a in REPLAY],
      r"cannot open 'none\.toml'"),
     ("replay without a map option", replay_files(), [a for a in REPLAY if a not in ("--map", "map.toml")], r"--map is required", False),
+    # --- replay's grade reference (scored beside the weighbridge ticket)
+    ("replay grade reference missing", replay_files(), REPLAY + graded("none.csv"), r"none\.csv: cannot open the grade reference file"),
+    ("replay grade reference header", grade_files("time,grade\n0,1\n"), REPLAY + graded(),
+     r"grade\.csv:1:1: expected the header 't_s,grade_pct', found 'time,grade'"),
+    ("replay grade reference empty", grade_files(""), REPLAY + graded(), r"grade\.csv: the grade reference file is empty"),
+    ("replay grade reference without rows", grade_files("t_s,grade_pct\n"), REPLAY + graded(),
+     r"grade\.csv:1: a grade reference needs at least one row"),
+    ("replay grade reference of three fields", grade_files("t_s,grade_pct\n0,1\n1,2,3\n"), REPLAY + graded(),
+     r"grade\.csv:3:1: expected 't_s,grade_pct' as two numbers, found 3 fields in '1,2,3'"),
+    ("replay grade reference not numeric", grade_files("t_s,grade_pct\n0,1\n1,steep\n"), REPLAY + graded(),
+     r"grade\.csv:3:1: expected 't_s,grade_pct' as two numbers, found '1,steep'"),
+    ("replay grade reference NaN", grade_files("t_s,grade_pct\n0,nan\n"), REPLAY + graded(),
+     r"grade\.csv:2:3: grade_pct = .* is outside \[-100, 100\]"),
+    ("replay grade reference too steep", grade_files("t_s,grade_pct\n0,1\n1,120\n"), REPLAY + graded(),
+     r"grade\.csv:3:3: grade_pct = 120 is outside \[-100, 100\]"),
+    ("replay grade reference negative time", grade_files("t_s,grade_pct\n-5,1\n"), REPLAY + graded(),
+     r"grade\.csv:2:1: t_s = -5 is outside \[0, inf\)"),
+    ("replay grade reference going back", grade_files("t_s,grade_pct\n0,1\n2,1\n1,1\n"), REPLAY + graded(),
+     r"grade\.csv:4:1: t_s = 1 does not increase \(the row before has 2\)"),
+    ("replay grade reference binary garbage", grade_files("t_s,grade_pct\n0,0\n" + "".join(chr(c) for c in range(11, 32)) * 10),
+     REPLAY + graded(), r"grade\.csv:3:1: expected 't_s,grade_pct' as two numbers, found '\\x0B\\x0C.*'\.\.\."),
+    ("replay grade reference without a true mass", grade_files("t_s,grade_pct\n0,1\n"), REPLAY + ["--grade-reference", "grade.csv"],
+     r"--grade-reference scores the grade beside the mass: give the --true-mass-kg"),
     # --- the command line
     ("unknown command", {}, ["fly"], r"unknown command 'fly'; the commands are run, sweep, list, bench, decode"),
     ("run without -o", {}, ["run", "scenario.toml"], r"--output is required", False),
