@@ -196,8 +196,10 @@ int replay_command(wb::ReplayOptions options, const std::string& out_dir) {
   fmt::print("replay {}: {} frames ({} of identifiers the DBC does not have), {:.1f} s -> {}\n", options.log_path, r.frames,
              r.unknown_frames, r.duration_s, out_dir);
   for (std::size_t i = 0; i < r.metrics.size(); ++i) {
-    fmt::print("  {}: final mass error {} %, RMS {} %\n", r.estimator_names[i], metric_text(r.metrics[i].final_mass_error_pct, "{:+.2f}"),
+    fmt::print("  {}: final mass error {} %, RMS {} %", r.estimator_names[i], metric_text(r.metrics[i].final_mass_error_pct, "{:+.2f}"),
                metric_text(r.metrics[i].rms_mass_error_pct, "{:.2f}"));
+    if (!options.grade_reference_path.empty()) fmt::print(", grade RMS {} deg", metric_text(r.metrics[i].grade_rms_error_deg, "{:.3f}"));
+    fmt::print("\n");
   }
   return kExitOk;
 }
