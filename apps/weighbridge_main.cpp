@@ -196,8 +196,10 @@ int replay_command(wb::ReplayOptions options, const std::string& out_dir) {
   fmt::print("replay {}: {} frames ({} of identifiers the DBC does not have), {:.1f} s -> {}\n", options.log_path, r.frames,
              r.unknown_frames, r.duration_s, out_dir);
   for (std::size_t i = 0; i < r.metrics.size(); ++i) {
-    fmt::print("  {}: final mass error {} %, RMS {} %\n", r.estimator_names[i], metric_text(r.metrics[i].final_mass_error_pct, "{:+.2f}"),
+    fmt::print("  {}: final mass error {} %, RMS {} %", r.estimator_names[i], metric_text(r.metrics[i].final_mass_error_pct, "{:+.2f}"),
                metric_text(r.metrics[i].rms_mass_error_pct, "{:.2f}"));
+    if (!options.grade_reference_path.empty()) fmt::print(", grade RMS {} deg", metric_text(r.metrics[i].grade_rms_error_deg, "{:.3f}"));
+    fmt::print("\n");
   }
   return kExitOk;
 }
@@ -258,6 +260,8 @@ int main(int argc, char** argv) {
                      "a TOML file of [[estimator]] tables with options (a scenario file will do)");
   replay->add_option("-o,--output", out_dir, "output directory (replaced when the replay completes)")->required();
   replay->add_option("--true-mass-kg", true_mass_kg, "the weighbridge ticket: scores the estimates in metrics.json");
+  replay->add_option("--grade-reference", replay_options.grade_reference_path,
+                     "CSV t_s,grade_pct of the road's grade against the log's time: scores the grade too (needs --true-mass-kg)");
   replay->add_option("--tick-s", replay_options.tick_s, "the estimates are read every tick [s] (default 0.01)");
   replay->add_option("--trace-period-s", replay_options.trace_period_s, "estimates.csv rows every [s] (default 0.1)");
   replay->add_option("--score-after-s", replay_options.score_after_s, "the scored window starts this long after the log [s]");
