@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include <fmt/format.h>
 
@@ -114,7 +115,12 @@ CanBus::CanBus(const MessageCatalog& catalog, const BusOptions& bus, const Senso
       drop_(run_seed, "bus.drop"),
       burst_(run_seed, "bus.burst") {
   options_.validate(catalog_);
-  for (std::size_t m = 0; m < schedule_.size(); ++m) schedule(m);
+  WB_CHECK(!schedule_.empty(), "catalog '" + catalog_.name() + "' has no message to send");
+  for (std::size_t m = 0; m < schedule_.size(); ++m) {
+    schedule(m);
+    due_.emplace_back(schedule_[m].next_t_s, m);
+  }
+  std::make_heap(due_.begin(), due_.end(), std::greater<>());
   for (std::size_t f = 0; f < options_.node_faults.size(); ++f) {
     if (options_.node_faults[f].kind == NodeFault::Kind::kBusOff) bus_off_order_.push_back(f);
   }
@@ -152,11 +158,8 @@ void CanBus::emit(const TruthSample& before, const TruthSample& after, std::vect
   last_s_ = after.t_s;
   history_.push(after);
   for (;;) {
-    std::size_t m = 0;
-    for (std::size_t i = 1; i < schedule_.size(); ++i) {
-      if (schedule_[i].next_t_s < schedule_[m].next_t_s) m = i;
-    }
-    double t_s = schedule_[m].next_t_s;
+    const std::size_t m = due_.front().second;
+    const double t_s = schedule_[m].next_t_s;
     // A transport packet due before the next catalog frame goes first (ties: the catalog's).
     if (!packets_.empty() && packets_.front().frame.t_s < t_s) {
       if (packets_.front().frame.t_s > after.t_s) break;
@@ -177,6 +180,9 @@ void CanBus::emit(const TruthSample& before, const TruthSample& after, std::vect
     }
     ++schedule_[m].next_k;
     schedule(m);
+    std::pop_heap(due_.begin(), due_.end(), std::greater<>());
+    due_.back().first = schedule_[m].next_t_s;
+    std::push_heap(due_.begin(), due_.end(), std::greater<>());
   }
   if (options_.arbitration) arbitrate(after.t_s, out);
   first_interval_ = false;
@@ -287,12 +293,13 @@ void CanBus::encode(std::size_t m, double t_s, CanFrame& frame) {
   frame.id = message.can_id;
   frame.extended = message.extended;
   frame.dlc = kClassicDlc;
-  frame.data.fill(kNotAvailableByte);
+  std::uint64_t payload = ~std::uint64_t{0};  // every byte 0xFF: not available
   for (const SignalSpec& signal : message.signals) {
     if (signal.index == SignalSet::kAbsent) continue;  // nothing measures it: not available
     const double si = signal.from_calibration ? calibration_value(signal) : sensors_.measure(sensor_of_[signal.index], t_s, history_);
-    pack_bits(frame.data, signal.start_bit, signal.bit_length, encode_raw(signal, si / signal.to_si));
+    payload = pack_bits(payload, signal.start_bit, signal.bit_length, encode_raw(signal, si / signal.to_si));
   }
+  store_payload(frame.data, payload);
 }
 
 void CanBus::send_multi_packet(std::size_t m, double t_s) {

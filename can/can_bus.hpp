@@ -35,6 +35,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "can/can_frame.hpp"
@@ -166,6 +167,9 @@ class CanBus {
   Sensors sensors_;
   TruthHistory history_;  // what the sensors look back on
   std::vector<Schedule> schedule_;
+  // The messages by their next frame, earliest first (ties: catalog order), as a binary heap:
+  // the next frame's message is found in log n, not by a scan of the catalog for every frame.
+  std::vector<std::pair<double, std::size_t>> due_;
   std::vector<Queued> packets_;        // BAM packets due later, in time order
   RandomStream jitter_;
   RandomStream drop_;

@@ -35,7 +35,9 @@ class CandumpWriter {
   std::ostream& out_;
   std::string interface_name_;
   Format format_;
-  std::string line_;  // reused line buffer: no allocation per frame
+  std::string line_;         // the log format's line, sized for the longest: no allocation per frame
+  std::string line_screen_;  // the screen format's
+  std::uint64_t line_second_ = 0;  // the whole second line_'s stamp holds
 };
 
 /// Reads a candump log (either format above) a frame at a time.

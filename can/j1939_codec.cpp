@@ -117,9 +117,11 @@ std::uint64_t encode_raw(const SignalSpec& signal, double physical) {
   }
   if (std::isnan(physical)) return raw_not_available(signal.bit_length);
   const double clamped = std::clamp(physical, signal.min, signal.max);
-  const double steps = std::floor((clamped - signal.offset) / signal.factor + 0.5);
+  // Rounded half up into [0, top]: on a value clamped there first, truncation is floor (and one
+  // instruction, where floor is a dozen on x86-64 without SSE4.1); the raw fields are at most 32 bits.
   const double top = static_cast<double>(raw_valid_max(signal.bit_length));
-  return static_cast<std::uint64_t>(std::clamp(steps, 0.0, top));
+  const double steps = std::clamp((clamped - signal.offset) / signal.factor + 0.5, 0.0, top);
+  return static_cast<std::uint64_t>(static_cast<std::int64_t>(steps));
 }
 
 double decode_raw(const SignalSpec& signal, std::uint64_t raw) {
@@ -133,16 +135,20 @@ double decode_raw(const SignalSpec& signal, std::uint64_t raw) {
   return signal.offset + signal.factor * static_cast<double>(raw);
 }
 
-void pack_bits(std::array<std::uint8_t, 8>& data, int start_bit, int bit_length, std::uint64_t raw) {
+std::uint64_t pack_bits(std::uint64_t word, int start_bit, int bit_length, std::uint64_t raw) {
   WB_CHECK(start_bit >= 0 && bit_length > 0 && start_bit + bit_length <= kPayloadBits,
            "field outside the 8-byte payload");
   const std::uint64_t mask = all_ones(bit_length);
   WB_CHECK((raw & ~mask) == 0, "raw value wider than its field");
-  std::uint64_t word = load(data);
-  word = (word & ~(mask << start_bit)) | raw << start_bit;
-  for (std::size_t i = 0; i < data.size(); ++i) {
-    data[i] = static_cast<std::uint8_t>(word >> (kByteBits * i));
-  }
+  return (word & ~(mask << start_bit)) | raw << start_bit;
+}
+
+void store_payload(std::array<std::uint8_t, 8>& data, std::uint64_t word) {
+  for (std::size_t i = 0; i < data.size(); ++i) data[i] = static_cast<std::uint8_t>(word >> (kByteBits * i));
+}
+
+void pack_bits(std::array<std::uint8_t, 8>& data, int start_bit, int bit_length, std::uint64_t raw) {
+  store_payload(data, pack_bits(load(data), start_bit, bit_length, raw));
 }
 
 std::uint64_t unpack_bits(const std::array<std::uint8_t, 8>& data, int start_bit, int bit_length) {

@@ -41,6 +41,11 @@ double decode_raw(const SignalSpec& signal, std::uint64_t raw);
 /// Writes raw into bits [start_bit, start_bit + bit_length) of data, Intel order (bit 0 is the LSB
 /// of byte 0). Bits of raw above bit_length must be zero.
 void pack_bits(std::array<std::uint8_t, 8>& data, int start_bit, int bit_length, std::uint64_t raw);
+/// The same on the payload as one little-endian word (byte 0 its low byte): what a frame's
+/// encoder packs every field into before it stores the word once (store_payload).
+std::uint64_t pack_bits(std::uint64_t word, int start_bit, int bit_length, std::uint64_t raw);
+/// Writes a little-endian payload word into the 8 data bytes.
+void store_payload(std::array<std::uint8_t, 8>& data, std::uint64_t word);
 
 /// Reads bits [start_bit, start_bit + bit_length) of data, Intel order.
 std::uint64_t unpack_bits(const std::array<std::uint8_t, 8>& data, int start_bit, int bit_length);
