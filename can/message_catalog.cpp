@@ -79,11 +79,10 @@ MessageSpec j1939_message(std::string name, std::string description, std::uint32
 // A field no sensor feeds: always sent as not available.
 constexpr SignalName kNoSensor{"", ""};
 
-// The transmission's, the brakes' and the weight messages ([J1939-71]; research anchors_systems.md
-// §6.1-6.2 for identifiers and rates). ETC1 every 10 ms as the recorded truck log has it; EBC1 and
-// EBC2 every 100 ms from the brake controller (SA 0x0B); CVW, which J1939 sends on request, here
-// once a second from the same controller (the anchors' example identifier 0x18FE700B), as an
-// EBS's load estimate. Their phases fall between the engine messages'.
+// The transmission's, the brakes' and the weight messages ([J1939-71]). ETC1 every 10 ms, EBC1 and
+// EBC2 every 100 ms from the brake controller (SA 0x0B), as a recorded truck sends them; CVW, which
+// J1939 sends on request, here once a second from the same controller, as an EBS's load estimate.
+// Their phases fall between the engine messages'.
 std::vector<MessageSpec> j1939_chassis_messages() {
   constexpr std::uint8_t kTransmission = 0x03, kBrakes = 0x0B;
   constexpr double kShaftSpeedFactor = 0.125;            // SPN 191, 161 [rpm/bit]
@@ -167,10 +166,9 @@ std::vector<MessageSpec> j1939_truck_messages() {
 
 MessageCatalog make_j1939_truck() { return MessageCatalog("j1939_truck", true, j1939_truck_messages()); }
 
-// What a GNSS receiver on the J1939 bus sends, once a second ([J1939-71] VDS and VP; research
-// anchors_systems.md §6). The sender is the navigation node, SA 0x1C (28, J1939's preferred
-// address for vehicle navigation, and the SA of the anchors' example identifiers 0x18FEE81C and
-// 0x18FEF31C). Compass bearing and pitch have no sensor here: not available.
+// What a GNSS receiver on the J1939 bus sends, once a second ([J1939-71] VDS and VP). The sender is
+// the navigation node, SA 0x1C (28, J1939's preferred address for vehicle navigation). Compass
+// bearing and pitch have no sensor here: not available.
 std::vector<MessageSpec> j1939_gnss_messages() {
   constexpr std::uint8_t kNavigation = 0x1C;
   constexpr double kAngleFactor = 1.0 / 128.0;      // SPN 165, 583 [deg/bit]

@@ -38,7 +38,7 @@ const MessageSpec& message(const char* key) { return test::truck_catalog().messa
 
 TEST_CASE("ETC1, EBC1, EBC2 and CVW go out with J1939's identifiers from the transmission and the brakes",
           "[can][catalog]") {
-  CHECK(message("etc1").can_id == 0x0CF00203u);  // the anchors' table, §6.1
+  CHECK(message("etc1").can_id == 0x0CF00203u);  // J1939-71's identifiers
   CHECK(message("ebc1").can_id == 0x18F0010Bu);
   CHECK(message("ebc2").can_id == 0x18FEBF0Bu);
   CHECK(message("cvw").can_id == 0x18FE700Bu);

@@ -35,7 +35,7 @@ TEST_CASE("the GNSS catalog is the truck's messages, then VDS and VP from SA 0x1
   }
   const MessageSpec& vds = gnss().messages()[gnss().find_key("vds")];
   const MessageSpec& vp = gnss().messages()[gnss().find_key("vp")];
-  CHECK(vds.can_id == 0x18FEE81Cu);  // the anchors' table, §6.1
+  CHECK(vds.can_id == 0x18FEE81Cu);  // J1939-71's identifiers
   CHECK(vp.can_id == 0x18FEF31Cu);
   CHECK(vds.period_s == 1.0);
   CHECK(vp.period_s == 1.0);
