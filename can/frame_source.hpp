@@ -1,7 +1,9 @@
 #pragma once
 /// @file
-/// Where the frames a decoder reads come from: the closed-loop bus or a recorded log. A run that
-/// stops at the frame stream and an estimator that starts from one meet here.
+/// Where the frames of a recorded log come from, for `decode` and `replay`: a candump or ASC
+/// reader (can/log_reader.hpp) or frames in memory. Replay hands them to the estimators where the
+/// closed-loop bus hands its own, tick by tick (EstimatorBank::on_frame): a run that stops at the
+/// frame stream (bus.log) and estimators that start from one meet there.
 
 #include "can/can_frame.hpp"
 
