@@ -381,8 +381,8 @@ TEST_CASE("both plants report the front axle's and the output shaft's speeds: ET
   // The multibody truck's steer axle spins on its own: a second off the brakes (its slip relaxed),
   // at the speed over ground within its rolling resistance's slip (f_0·F_z over the slip stiffness
   // per load: well under 1 %) and the hub's own motion against the centre of mass as the body
-  // pitches in a shift (pitch rate times the height between them: the 0.1 m/s margin, which the
-  // few samples that need it, at about 5 m/s, use by 0.05 m/s), while the driven axle pulling hard
+  // pitches in a shift (pitch rate times the height between them: the 0.1 m/s margin; the few
+  // samples beyond 1 %, at about 5 m/s, are 0.06 m/s off), while the driven axle pulling hard
   // (10 kN and more) up 2 % turns faster by its traction slip.
   double pulling = 0.0, ahead = 0.0, braked_s = 0.0;
   drive(s, multi, 200.0, [&](const TruthSample& x) {
