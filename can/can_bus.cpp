@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 
 #include <fmt/format.h>
 
@@ -110,17 +109,14 @@ CanBus::CanBus(const MessageCatalog& catalog, const BusOptions& bus, const Senso
       sensor_of_(sensor_indices(catalog, measured_)),
       sensors_(measured_, sensors, calibration, run_seed),
       history_(sensors_.horizon_s()),
-      schedule_(catalog.messages().size()),
+      next_t_s_(catalog.messages().size()),
+      next_k_(catalog.messages().size()),
       jitter_(run_seed, "bus.jitter"),
       drop_(run_seed, "bus.drop"),
       burst_(run_seed, "bus.burst") {
   options_.validate(catalog_);
-  WB_CHECK(!schedule_.empty(), "catalog '" + catalog_.name() + "' has no message to send");
-  for (std::size_t m = 0; m < schedule_.size(); ++m) {
-    schedule(m);
-    due_.emplace_back(schedule_[m].next_t_s, m);
-  }
-  std::make_heap(due_.begin(), due_.end(), std::greater<>());
+  WB_CHECK(!next_t_s_.empty(), "catalog '" + catalog_.name() + "' has no message to send");
+  for (std::size_t m = 0; m < next_t_s_.size(); ++m) schedule(m);
   for (std::size_t f = 0; f < options_.node_faults.size(); ++f) {
     if (options_.node_faults[f].kind == NodeFault::Kind::kBusOff) bus_off_order_.push_back(f);
   }
@@ -133,10 +129,9 @@ double CanBus::bus_load() const { return last_s_ > start_s_ ? busy_s_ / (last_s_
 
 void CanBus::schedule(std::size_t m) {
   const MessageTiming& timing = options_.messages[m];
-  Schedule& s = schedule_[m];
   const double jitter_s = timing.jitter_s > 0.0 ? (2.0 * jitter_.uniform() - 1.0) * timing.jitter_s : 0.0;
   // The bus starts at t = 0: a jitter cannot move frame 0 before it.
-  s.next_t_s = std::max(0.0, static_cast<double>(s.next_k) * timing.period_s + timing.phase_s + jitter_s);
+  next_t_s_[m] = std::max(0.0, static_cast<double>(next_k_[m]) * timing.period_s + timing.phase_s + jitter_s);
 }
 
 double CanBus::wire_time_s(const CanFrame& frame) const {
@@ -158,8 +153,9 @@ void CanBus::emit(const TruthSample& before, const TruthSample& after, std::vect
   last_s_ = after.t_s;
   history_.push(after);
   for (;;) {
-    const std::size_t m = due_.front().second;
-    const double t_s = schedule_[m].next_t_s;
+    // The earliest next frame (ties: the catalog's order), from the due times side by side.
+    const std::size_t m = static_cast<std::size_t>(std::min_element(next_t_s_.begin(), next_t_s_.end()) - next_t_s_.begin());
+    const double t_s = next_t_s_[m];
     // A transport packet due before the next catalog frame goes first (ties: the catalog's).
     if (!packets_.empty() && packets_.front().frame.t_s < t_s) {
       if (packets_.front().frame.t_s > after.t_s) break;
@@ -178,11 +174,8 @@ void CanBus::emit(const TruthSample& before, const TruthSample& after, std::vect
         put_on_wire(m, frame, out);
       }
     }
-    ++schedule_[m].next_k;
+    ++next_k_[m];
     schedule(m);
-    std::pop_heap(due_.begin(), due_.end(), std::greater<>());
-    due_.back().first = schedule_[m].next_t_s;
-    std::push_heap(due_.begin(), due_.end(), std::greater<>());
   }
   if (options_.arbitration) arbitrate(after.t_s, out);
   first_interval_ = false;

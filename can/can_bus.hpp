@@ -35,7 +35,6 @@
 #include <cstdint>
 #include <limits>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "can/can_frame.hpp"
@@ -138,10 +137,6 @@ class CanBus {
   double max_delay_s() const { return max_delay_s_; }
 
  private:
-  struct Schedule {
-    double next_t_s = 0.0;   // time of the next frame, jitter included [s]
-    std::int64_t next_k = 0; // its index k
-  };
   struct Queued {  // a frame due and not yet sent
     CanFrame frame;  // t_s: due time
     std::size_t message = 0;
@@ -149,7 +144,7 @@ class CanBus {
     std::uint64_t order = 0;  // generation order, the last tie-break
   };
 
-  void schedule(std::size_t m);  // sets next_t_s of message m from its next_k
+  void schedule(std::size_t m);  // sets next_t_s_[m] from next_k_[m]
   void encode(std::size_t m, double t_s, CanFrame& frame);
   void send_multi_packet(std::size_t m, double t_s);
   double calibration_value(const SignalSpec& signal) const;
@@ -166,10 +161,10 @@ class CanBus {
   std::vector<std::size_t> sensor_of_; // per catalog signal: its index in measured_, or kAbsent
   Sensors sensors_;
   TruthHistory history_;  // what the sensors look back on
-  std::vector<Schedule> schedule_;
-  // The messages by their next frame, earliest first (ties: catalog order), as a binary heap:
-  // the next frame's message is found in log n, not by a scan of the catalog for every frame.
-  std::vector<std::pair<double, std::size_t>> due_;
+  // Per message, the time of its next frame (jitter included) [s], side by side for the search of
+  // the earliest at every frame, and that frame's index k.
+  std::vector<double> next_t_s_;
+  std::vector<std::int64_t> next_k_;
   std::vector<Queued> packets_;        // BAM packets due later, in time order
   RandomStream jitter_;
   RandomStream drop_;

@@ -258,18 +258,21 @@ void SensorCalibration::validate() const {
 void TruthHistory::push(const TruthSample& truth) {
   WB_CHECK(samples_.empty() || truth.t_s >= samples_.back().t_s, "truth pushed out of time order");
   samples_.push_back(truth);
+  last_valid_ = false;
   // keep one sample at or before the horizon, so that every time within it interpolates
   while (samples_.size() > 2 && samples_[1].t_s <= truth.t_s - horizon_s_) samples_.pop_front();
 }
 
-TruthSample TruthHistory::at(double t_s) const {
+const TruthSample& TruthHistory::at(double t_s) const {
   WB_CHECK(!samples_.empty(), "no truth recorded yet");
-  if (t_s <= samples_.front().t_s) return interpolate_truth(samples_.front(), samples_.front(), t_s);
+  if (last_valid_ && last_.t_s == t_s) return last_;
+  last_valid_ = true;
+  if (t_s <= samples_.front().t_s) return last_ = interpolate_truth(samples_.front(), samples_.front(), t_s);
   // the newest sample at or after t: frames are asked for near the end, so search from there
   std::size_t i = samples_.size() - 1;
   while (i > 0 && samples_[i - 1].t_s >= t_s) --i;
-  if (i == 0 || samples_[i].t_s < t_s) return interpolate_truth(samples_[i], samples_[i], t_s);
-  return interpolate_truth(samples_[i - 1], samples_[i], t_s);
+  if (i == 0 || samples_[i].t_s < t_s) return last_ = interpolate_truth(samples_[i], samples_[i], t_s);
+  return last_ = interpolate_truth(samples_[i - 1], samples_[i], t_s);
 }
 
 Sensors::Sensors(const SignalSet& signals, const SensorOptions& options, const SensorCalibration& calibration,
@@ -318,7 +321,7 @@ bool Sensors::in_outage(Channel& c, double t_s) {
 
 double Sensors::sample(Channel& c, double t_s, const TruthHistory& history) {
   const SensorModel& m = c.model;
-  const TruthSample truth = history.at(t_s);
+  const TruthSample& truth = history.at(t_s);
   if (m.drift_per_sqrt_s > 0.0) {
     if (c.drift_t_s >= 0.0) c.drift_value += m.drift_per_sqrt_s * std::sqrt(t_s - c.drift_t_s) * c.drift.normal();
     c.drift_t_s = t_s;

@@ -140,12 +140,16 @@ class TruthHistory {
   explicit TruthHistory(double horizon_s) : horizon_s_(horizon_s) {}
   /// Appends the truth at a later time than the last; forgets what is older than the horizon.
   void push(const TruthSample& truth);
-  /// The truth at t: the first sample before it was recorded, the last after the last.
-  TruthSample at(double t_s) const;
+  /// The truth at t: the first sample before it was recorded, the last after the last. The
+  /// reference holds until the next call (a frame's sensors mostly ask for the same instant: it is
+  /// interpolated once for them).
+  const TruthSample& at(double t_s) const;
 
  private:
   double horizon_s_;
   std::deque<TruthSample> samples_;
+  mutable TruthSample last_;       // the last answer
+  mutable bool last_valid_ = false;  // for last_.t_s, with the samples as they are
 };
 
 /// Samples the truth into measured signal values.
