@@ -63,16 +63,25 @@ int run_command(const std::string& scenario_path, const std::string& out_dir) {
   });
   progress.finish();
   const wb::DrivingSummary& d = r.driving;
-  fmt::print("{}: {:.0f} s simulated, true mass {:.0f} kg, {} CAN frames -> {}\n", scenario.name, r.simulated_s,
-             r.true_mass_kg, r.frames, out_dir);
+  fmt::print("{}: {:.0f} s simulated, true mass {:.0f} kg{}, {} CAN frames -> {}\n", scenario.name, r.simulated_s,
+             r.true_mass_kg, scenario.payload_events.empty() ? "" : " at the start", r.frames, out_dir);
   fmt::print("  drove {:.2f} of the cycle's {:.2f} km ({:.0f} %), speed error RMS {:.2f} km/h, lagged up to {:.1f} km/h\n",
              d.distance_m / 1e3, d.cycle_distance_m / 1e3, d.cycle_distance_m > 0.0 ? 100.0 * d.distance_m / d.cycle_distance_m : 100.0,
              r.speed_rms_error_mps / wb::kKmhToMps, r.max_speed_lag_mps / wb::kKmhToMps);
+  std::vector<std::string> events;
+  for (std::size_t e = 0; e < scenario.payload_events.size(); ++e) {
+    events.push_back(fmt::format("{:+.0f} kg at stop {} ({} s)", scenario.payload_events[e].mass_change_kg,
+                                 scenario.payload_events[e].stop, metric_text(r.payload_event_times_s[e], "{:.1f}")));
+  }
+  if (!events.empty()) fmt::print("  payload: {}\n", fmt::join(events, ", "));
   for (std::size_t i = 0; i < r.metrics.size(); ++i) {
     const wb::EstimatorMetrics& m = r.metrics[i];
     fmt::print("  {:<12} final error {} %, RMS {} %, within ±10 % {:.1f} % of the time, grade RMS {} deg\n",
                r.estimator_names[i], metric_text(m.final_mass_error_pct, "{:+.2f}"), metric_text(m.rms_mass_error_pct, "{:.2f}"),
                100.0 * m.share_within_10pct, metric_text(m.grade_rms_error_deg, "{:.3f}"));
+    std::vector<std::string> settled;
+    for (const double t : m.reconverge_5pct_s) settled.push_back(metric_text(t, "{:.1f}"));
+    if (!settled.empty()) fmt::print("  {:<12} within ±5 % of each new mass after {} s\n", "", fmt::join(settled, ", "));
     print_nan_reasons(m);
   }
   if (!r.ok) {

@@ -55,6 +55,23 @@ DriveCycle DriveCycle::parse_csv(std::string text, const std::string& path) {
   return DriveCycle(stem(path), LinearTable(std::move(t), std::move(v)), std::move(text));
 }
 
+std::vector<CycleStop> DriveCycle::stops() const {
+  const std::vector<double>& t = speed_.x();
+  const std::vector<double>& v = speed_.y();
+  std::vector<CycleStop> stops;
+  bool stopped = false;
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    if (!stopped && v[i] == 0.0 && v[i - 1] > 0.0) {
+      stops.push_back({t[i], t.back()});  // open until the target leaves 0
+      stopped = true;
+    } else if (stopped && v[i] > 0.0) {
+      stops.back().end_s = t[i - 1];
+      stopped = false;
+    }
+  }
+  return stops;
+}
+
 double DriveCycle::distance_m(double t_end_s) const {
   const std::vector<double>& t = speed_.x();
   const std::vector<double>& v = speed_.y();

@@ -4,10 +4,17 @@
 /// format of the published cycles shipped in scenarios/library/cycles/).
 
 #include <string>
+#include <vector>
 
 #include "core/linear_table.hpp"
 
 namespace wb {
+
+/// A stop of a cycle: the target speed 0 from start_s to end_s, after it was above 0.
+struct CycleStop {
+  double start_s = 0.0;  ///< the target reaches 0 [s]
+  double end_s = 0.0;    ///< the target leaves 0 (the cycle's end for a final stop) [s]
+};
 
 /// Target speed against time.
 class DriveCycle {
@@ -33,6 +40,8 @@ class DriveCycle {
   double accel_mps2(double t_s, double half_window_s) const;
   /// Distance the target covers from 0 to t_end [m] (exact for the piecewise-linear speed).
   double distance_m(double t_end_s) const;
+  /// Its stops, in time order (a standstill at the start is not one: nothing stopped).
+  std::vector<CycleStop> stops() const;
   /// Time of the last breakpoint [s].
   double duration_s() const { return speed_.x().back(); }
   /// The breakpoints: time [s] and speed [m/s].

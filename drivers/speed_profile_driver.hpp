@@ -65,6 +65,8 @@ class SpeedProfileDriver {
 
   /// The controls for the coming tick of length dt.
   Controls calc_controls(const DriverView& view, double dt_s);
+  /// The payload changed by `delta_kg` (the driver saw it go on or off): the mass reckoned with.
+  void add_payload(double delta_kg) { params_.mass_kg += delta_kg; }
   /// The cycle's target speed at t [m/s].
   double target_speed_mps(double t_s) const { return cycle_.speed_mps(t_s); }
 

@@ -458,6 +458,15 @@ TruthSample LongitudinalPlant::truth() const {
   return s;
 }
 
+void LongitudinalPlant::change_payload(double delta_kg) {
+  WB_CHECK(at_rest_, "a payload changes only while the vehicle stands");
+  // Where a scenario's payload is (true_vehicle): a combination's on its trailer. Every force reads
+  // the mass anew, and at rest no state holds it.
+  double& mass_kg = params_.trailer ? params_.trailer->mass_kg : params_.body.mass_kg;
+  WB_CHECK(mass_kg + delta_kg > 0.0, "a payload change would leave no mass");
+  mass_kg += delta_kg;
+}
+
 WheelForceRange LongitudinalPlant::wheel_force_range() const {
   // The pull at either end of the pedal in the state as it stands, lag and compliance aside.
   const Mode in_gear = mode_.connected() ? mode_ : Mode{mode_.gear, ClutchState::kOpen};

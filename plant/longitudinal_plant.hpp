@@ -82,6 +82,7 @@ class LongitudinalPlant final : public Plant, private OdeSystem {
   bool shifting() const override { return powertrain_.driveline().gearbox().shifting(); }
   /// RK4 steps and right-hand sides, located events (standstill, clutch lock and slip, coupling contact).
   PlantStats stats() const override { return {integrator_.steps(), integrator_.rhs_evaluations(), events_}; }
+  void change_payload(double delta_kg) override;
   /// Current time [s].
   double time() const { return t_; }
   /// Clutch state now.

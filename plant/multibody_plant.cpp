@@ -822,6 +822,10 @@ TruthSample MultibodyPlant::truth() const {
   return s;
 }
 
+void MultibodyPlant::change_payload(double /*delta_kg*/) {
+  WB_CHECK(false, "the multibody plant cannot change its mass during a run");
+}
+
 WheelForceRange MultibodyPlant::wheel_force_range() const {
   const PowertrainMode in_gear = mode_.connected() ? mode_ : PowertrainMode{mode_.gear, ClutchState::kOpen};
   const double input = mode_.gear > 0 ? input_speed_radps(y_.data(), in_gear) : 0.0;

@@ -78,6 +78,8 @@ class MultibodyPlant final : public Plant, private OdeSystem {
   TruthSample truth() const override;
   WheelForceRange wheel_force_range() const override;
   bool shifting() const override { return powertrain_.driveline().gearbox().shifting(); }
+  /// Its bodies' masses are built into the Simbody system once: refused (the loader says so first).
+  void change_payload(double delta_kg) override;
   PlantStats stats() const override { return {integrator_.steps(), integrator_.rhs_evaluations(), events_}; }
 
   /// Current time [s].

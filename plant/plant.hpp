@@ -44,6 +44,10 @@ class Plant {
   virtual bool shifting() const = 0;
   /// Counters so far.
   virtual PlantStats stats() const = 0;
+  /// Adds `delta_kg` to the payload (a payload event: passengers, a load) while the vehicle stands,
+  /// where a scenario puts it: the body's, a combination's trailer; InternalError when it moves, the mass would not stay positive, or the plant
+  /// cannot change its mass (the loader refuses such scenarios first).
+  virtual void change_payload(double delta_kg) = 0;
 };
 
 }  // namespace wb

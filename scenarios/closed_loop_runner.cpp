@@ -69,6 +69,29 @@ DriverView make_driver_view(const Plant& plant, const TruthSample& now) {
 
 
 
+// The payload events due at the start of a tick at t: each at the first tick of its stop that
+// finds the vehicle standing; one whose stop has passed is missed (NaN). Returns true if the
+// mass changed.
+bool apply_payload_events(const ScenarioSpec& scenario, const std::vector<CycleStop>& stops, const TruthSample& now,
+                          Plant& plant, SpeedProfileDriver& driver, std::vector<double>& times_s) {
+  bool changed = false;
+  while (times_s.size() < scenario.payload_events.size()) {
+    const PayloadEvent& e = scenario.payload_events[times_s.size()];
+    const CycleStop& stop = stops[static_cast<std::size_t>(e.stop - 1)];
+    if (now.t_s > stop.end_s) {
+      times_s.push_back(std::nan(""));
+    } else if (now.t_s >= stop.start_s && now.speed_mps == 0.0) {
+      plant.change_payload(e.mass_change_kg);
+      driver.add_payload(e.mass_change_kg);
+      times_s.push_back(now.t_s);
+      changed = true;
+    } else {
+      break;
+    }
+  }
+  return changed;
+}
+
 RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
   WB_CHECK(scenario.cycle != nullptr, "a scenario reaches the runner with its cycle read");
   const VehicleParams truth_params = true_vehicle(scenario);
@@ -96,11 +119,13 @@ RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
   std::vector<CanFrame> frames;
   std::size_t done = 0;  // frames of `frames` already given to the estimators
   TruthSample before = plant.truth();
+  const std::vector<CycleStop> stops = scenario.cycle->stops();
   double sum_sq_speed_error = 0.0;
   try {
     for (long k = 0; k < ticks; ++k) {
       check_interrupt();
       const double t_end = static_cast<double>(k + 1) * dt;
+      if (apply_payload_events(scenario, stops, before, plant, driver, result.payload_event_times_s)) before = plant.truth();
       const Controls controls = driver.calc_controls(make_driver_view(plant, before), dt);
       plant.advance(controls, t_end);
       const TruthSample after = plant.truth();
@@ -129,6 +154,7 @@ RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
     result.ok = false;
     result.failure = failure.what();
   }
+  result.payload_event_times_s.resize(scenario.payload_events.size(), std::nan(""));  // not reached
   result.plant = plant.stats();
   const long ticks_run = std::lround(result.simulated_s / dt);
   if (ticks_run > 0) result.speed_rms_error_mps = std::sqrt(sum_sq_speed_error / static_cast<double>(ticks_run));

@@ -54,6 +54,9 @@ struct RunResult {
   DrivingSummary driving;                  ///< distance driven against the cycle's, and the start
   double speed_rms_error_mps = 0.0;        ///< RMS of (speed − cycle target) over every tick [m/s]
   double max_speed_lag_mps = 0.0;          ///< largest (target − speed) of the run [m/s]
+  /// When each payload event of the scenario happened [s], in its order; NaN for one whose stop the
+  /// vehicle passed without standing (a truck lagging its cycle) or the run did not reach.
+  std::vector<double> payload_event_times_s;
 };
 
 /// What the vehicle's ECUs were calibrated with: the nominal vehicle's reference torque, wheel

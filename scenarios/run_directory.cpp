@@ -29,6 +29,12 @@ nlohmann::json metrics_json(const ScenarioSpec& scenario, const RunResult& r) {
   j["cycle_distance_m"] = r.driving.cycle_distance_m;
   j["speed_rms_error_mps"] = r.speed_rms_error_mps;
   j["max_speed_lag_mps"] = r.max_speed_lag_mps;
+  j["payload_events"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < scenario.payload_events.size(); ++i) {
+    const PayloadEvent& e = scenario.payload_events[i];
+    j["payload_events"].push_back({{"stop", e.stop}, {"mass_change_kg", e.mass_change_kg},
+                                   {"t_s", number_or_null(r.payload_event_times_s[i])}});
+  }
   j["estimators"] = estimators_json(r.estimator_names, r.metrics);
   return j;
 }
@@ -40,6 +46,8 @@ nlohmann::json estimators_json(const std::vector<std::string>& names, const std:
   for (std::size_t i = 0; i < metrics.size(); ++i) {
     nlohmann::json m;
     for (const MetricField& f : metric_fields()) m[f.name] = number_or_null(metrics[i].*f.member);
+    m["reconverge_5pct_s"] = nlohmann::json::array();
+    for (const double t : metrics[i].reconverge_5pct_s) m["reconverge_5pct_s"].push_back(number_or_null(t));
     m["nan_reasons"] = metrics[i].nan_reasons;
     estimators[names[i]] = m;
   }

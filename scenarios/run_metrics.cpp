@@ -1,5 +1,7 @@
 #include "scenarios/run_metrics.hpp"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 #include "core/units.hpp"
@@ -19,7 +21,16 @@ const std::vector<MetricField>& metric_fields() {
   return fields;
 }
 
+double MetricsAccumulator::reconverge_since_change() const {
+  return inside_5_now_ ? std::max(0.0, entered_5_s_ - changed_s_) : std::nan("");
+}
+
 void MetricsAccumulator::add(const TruthSample& truth, const Estimate& estimate) {
+  if (std::isfinite(last_mass_kg_) && truth.mass_kg != last_mass_kg_) {
+    if (std::isfinite(changed_s_)) reconverge_s_.push_back(reconverge_since_change());
+    changed_s_ = truth.t_s;
+  }
+  last_mass_kg_ = truth.mass_kg;
   const bool valid = estimate.valid && std::isfinite(estimate.mass_kg);
   ever_valid_ = ever_valid_ || valid;
   const double error_pct = valid ? (estimate.mass_kg - truth.mass_kg) / truth.mass_kg * 100.0 : std::nan("");
@@ -52,6 +63,11 @@ EstimatorMetrics MetricsAccumulator::result() const {
     m.valid_share = static_cast<double>(valid_) / static_cast<double>(scored_);
   }
   if (grade_count_ > 0) m.grade_rms_error_deg = std::sqrt(sum_sq_grade_ / static_cast<double>(grade_count_));
+  m.reconverge_5pct_s = reconverge_s_;
+  if (std::isfinite(changed_s_)) m.reconverge_5pct_s.push_back(reconverge_since_change());
+  if (std::any_of(m.reconverge_5pct_s.begin(), m.reconverge_5pct_s.end(), [](double t) { return std::isnan(t); })) {
+    m.nan_reasons["reconverge_5pct_s"] = "not valid within ±5 % of the new mass by the next change or the end of the run";
+  }
   const bool valid_at_end = std::isfinite(last_error_pct_);
   const std::string never = "never valid";
   const std::string not_scored = ever_valid_ ? "never valid in the scored window (metrics.score_after_s on)" : never;

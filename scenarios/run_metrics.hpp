@@ -7,7 +7,9 @@
 /// time_to_5pct_s counts from the start of the run, whatever the scored window: it says how long an
 /// estimator takes, not how it does once scored. Every metric that is NaN comes with its reason.
 /// A tick whose truth grade is NaN (a replay without a grade reference, or outside the reference's
-/// rows) is left out of the grade error only; it counts for every mass metric.
+/// rows) is left out of the grade error only; it counts for every mass metric. A change of the true
+/// mass (a payload event) is scored against the new mass from its tick on, and timed: how long the
+/// estimate takes to settle within ±5 % of it.
 
 #include <cmath>
 #include <map>
@@ -28,6 +30,10 @@ struct EstimatorMetrics {
   double share_within_10pct = 0.0;             ///< share of scored ticks valid with |e| ≤ 10 % [0, 1]
   double grade_rms_error_deg = std::nan("");   ///< RMS grade error over valid scored ticks [deg]
   double valid_share = 0.0;                    ///< share of scored ticks with a valid estimate [0, 1]
+  /// Per change of the true mass (a payload event), in time order: the time from the change until
+  /// the estimate stays valid within ±5 % of the new mass, up to the next change or the end [s];
+  /// NaN if it is not there by then.
+  std::vector<double> reconverge_5pct_s;
   /// For each metric that is NaN, why ("never valid", "not valid at the end", ...), by metric name.
   std::map<std::string, std::string> nan_reasons;
 };
@@ -65,6 +71,10 @@ class MetricsAccumulator {
   double entered_5_s_ = 0.0;  // first tick of the current stretch valid and within ±5 %
   bool inside_5_now_ = false;
   bool ever_valid_ = false;
+  double last_mass_kg_ = std::nan("");  // the truth's mass at the tick before
+  double changed_s_ = std::nan("");     // when the true mass last changed (NaN: never)
+  std::vector<double> reconverge_s_;    // of the changes before the last
+  double reconverge_since_change() const;  // of the last change, as things stand
 };
 
 /// How the vehicle drove its cycle: what a NaN metric may owe to the plant rather than the estimator.

@@ -60,6 +60,13 @@ struct MetricsOptions {
   double score_after_s = 0.0;  ///< the scored window starts here [s] and runs to the end
 };
 
+/// A change of the payload while the vehicle stands at one of its cycle's stops: passengers
+/// boarding and leaving a bus, a truck unloading.
+struct PayloadEvent {
+  int stop = 1;               ///< the cycle's stop it happens at, from 1 (DriveCycle::stops())
+  double mass_change_kg = 0;  ///< what is added to the payload (negative: taken off), where truth.payload_kg is [kg]
+};
+
 /// A complete, validated scenario.
 struct ScenarioSpec {
   std::string name;                   ///< scenario name
@@ -69,6 +76,7 @@ struct ScenarioSpec {
   std::uint64_t seed = 1;             ///< run seed: every random stream derives from it
   VehicleModel vehicle;               ///< nominal vehicle
   TruthDeviation truth;               ///< the true vehicle relative to the nominal
+  std::vector<PayloadEvent> payload_events;  ///< payload changes at stops, in the order of their stops
   DrivelineModel driveline = DrivelineModel::kFull;  ///< how much of the driveline the plant simulates
   Fidelity fidelity = Fidelity::kLongitudinal;       ///< which plant: longitudinal or multibody
   std::vector<double> road_distance_m;  ///< grade breakpoints [m] (one point: constant grade)

@@ -483,6 +483,36 @@ EstimatorSpec read_estimator(TomlTable& t, const VehicleModel& vehicle) {
   return e;
 }
 
+// The [[payload_events]] tables: each at a stop the cycle has within the run, in the order of the
+// stops, the payload staying within [0, max_payload_kg] after each; the longitudinal plant only.
+void read_payload_events(TomlTable& root, ScenarioSpec& s) {
+  std::vector<CycleStop> stops = s.cycle->stops();
+  while (!stops.empty() && stops.back().start_s >= s.duration_s) stops.pop_back();
+  double payload_kg = s.truth.payload_kg;
+  for (TomlTable& t : root.tables("payload_events")) {
+    if (s.fidelity == Fidelity::kMultibody) {
+      throw InputError(t.where(""), "payload events need scenario.fidelity = \"longitudinal\" (the multibody plant's bodies are built once)");
+    }
+    if (stops.empty()) throw InputError(t.where("stop"), "the cycle has no stop within the run's " + format_number(s.duration_s) + " s");
+    PayloadEvent e;
+    const int first = s.payload_events.empty() ? 1 : s.payload_events.back().stop + 1;
+    if (first > static_cast<int>(stops.size())) {
+      throw InputError(t.where("stop"), "no stop left after stop " + std::to_string(first - 1) + ": the cycle has " +
+                                            std::to_string(stops.size()) + " within the run");
+    }
+    e.stop = static_cast<int>(t.integer("stop", first, static_cast<long long>(stops.size())));
+    const double room = max_payload_kg(s.vehicle);
+    e.mass_change_kg = t.number("mass_change_kg", -room, room, "kg");
+    payload_kg += e.mass_change_kg;
+    if (payload_kg < 0.0 || payload_kg > room) {
+      throw InputError(t.where("mass_change_kg"), "the payload after it would be " + format_number(payload_kg) +
+                                                      " kg, outside [0, " + format_number(room) + "] kg");
+    }
+    t.finish();
+    s.payload_events.push_back(e);
+  }
+}
+
 // The [[estimator]] tables of `root`, each name once.
 std::vector<EstimatorSpec> read_estimators(TomlTable& root, const VehicleModel& vehicle) {
   std::vector<EstimatorSpec> specs;
@@ -706,6 +736,7 @@ ScenarioSpec read_scenario(TomlTable& root) {
   } else {  // the cycle's length (bounded like the key by the cycle reader), in the whole ticks that cover it
     s.duration_s = std::ceil(s.cycle->duration_s() / s.tick_s - 1e-9) * s.tick_s;
   }
+  read_payload_events(root, s);
   read_optional_table(root, "sensors", [&](TomlTable& t) {
     read_sensors(t, s.sensors);
     revalidate(t.where(""), [&] { s.sensors.validate(); });

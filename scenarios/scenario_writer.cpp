@@ -290,6 +290,10 @@ void write_resolved_scenario(std::ostream& out, const ScenarioSpec& s) {
     for (const auto& [key, value] : e.options) t.insert(key, value);
     estimators.push_back(std::move(t));
   }
+  toml::array payload_events;
+  for (const PayloadEvent& e : s.payload_events) {
+    payload_events.push_back(toml::table{{"stop", e.stop}, {"mass_change_kg", e.mass_change_kg}});
+  }
   const SpeedProfileDriverParams& d = s.driver;
   const TruthDeviation& t = s.truth;
   toml::table truth{{"payload_kg", t.payload_kg},
@@ -320,7 +324,7 @@ void write_resolved_scenario(std::ostream& out, const ScenarioSpec& s) {
   }
   toml::table sensors{{"preset", s.sensors.preset_name}};
   for (const SensorOptionField& f : sensor_option_fields()) sensors.insert(f.key, sensor_option_file_value(s.sensors, f));
-  const toml::table doc{
+  toml::table doc{
       {"scenario", toml::table{{"name", s.name},
                                {"tick_s", s.tick_s},
                                {"duration_s", s.duration_s},
@@ -341,8 +345,10 @@ void write_resolved_scenario(std::ostream& out, const ScenarioSpec& s) {
       {"metrics", toml::table{{"score_after_s", s.metrics.score_after_s}}},
       {"output", toml::table{{"trace_period_s", s.trace_period_s}}},
   };
+  if (!payload_events.empty()) doc.insert("payload_events", std::move(payload_events));
   out << "# Resolved scenario: every default filled in, the vehicle inlined. weighbridge run reads it back.\n";
-  write_toml(out, doc, "", {"scenario", "vehicle", "truth", "road", "driver", "sensors", "bus", "estimator", "metrics", "output"});
+  write_toml(out, doc, "", {"scenario", "vehicle", "truth", "payload_events", "road", "driver", "sensors", "bus", "estimator",
+                            "metrics", "output"});
 }
 
 }  // namespace wb
