@@ -1,0 +1,160 @@
+#include "road_profiles/road_profiles.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#include "core/error.hpp"
+#include "core/parameter_check.hpp"
+#include "core/time_series_csv.hpp"
+#include "road_profiles/road.hpp"
+
+namespace wb {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+const TimeSeriesCsv& elevation_format() {
+  static const TimeSeriesCsv format("distance_m,elevation_m", "road elevation", /* min_rows = */ 2);
+  return format;
+}
+
+// The elevations averaged over a centred window of width w: the mean of the piecewise-linear Y(s)
+// through the rows over [s_j − r, s_j + r], r = min(w/2, s_j − s_0, s_n − s_j). The window shrinks
+// symmetrically at the ends, so the end rows keep their elevations and a straight climb (Y linear
+// in s) keeps its grade exactly: the mean of a linear function over a centred window is its value
+// at the centre. Non-uniform spacing is fine: it averages the curve, not the samples.
+std::vector<double> smoothed(const std::vector<double>& s, const std::vector<double>& y, double w) {
+  const std::size_t n = s.size();
+  if (w == 0.0) return y;
+  // C(x) = ∫_{s_0}^x Y: exact for the piecewise-linear Y (trapezoids).
+  std::vector<double> c(n, 0.0);
+  for (std::size_t j = 1; j < n; ++j) c[j] = c[j - 1] + 0.5 * (s[j] - s[j - 1]) * (y[j] + y[j - 1]);
+  const auto integral_to = [&](double x) {
+    const auto after = std::upper_bound(s.begin(), s.end(), x);
+    const std::size_t j = after == s.begin() ? 0 : std::min<std::size_t>(static_cast<std::size_t>(after - s.begin()) - 1, n - 2);
+    const double u = x - s[j];
+    const double y_x = y[j] + (y[j + 1] - y[j]) * u / (s[j + 1] - s[j]);
+    return c[j] + 0.5 * u * (y[j] + y_x);
+  };
+  std::vector<double> out(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const double r = std::min({0.5 * w, s[j] - s.front(), s.back() - s[j]});
+    out[j] = r > 0.0 ? (integral_to(s[j] + r) - integral_to(s[j] - r)) / (2.0 * r) : y[j];
+  }
+  return out;
+}
+
+}  // namespace
+
+GradeProfile steps_profile(const std::vector<double>& distance_m, const std::vector<double>& grade_rad) {
+  WB_CHECK(!distance_m.empty() && distance_m.size() == grade_rad.size() && distance_m.front() == 0.0,
+           "a step profile has one grade per distance and starts at 0");
+  GradeProfile p;
+  p.distance_m.push_back(0.0);
+  p.grade_rad.push_back(grade_rad.front());
+  for (std::size_t i = 1; i < distance_m.size(); ++i) {
+    WB_CHECK(distance_m[i] - distance_m[i - 1] >= kMinStepSpacing_m, "steps lie at least kMinStepSpacing_m apart");
+    // The previous grade held up to the ramp, then the new one from the step's distance on.
+    p.distance_m.push_back(distance_m[i] - kStepRamp_m);
+    p.grade_rad.push_back(grade_rad[i - 1]);
+    p.distance_m.push_back(distance_m[i]);
+    p.grade_rad.push_back(grade_rad[i]);
+  }
+  return p;
+}
+
+void SinusoidProfileParams::validate() const {
+  const double max = kMaxProfileGradePct;
+  require_in("mean_grade_pct", mean_grade_pct, Interval::closed(-max, max));
+  require_in("amplitude_pct", amplitude_pct, Interval::closed(0.0, max - std::abs(mean_grade_pct)));
+  require_in("wavelength_m", wavelength_m, Interval::open_closed(0.0, kMaxProfileDistance_m));
+  require_in("length_m", length_m, Interval::open_closed(0.0, std::min(kMaxProfileDistance_m, kMaxSinusoidWavelengths * wavelength_m)));
+  require_in("phase_rad", phase_rad, Interval::closed(-2.0 * kPi, 2.0 * kPi));
+}
+
+GradeProfile sinusoid_profile(const SinusoidProfileParams& params) {
+  params.validate();
+  // Spacing. The table is linear in the angle θ(s) = atan(u(s)), u = grade_pct/100 = ū + a·sin(ks + φ),
+  // k = 2π/λ. Linear interpolation over a spacing h errs by at most h²·max|θ''|/8 in θ, and
+  //   θ'' = u''/(1 + u²) − 2u·u'²/(1 + u²)²,  |u''| ≤ a·k², |u'| ≤ a·k, |u| ≤ 0.4, a ≤ 0.4,
+  // so |θ''| ≤ a·k²·(1 + 2·0.4·a) ≤ 1.32·a·k². Back in percent, 100·|tan θ̂ − tan θ| ≤ 100·sec²ξ·|θ̂ − θ|
+  // with sec²ξ ≤ 1 + 0.4² = 1.16, so the error is at most 1.16·1.32·A·(k·h)²/8 (A = 100·a, the
+  // amplitude in %). With h ≤ λ/32, k·h ≤ 2π/32 and the bound is 0.0074·A: under 1 % of the amplitude.
+  const double per_wavelength = kSinusoidSamplesPerWavelength;
+  const auto intervals = static_cast<std::size_t>(std::ceil(per_wavelength * params.length_m / params.wavelength_m - 1e-9));
+  const std::size_t n = std::max<std::size_t>(intervals, 1);
+  const double h = params.length_m / static_cast<double>(n);
+  const double k = 2.0 * kPi / params.wavelength_m;
+  GradeProfile p;
+  p.distance_m.resize(n + 1);
+  p.grade_rad.resize(n + 1);
+  for (std::size_t i = 0; i <= n; ++i) {
+    const double s = i == n ? params.length_m : static_cast<double>(i) * h;
+    p.distance_m[i] = s;
+    p.grade_rad[i] = grade_pct_to_rad(params.mean_grade_pct + params.amplitude_pct * std::sin(k * s + params.phase_rad));
+  }
+  return p;
+}
+
+GradeProfile elevation_profile(const std::string& path, double smoothing_m) {
+  return parse_elevation_profile(elevation_format().read_file(path), path, smoothing_m);
+}
+
+GradeProfile parse_elevation_profile(std::string_view text, const std::string& path, double smoothing_m) {
+  WB_CHECK(std::isfinite(smoothing_m) && smoothing_m >= 0.0, "the loader checks smoothing_m");
+  const auto check = [&](const TimeSeriesRow& row, const std::vector<TimeSeriesRow>& before) {
+    const double s = row.t_s, y = row.value;
+    if (!(s >= 0.0 && s <= kMaxProfileDistance_m)) {
+      TimeSeriesCsv::fail(path, row.line, 1, "distance_m = " + format_number(s) + " is outside [0, " + format_number(kMaxProfileDistance_m) + "] m");
+    }
+    if (before.empty() && s != 0.0) {
+      TimeSeriesCsv::fail(path, row.line, 1, "distance_m = " + format_number(s) + " in the first row; a road starts at distance_m = 0");
+    }
+    if (!before.empty() && !(s > before.back().t_s)) {
+      TimeSeriesCsv::fail(path, row.line, 1,
+                          "distance_m = " + format_number(s) + " does not increase (the row before has " + format_number(before.back().t_s) + ")");
+    }
+    if (!(y >= kMinElevation_m && y <= kMaxElevation_m)) {
+      TimeSeriesCsv::fail(path, row.line, row.value_column,
+                          "elevation_m = " + format_number(y) + " is outside [" + format_number(kMinElevation_m) + ", " +
+                              format_number(kMaxElevation_m) + "] m");
+    }
+  };
+  const std::vector<TimeSeriesRow> rows = elevation_format().parse(text, path, check);
+  std::vector<double> s, y;
+  s.reserve(rows.size());
+  y.reserve(rows.size());
+  for (const TimeSeriesRow& row : rows) {
+    s.push_back(row.t_s);
+    y.push_back(row.value);
+  }
+  const std::vector<double> y_smooth = smoothed(s, y, smoothing_m);
+  GradeProfile p;
+  std::size_t steepest = 0;
+  double steepest_slope = -1.0;
+  for (std::size_t j = 0; j + 1 < s.size(); ++j) {
+    const double slope = (y_smooth[j + 1] - y_smooth[j]) / (s[j + 1] - s[j]);  // dY/ds = sin θ
+    if (std::abs(slope) > steepest_slope) {
+      steepest_slope = std::abs(slope);
+      steepest = j;
+    }
+    p.distance_m.push_back(0.5 * (s[j] + s[j + 1]));
+    p.grade_rad.push_back(std::asin(std::clamp(slope, -1.0, 1.0)));
+  }
+  // tan(asin m) = m/√(1 − m²) ≤ 0.4 ⇔ m ≤ 0.4/√1.16.
+  const double max_slope = (kMaxProfileGradePct / 100.0) / std::sqrt(1.0 + std::pow(kMaxProfileGradePct / 100.0, 2));
+  if (steepest_slope > max_slope) {
+    const std::size_t j = steepest;
+    const double rise = y_smooth[j + 1] - y_smooth[j];
+    const std::string grade = steepest_slope < 1.0 ? format_number(grade_rad_to_pct(p.grade_rad[j])) + " %" : "beyond vertical";
+    TimeSeriesCsv::fail(path, rows[j + 1].line, 1,
+                        "the elevation changes by " + format_number(rise) + " m over the " + format_number(s[j + 1] - s[j]) +
+                            " m from distance_m = " + format_number(s[j]) + " (line " + std::to_string(rows[j].line) +
+                            "), after smoothing over " + format_number(smoothing_m) + " m: a grade of " + grade +
+                            ", outside [" + format_number(-kMaxProfileGradePct) + ", " + format_number(kMaxProfileGradePct) + "] % (the steepest segment; smooth more or check the file)");
+  }
+  return p;
+}
+
+}  // namespace wb

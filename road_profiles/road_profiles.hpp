@@ -1,0 +1,72 @@
+#pragma once
+/// @file
+/// Road profile builders: each turns a profile's parameters into the grade table that
+/// Road::grade_table() takes (distance along the road [m], grade angle θ [rad], positive uphill;
+/// linear in θ between breakpoints, constant past the ends), so the Road and the plants know one kind
+/// of road. The scenario loader reads the keys of `[road] profile = "..."` and calls these
+/// (docs/scenario_reference.md); docs/models.md (Road) describes each.
+///
+///   steps      θ(s) = θ_i for s_i ≤ s < s_{i+1}; the table ramps linearly over the kStepRamp_m
+///              before each s_i (the table cannot jump), so the grade is θ_i from s_i on exactly.
+///   sinusoid   grade_pct(s) = mean + amplitude·sin(2π·s/λ + φ) for 0 ≤ s ≤ length, sampled every
+///              h ≤ λ/kSinusoidSamplesPerWavelength (the interpolation bound in road_profiles.cpp),
+///              then constant.
+///   elevation  Y(s) from a `distance_m,elevation_m` CSV, smoothed by a centred moving average of
+///              the piecewise-linear Y over a window of smoothing_m; θ = asin(ΔȲ/Δs) of each segment
+///              at its midpoint (distance_m is along the road, so dY/ds = sin θ).
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace wb {
+
+/// A grade table: breakpoints for Road::grade_table().
+struct GradeProfile {
+  std::vector<double> distance_m;  ///< breakpoints along the road [m], strictly increasing
+  std::vector<double> grade_rad;   ///< grade at each [rad], positive uphill
+};
+
+/// Steepest grade a profile may give [%], either sign (as the plain grade table's keys).
+constexpr double kMaxProfileGradePct = 40.0;
+/// Length of the linear ramp before each step [m]: far shorter than any wheelbase, long enough to
+/// stay a plain piecewise-linear table.
+constexpr double kStepRamp_m = 1.0;
+/// Shortest distance between two steps [m]: the ramp and at least as long a flat part after it.
+constexpr double kMinStepSpacing_m = 2.0 * kStepRamp_m;
+/// Samples of a sinusoid per wavelength: keeps the interpolation error under 1 % of the amplitude.
+constexpr int kSinusoidSamplesPerWavelength = 32;
+/// Most wavelengths a sinusoid road may hold (bounds the table at 320 000 breakpoints).
+constexpr double kMaxSinusoidWavelengths = 1e4;
+/// Elevations an elevation file may give [m].
+constexpr double kMinElevation_m = -1000.0, kMaxElevation_m = 10000.0;
+/// Longest road an elevation file may give [m] (as the grade table's distances).
+constexpr double kMaxProfileDistance_m = 1e8;
+
+/// A grade that steps: grade_rad[i] from distance_m[i] to distance_m[i + 1], the last one on. Requires
+/// distance_m[0] = 0, spacings ≥ kMinStepSpacing_m and equal sizes (the loader checks them against
+/// the file; InternalError here).
+GradeProfile steps_profile(const std::vector<double>& distance_m, const std::vector<double>& grade_rad);
+
+/// A sinusoidal grade (see the file comment). Percent, as the keys give it.
+struct SinusoidProfileParams {
+  double mean_grade_pct = 0.0;  ///< mean grade [%]
+  double amplitude_pct = 0.0;   ///< amplitude [%], ≥ 0, with |mean| + amplitude ≤ kMaxProfileGradePct
+  double wavelength_m = 1.0;    ///< λ [m], > 0
+  double length_m = 1.0;        ///< the sinusoid's extent from s = 0 [m], > 0, ≤ kMaxSinusoidWavelengths·λ
+  double phase_rad = 0.0;       ///< φ [rad]
+  /// Throws InputError naming the field, its value and its range (the combinations too).
+  void validate() const;
+};
+/// The sampled sinusoid (validated first).
+GradeProfile sinusoid_profile(const SinusoidProfileParams& params);
+
+/// The grade of the elevation file at `path` (`distance_m,elevation_m`, core/time_series_csv.hpp's
+/// format; distance from 0, increasing, along the road), smoothed over `smoothing_m` ≥ 0 (0: none).
+/// Throws InputError "path:line:column: ..." for a bad row, fewer than two rows, or a smoothed grade
+/// beyond ±kMaxProfileGradePct (at the steepest segment).
+GradeProfile elevation_profile(const std::string& path, double smoothing_m);
+/// The same from the file's text (`path` for messages).
+GradeProfile parse_elevation_profile(std::string_view text, const std::string& path, double smoothing_m);
+
+}  // namespace wb
