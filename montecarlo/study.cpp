@@ -84,6 +84,7 @@ ScenarioSpec scenario_for(const StudySpec& study, const RunPlan& plan) {
   if (plan.grade_pct) {
     s.road_distance_m = {0.0};
     s.road_grade_rad = {grade_pct_to_rad(*plan.grade_pct)};
+    s.road_profile = {};  // the level replaces the base scenario's profile too
   }
   return s;
 }

@@ -8,6 +8,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include "can/can_bus.hpp"
@@ -60,6 +62,16 @@ struct MetricsOptions {
   double score_after_s = 0.0;  ///< the scored window starts here [s] and runs to the end
 };
 
+/// A road profile as the scenario file gave it (`[road] profile = "..."`), kept so the resolved
+/// scenario writes the profile back rather than its table: each key with its value in the file's
+/// units, a file's path made absolute. The breakpoints are built from it by the loader.
+struct RoadProfileSpec {
+  /// A key's value: a number, an array of numbers or a string.
+  using Value = std::variant<double, std::vector<double>, std::string>;
+  std::string name;                                   ///< "steps", "sinusoid", "elevation_csv"; empty: no profile
+  std::vector<std::pair<std::string, Value>> keys;    ///< in the order read
+};
+
 /// A complete, validated scenario.
 struct ScenarioSpec {
   std::string name;                   ///< scenario name
@@ -73,6 +85,8 @@ struct ScenarioSpec {
   Fidelity fidelity = Fidelity::kLongitudinal;       ///< which plant: longitudinal or multibody
   std::vector<double> road_distance_m;  ///< grade breakpoints [m] (one point: constant grade)
   std::vector<double> road_grade_rad;   ///< grade at the breakpoints [rad], positive uphill
+  RoadProfileSpec road_profile;         ///< the profile they were built from (empty name: they are the file's own);
+                                        ///< whoever replaces the breakpoints clears it
   std::string road_surface = "asphalt"; ///< the road's surface (road_profiles/surface.hpp)
   RoadPlace road_place;                 ///< where the road lies on the earth (its start and heading)
   std::string cycle_path;             ///< drive cycle CSV, as resolved (absolute or relative to the cwd)

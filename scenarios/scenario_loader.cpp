@@ -8,12 +8,14 @@
 #include "core/parameter_check.hpp"
 #include "core/units.hpp"
 #include "road_profiles/road.hpp"
+#include "road_profiles/road_profiles.hpp"
 
 namespace wb {
 namespace {
 
 constexpr double kDefaultTracePeriodS = 0.1;  // the trace period a scenario gets unless it says otherwise
-constexpr double kDeclutchOverIdle = 1.15;    // a manual driver's clutch goes down at 15 % above idle, braking in first
+constexpr double kDeclutchOverIdle = 1.15;
+constexpr double kDefaultElevationSmoothingM = 50.0;  // road.smoothing_m of an elevation file: about a truck's length, several samples    // a manual driver's clutch goes down at 15 % above idle, braking in first
 
 // x is a whole multiple of step, up to rounding.
 bool is_multiple(double x, double step) {
@@ -242,8 +244,106 @@ TrailerParams read_trailer(TomlTable& t) {
   return p;
 }
 
+// A number in (0, hi]: a length that must not be zero.
+double positive_number(TomlTable& t, const std::string& key, double hi, const std::string& unit) {
+  const double value = t.number(key, 0.0, hi, unit);
+  if (value == 0.0) throw InputError(t.where(key), "0 is outside " + Interval::open_closed(0.0, hi).str() + " " + unit);
+  return value;
+}
+
+// road.profile = "steps": distance_m from 0, kMinStepSpacing_m apart at least, and a grade_pct each.
+GradeProfile read_steps_profile(TomlTable& t, RoadProfileSpec& spec) {
+  const std::vector<double> distance = t.numbers("distance_m", 0.0, kMaxProfileDistance_m, "m");
+  if (distance.front() != 0.0) {
+    throw InputError(t.where("distance_m"), "starts at " + format_number(distance.front()) + " m; steps start at the road's start, 0 m");
+  }
+  require_increasing(t, "distance_m", distance);
+  for (std::size_t i = 1; i < distance.size(); ++i) {
+    if (distance[i] - distance[i - 1] < kMinStepSpacing_m) {
+      throw InputError(t.where("distance_m"), "entries " + std::to_string(i - 1) + " and " + std::to_string(i) + " are " +
+                                                  format_number(distance[i] - distance[i - 1]) + " m apart; steps lie at least " +
+                                                  format_number(kMinStepSpacing_m) + " m apart (each ramps over the " +
+                                                  format_number(kStepRamp_m) + " m before it)");
+    }
+  }
+  const std::vector<double> grade_pct = t.numbers("grade_pct", -kMaxProfileGradePct, kMaxProfileGradePct, "%");
+  require_same_size(t, "grade_pct", grade_pct.size(), "distance_m", distance.size());
+  spec.keys = {{"distance_m", distance}, {"grade_pct", grade_pct}};
+  std::vector<double> grade_rad = grade_pct;
+  for (double& g : grade_rad) g = grade_pct_to_rad(g);
+  return steps_profile(distance, grade_rad);
+}
+
+// road.profile = "sinusoid": mean, amplitude, wavelength, length and an optional phase.
+GradeProfile read_sinusoid_profile(TomlTable& t, RoadProfileSpec& spec) {
+  const double max = kMaxProfileGradePct;
+  SinusoidProfileParams p;
+  p.mean_grade_pct = t.number("mean_grade_pct", -max, max, "%");
+  p.amplitude_pct = t.number("amplitude_pct", 0.0, max, "%");
+  if (std::abs(p.mean_grade_pct) + p.amplitude_pct > max) {
+    throw InputError(t.where("amplitude_pct"), format_number(p.amplitude_pct) + " is outside [0, " +
+                                                   format_number(max - std::abs(p.mean_grade_pct)) + "] %: |mean_grade_pct| + amplitude_pct must stay within " +
+                                                   format_number(max) + " %");
+  }
+  p.wavelength_m = positive_number(t, "wavelength_m", kMaxProfileDistance_m, "m");
+  const double longest = std::min(kMaxProfileDistance_m, kMaxSinusoidWavelengths * p.wavelength_m);
+  p.length_m = positive_number(t, "length_m", kMaxProfileDistance_m, "m");
+  if (p.length_m > longest) {
+    throw InputError(t.where("length_m"), format_number(p.length_m) + " is outside (0, " + format_number(longest) + "] m: at most " +
+                                              format_number(kMaxSinusoidWavelengths) + " wavelengths");
+  }
+  const double phase_deg = t.number_or("phase_deg", 0.0, -360.0, 360.0, "deg");
+  p.phase_rad = phase_deg * kDegToRad;
+  spec.keys = {{"mean_grade_pct", p.mean_grade_pct}, {"amplitude_pct", p.amplitude_pct}, {"wavelength_m", p.wavelength_m},
+               {"length_m", p.length_m}, {"phase_deg", phase_deg}};
+  return sinusoid_profile(p);
+}
+
+// road.profile = "elevation_csv": a distance_m,elevation_m file (relative to the scenario file) and
+// the smoothing window.
+GradeProfile read_elevation_profile(TomlTable& t, RoadProfileSpec& spec) {
+  const std::string path = std::filesystem::absolute(resolve_path(t.file(), t.string("file"))).lexically_normal().string();
+  if (std::filesystem::is_directory(path)) {
+    throw InputError(t.where("file"), "'" + path + "' is a directory; expected a road elevation file (distance_m,elevation_m)");
+  }
+  if (!std::filesystem::is_regular_file(path)) {
+    throw InputError(t.where("file"), "cannot open the road elevation file '" + path + "' (paths are relative to the file that names them)");
+  }
+  const double smoothing_m = t.number_or("smoothing_m", kDefaultElevationSmoothingM, 0.0, 1e5, "m");
+  spec.keys = {{"file", path}, {"smoothing_m", smoothing_m}};
+  return elevation_profile(path, smoothing_m);
+}
+
+// The road profiles by name: the one place that knows them.
+struct RoadProfileKind {
+  const char* name;
+  GradeProfile (*read)(TomlTable& t, RoadProfileSpec& spec);
+};
+constexpr RoadProfileKind kRoadProfiles[] = {
+    {"steps", read_steps_profile},
+    {"sinusoid", read_sinusoid_profile},
+    {"elevation_csv", read_elevation_profile},
+};
+
+void read_road_profile(TomlTable& t, ScenarioSpec& s) {
+  const std::string name = t.string("profile");
+  const auto kind = std::find_if(std::begin(kRoadProfiles), std::end(kRoadProfiles), [&](const RoadProfileKind& k) { return name == k.name; });
+  if (kind == std::end(kRoadProfiles)) {
+    std::string known;
+    for (const RoadProfileKind& k : kRoadProfiles) known += std::string(known.empty() ? "" : ", ") + k.name;
+    throw InputError(t.where("profile"), "unknown road profile '" + name + "'; known profiles: " + known +
+                                             " (without the key: a constant grade_pct or a distance_m, grade_pct table)");
+  }
+  s.road_profile = RoadProfileSpec{name, {}};
+  GradeProfile p = kind->read(t, s.road_profile);
+  s.road_distance_m = std::move(p.distance_m);
+  s.road_grade_rad = std::move(p.grade_rad);
+}
+
 void read_road(TomlTable& t, ScenarioSpec& s) {
-  if (t.has("distance_m")) {
+  if (t.has("profile")) {
+    read_road_profile(t, s);
+  } else if (t.has("distance_m")) {
     s.road_distance_m = t.numbers("distance_m", 0.0, 1e8, "m");
     require_increasing(t, "distance_m", s.road_distance_m);
     s.road_grade_rad = t.numbers("grade_pct", -40.0, 40.0, "%");

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "core/parameter_check.hpp"
@@ -284,6 +285,24 @@ void write_resolved_scenario(std::ostream& out, const ScenarioSpec& s) {
   const double kmh = kKmhToMps;
   toml::array grade_pct;
   for (const double g : s.road_grade_rad) grade_pct.push_back(exact_file_value(g, grade_rad_to_pct, grade_pct_to_rad));
+  // The road: a profile as its keys (the loader builds the same breakpoints from them), otherwise the table.
+  toml::table road;
+  if (s.road_profile.name.empty()) {
+    road.insert("distance_m", to_array(s.road_distance_m));
+    road.insert("grade_pct", std::move(grade_pct));
+  } else {
+    road.insert("profile", s.road_profile.name);
+    for (const auto& [key, value] : s.road_profile.keys) {
+      std::visit(Overloaded{[&, &key = key](double v) { road.insert(key, v); },
+                            [&, &key = key](const std::vector<double>& v) { road.insert(key, to_array(v)); },
+                            [&, &key = key](const std::string& v) { road.insert(key, v); }},
+                 value);
+    }
+  }
+  road.insert("surface", s.road_surface);
+  road.insert("start_latitude_deg", s.road_place.start_latitude_deg);
+  road.insert("start_longitude_deg", s.road_place.start_longitude_deg);
+  road.insert("heading_deg", s.road_place.heading_deg);
   toml::array estimators;
   for (const EstimatorSpec& e : s.estimators) {
     toml::table t{{"type", e.type}, {"name", e.name}};
@@ -329,11 +348,7 @@ void write_resolved_scenario(std::ostream& out, const ScenarioSpec& s) {
                                {"fidelity", s.fidelity == Fidelity::kMultibody ? "multibody" : "longitudinal"}}},
       {"vehicle", vehicle_table(s.vehicle)},
       {"truth", std::move(truth)},
-      {"road", toml::table{{"distance_m", to_array(s.road_distance_m)}, {"grade_pct", std::move(grade_pct)},
-                           {"surface", s.road_surface},
-                           {"start_latitude_deg", s.road_place.start_latitude_deg},
-                           {"start_longitude_deg", s.road_place.start_longitude_deg},
-                           {"heading_deg", s.road_place.heading_deg}}},
+      {"road", std::move(road)},
       {"driver", std::move(driver)},
       {"sensors", std::move(sensors)},
       {"bus", bus_table(s.bus, message_catalog(s.vehicle.catalog))},

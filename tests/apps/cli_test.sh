@@ -36,6 +36,13 @@ sed "s#\"vehicles/#\"$lib/vehicles/#; s#\"cycles/#\"$lib/cycles/#; s/^grade_pct 
   "$lib/truck_udds_hdv.toml" | sed 's/^seed = 1/seed = 1\nduration_s = 600/' > "$work/odd.toml"
 expect_exit 0 "run with an odd grade and tick" "$wb" run "$work/odd.toml" -o "$work/odd"
 check_rerun "odd grade and tick" "$work/odd"
+# A road from an elevation file (its path written absolute) and a sinusoid road, re-run from their keys.
+expect_exit 0 "run on an elevation-file road" "$wb" run "$lib/truck_rolling_road.toml" -o "$work/rolling"
+check_rerun "elevation-file road" "$work/rolling"
+sed "s#\"vehicles/#\"$lib/vehicles/#; s#\"cycles/#\"$lib/cycles/#; s/^grade_pct = 2.0/profile = \"sinusoid\"\nmean_grade_pct = 0.7\namplitude_pct = 1.9\nwavelength_m = 910\nlength_m = 7000\nphase_deg = 33.3/" \
+  "$lib/truck_udds_hdv.toml" | sed 's/^seed = 1/seed = 1\nduration_s = 400/' > "$work/sine.toml"
+expect_exit 0 "run on a sinusoid road" "$wb" run "$work/sine.toml" -o "$work/sine"
+check_rerun "sinusoid road" "$work/sine"
 
 expect_exit 0 "bench" "$wb" bench --repeat 1
 grep -q "real-time factor" "$work/out.txt" || fail "bench prints no real-time factor"

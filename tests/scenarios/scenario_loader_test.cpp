@@ -149,6 +149,57 @@ TEST_CASE("every vehicle's resolved scenario, with its own truth deviations, rea
   }
 }
 
+TEST_CASE("road profiles load into their grade tables and resolve back to their keys", "[scenarios]") {
+  test::TempDir dir;
+  dir.write("road.csv", "distance_m,elevation_m\n0,100\n40,101\n100,103.5\n180,103\n300,99\n");
+  const std::vector<std::string> roads = {
+      "profile = \"steps\"\ndistance_m = [0, 300, 800.5]\ngrade_pct = [1, -2.5, 3.3]",
+      "profile = \"sinusoid\"\nmean_grade_pct = 0.5\namplitude_pct = 2.5\nwavelength_m = 700\nlength_m = 5000\nphase_deg = 45",
+      "profile = \"sinusoid\"\nmean_grade_pct = -1\namplitude_pct = 1\nwavelength_m = 0.3\nlength_m = 1",
+      "profile = \"elevation_csv\"\nfile = \"road.csv\"\nsmoothing_m = 20",
+      "profile = \"elevation_csv\"\nfile = \"road.csv\"",
+  };
+  for (std::size_t i = 0; i < roads.size(); ++i) {
+    CAPTURE(roads[i]);
+    const ScenarioSpec a = load_scenario(dir.write("profile" + std::to_string(i) + ".toml", scenario_text(roads[i])));
+    std::ostringstream text;
+    write_resolved_scenario(text, a);
+    CHECK_THAT(text.str(), Catch::Contains("profile = '" + a.road_profile.name + "'"));
+    if (a.road_profile.name != "steps") CHECK_THAT(text.str(), !Catch::Contains("grade_pct = ["));  // the keys, not the table
+    // Read from another folder: a file's path is written absolute.
+    test::TempDir elsewhere;
+    const ScenarioSpec b = load_scenario(elsewhere.write("resolved.toml", text.str()));
+    std::ostringstream again;
+    write_resolved_scenario(again, b);
+    CHECK(again.str() == text.str());
+    CHECK(b.road_distance_m == a.road_distance_m);
+    CHECK(b.road_grade_rad == a.road_grade_rad);
+  }
+  // What each built: the steps' ramps, the sinusoid's samples, the file's segment midpoints.
+  const ScenarioSpec steps = load_scenario(dir.file("profile0.toml"));
+  CHECK(steps.road_distance_m == std::vector<double>{0.0, 299.0, 300.0, 799.5, 800.5});
+  CHECK(steps.road_grade_rad.back() == grade_pct_to_rad(3.3));
+  CHECK(load_scenario(dir.file("profile1.toml")).road_distance_m.size() == 230);  // ceil(32·5000/700) + 1
+  const ScenarioSpec file = load_scenario(dir.file("profile4.toml"));
+  CHECK(file.road_distance_m == std::vector<double>{20.0, 70.0, 140.0, 240.0});
+  CHECK(file.road_profile.keys.back().first == "smoothing_m");
+  CHECK(std::get<double>(file.road_profile.keys.back().second) == 50.0);  // the default
+}
+
+TEST_CASE("a study's grade level replaces the base scenario's road profile", "[scenarios]") {
+  test::TempDir dir;
+  dir.write("base.toml", scenario_text("profile = \"steps\"\ndistance_m = [0, 300]\ngrade_pct = [1, 2]"));
+  const std::string path = dir.write("study.toml", "[study]\nname = \"s\"\nscenario = \"base.toml\"\nmaster_seed = 1\n"
+                                                   "seeds_per_cell = 1\n[factors]\ngrade_pct = [4]\n");
+  const StudySpec study = load_study(path);
+  const ScenarioSpec s = scenario_for(study, plan_runs(study).front());
+  CHECK(s.road_profile.name.empty());
+  std::ostringstream text;
+  write_resolved_scenario(text, s);
+  CHECK_THAT(text.str(), Catch::Contains("grade_pct = ") && !Catch::Contains("profile = "));
+  CHECK(load_scenario(dir.write("resolved.toml", text.str())).road_grade_rad == std::vector<double>{grade_pct_to_rad(4.0)});
+}
+
 TEST_CASE("the resolved scenario writes numbers as a person would", "[scenarios]") {
   // Shortest decimals that read back exactly: 1.8 km/h, not 1.7999999999999998.
   const ScenarioSpec a = load_scenario(test::library_dir() + "/truck_udds_hdv.toml");
