@@ -244,13 +244,6 @@ TrailerParams read_trailer(TomlTable& t) {
   return p;
 }
 
-// A number in (0, hi]: a length that must not be zero.
-double positive_number(TomlTable& t, const std::string& key, double hi, const std::string& unit) {
-  const double value = t.number(key, 0.0, hi, unit);
-  if (value == 0.0) throw InputError(t.where(key), "0 is outside " + Interval::open_closed(0.0, hi).str() + " " + unit);
-  return value;
-}
-
 // road.profile = "steps": distance_m from 0, kMinStepSpacing_m apart at least, and a grade_pct each.
 GradeProfile read_steps_profile(TomlTable& t, RoadProfileSpec& spec) {
   const std::vector<double> distance = t.numbers("distance_m", 0.0, kMaxProfileDistance_m, "m");
@@ -285,9 +278,9 @@ GradeProfile read_sinusoid_profile(TomlTable& t, RoadProfileSpec& spec) {
                                                    format_number(max - std::abs(p.mean_grade_pct)) + "] %: |mean_grade_pct| + amplitude_pct must stay within " +
                                                    format_number(max) + " %");
   }
-  p.wavelength_m = positive_number(t, "wavelength_m", kMaxProfileDistance_m, "m");
+  p.wavelength_m = t.positive_number("wavelength_m", kMaxProfileDistance_m, "m");
   const double longest = std::min(kMaxProfileDistance_m, kMaxSinusoidWavelengths * p.wavelength_m);
-  p.length_m = positive_number(t, "length_m", kMaxProfileDistance_m, "m");
+  p.length_m = t.positive_number("length_m", kMaxProfileDistance_m, "m");
   if (p.length_m > longest) {
     throw InputError(t.where("length_m"), format_number(p.length_m) + " is outside (0, " + format_number(longest) + "] m: at most " +
                                               format_number(kMaxSinusoidWavelengths) + " wavelengths");

@@ -92,16 +92,21 @@ const toml::node& TomlTable::require(const std::string& key) {
 }
 
 double TomlTable::as_number(const toml::node& node, const std::string& key, double lo, double hi,
-                            const std::string& unit) const {
+                            const std::string& unit, bool lo_open) const {
   std::optional<double> value;
   if (const auto* f = node.as_floating_point()) value = f->get();
   if (const auto* i = node.as_integer()) value = static_cast<double>(i->get());
   const SourceLocation at = location_of(node, file_, path_of(key));
-  if (!value) throw InputError(at, "expected a number in " + range_text(lo, hi, unit) + ", found " + type_name(node));
-  if (!(std::isfinite(*value) && *value >= lo && *value <= hi)) {
-    throw InputError(at, format_number(*value) + " is outside " + range_text(lo, hi, unit));
+  const std::string range = lo_open ? "(" + range_text(lo, hi, unit).substr(1) : range_text(lo, hi, unit);
+  if (!value) throw InputError(at, "expected a number in " + range + ", found " + type_name(node));
+  if (!(std::isfinite(*value) && (lo_open ? *value > lo : *value >= lo) && *value <= hi)) {
+    throw InputError(at, format_number(*value) + " is outside " + range);
   }
   return *value;
+}
+
+double TomlTable::positive_number(const std::string& key, double hi, const std::string& unit) {
+  return as_number(require(key), key, 0.0, hi, unit, /* lo_open = */ true);
 }
 
 double TomlTable::number(const std::string& key, double lo, double hi, const std::string& unit) {

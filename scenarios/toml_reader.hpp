@@ -31,6 +31,8 @@ class TomlTable {
   double number(const std::string& key, double lo, double hi, const std::string& unit);
   /// An optional number; `fallback` when absent.
   double number_or(const std::string& key, double fallback, double lo, double hi, const std::string& unit);
+  /// A required number in (0, hi]: a length or period that must not be zero.
+  double positive_number(const std::string& key, double hi, const std::string& unit);
   /// A required integer in [lo, hi].
   long long integer(const std::string& key, long long lo, long long hi);
   /// An optional integer.
@@ -67,7 +69,8 @@ class TomlTable {
  private:
   const toml::node& require(const std::string& key);
   const toml::node* lookup(const std::string& key);
-  double as_number(const toml::node& node, const std::string& key, double lo, double hi, const std::string& unit) const;
+  double as_number(const toml::node& node, const std::string& key, double lo, double hi, const std::string& unit,
+                   bool lo_open = false) const;
 
   const toml::table* table_;
   std::string file_;

@@ -59,6 +59,16 @@ def cycle(text):
     return {"cycle.csv": text}
 
 
+def road(keys, files=None):
+    """The scenario's [road] replaced by `keys` (a profile), with extra files beside it (an elevation file)."""
+    return {"scenario.toml": sub(SCENARIO, r"^grade_pct = 2.0", keys), **(files or {})}
+
+
+def elevation(text, smoothing=""):
+    """A road from the elevation file road.csv holding `text`."""
+    return road('profile = "elevation_csv"\nfile = "road.csv"' + smoothing, {"road.csv": text})
+
+
 def study(pattern, replacement):
     return {"study.toml": sub(STUDY, pattern, replacement)}
 
@@ -218,6 +228,34 @@ CASES = [
     ("a driven axle as a string", vehicle(r"^driven = true", 'driven = "yes"'), RUN, V + r"key 'vehicle\.axles\[1\]\.driven': expected true or false, found a string"),
     ("axles on a tracked vehicle", shipped_vehicle("tracked_31t", r"^\[vehicle\.engine\]", "[[vehicle.axles]]\nposition_m = 1.0\n\n[vehicle.engine]"), RUN, V + r"key 'vehicle\.axles': a tracked vehicle gives its road-wheel stations as \[\[vehicle\.tracks\.road_wheels\]\]"),
     ("unsprung heavier than the vehicle", vehicle(r"^unsprung_mass_kg = 600 ", "unsprung_mass_kg = 9000 "), RUN, V + r"key 'vehicle\.axles': .*the unsprung masses \(10000 kg\) leave no sprung body"),
+    # --- road profiles: the keys, then the elevation file
+    ("unknown road profile", road('profile = "bumpy"'), RUN, S + r"key 'road\.profile': unknown road profile 'bumpy'; known profiles: steps, sinusoid, elevation_csv"),
+    ("road profile as a number", road('profile = 3'), RUN, S + r"key 'road\.profile': expected a string"),
+    ("steps without grades", road('profile = "steps"\ndistance_m = [0, 500]'), RUN, S + r"key 'road': missing key 'road\.grade_pct'"),
+    ("steps not increasing", road('profile = "steps"\ndistance_m = [0, 500, 400]\ngrade_pct = [0, 1, 2]'), RUN, S + r"key 'road\.distance_m': values must increase strictly \(entry 2\)"),
+    ("steps not from 0 m", road('profile = "steps"\ndistance_m = [10, 500]\ngrade_pct = [0, 1]'), RUN, S + r"key 'road\.distance_m': starts at 10 m; steps start at the road's start, 0 m"),
+    ("steps closer than 2 m", road('profile = "steps"\ndistance_m = [0, 100, 101.5]\ngrade_pct = [0, 1, 2]'), RUN, S + r"key 'road\.distance_m': entries 1 and 2 are 1\.5 m apart; steps lie at least 2 m apart"),
+    ("step grade beyond 40 %", road('profile = "steps"\ndistance_m = [0, 500]\ngrade_pct = [0, -41]'), RUN, S + r"key 'road\.grade_pct\[1\]': -41 is outside \[-40, 40\] %"),
+    ("step grade NaN", road('profile = "steps"\ndistance_m = [0, 500]\ngrade_pct = [nan, 1]'), RUN, S + r"key 'road\.grade_pct\[0\]': nan is outside \[-40, 40\] %"),
+    ("steps and grade sizes differ", road('profile = "steps"\ndistance_m = [0, 500]\ngrade_pct = [0, 1, 2]'), RUN, S + r"key 'road\.grade_pct': has 3 entries; expected as many as 'road\.distance_m' \(2\)"),
+    ("sinusoid without a wavelength", road('profile = "sinusoid"\nmean_grade_pct = 0\namplitude_pct = 2\nlength_m = 1000'), RUN, S + r"key 'road': missing key 'road\.wavelength_m'"),
+    ("sinusoid of wavelength 0", road('profile = "sinusoid"\nmean_grade_pct = 0\namplitude_pct = 2\nwavelength_m = 0\nlength_m = 1000'), RUN, S + r"key 'road\.wavelength_m': 0 is outside \(0, 100000000\] m"),
+    ("sinusoid of negative wavelength", road('profile = "sinusoid"\nmean_grade_pct = 0\namplitude_pct = 2\nwavelength_m = -5\nlength_m = 1000'), RUN, S + r"key 'road\.wavelength_m': -5 is outside \(0, 100000000\] m"),
+    ("sinusoid of length 0", road('profile = "sinusoid"\nmean_grade_pct = 0\namplitude_pct = 2\nwavelength_m = 100\nlength_m = 0'), RUN, S + r"key 'road\.length_m': 0 is outside \(0, 100000000\] m"),
+    ("sinusoid past 40 %", road('profile = "sinusoid"\nmean_grade_pct = -30\namplitude_pct = 15\nwavelength_m = 100\nlength_m = 1000'), RUN, S + r"key 'road\.amplitude_pct': 15 is outside \[0, 10\] %: \|mean_grade_pct\| \+ amplitude_pct must stay within 40 %"),
+    ("sinusoid of NaN mean", road('profile = "sinusoid"\nmean_grade_pct = nan\namplitude_pct = 1\nwavelength_m = 100\nlength_m = 1000'), RUN, S + r"key 'road\.mean_grade_pct': nan is outside \[-40, 40\] %"),
+    ("sinusoid of too many waves", road('profile = "sinusoid"\nmean_grade_pct = 0\namplitude_pct = 1\nwavelength_m = 1\nlength_m = 20000'), RUN, S + r"key 'road\.length_m': 20000 is outside \(0, 10000\] m: at most 10000 wavelengths"),
+    ("sinusoid with a table key", road('profile = "sinusoid"\nmean_grade_pct = 0\namplitude_pct = 1\nwavelength_m = 100\nlength_m = 1000\ngrade_pct = 2'), RUN, S + r"key 'road\.grade_pct': unknown key"),
+    ("elevation file missing", road('profile = "elevation_csv"\nfile = "none.csv"'), RUN, S + r"key 'road\.file': cannot open the road elevation file '.*none\.csv' \(paths are relative to the file that names them\)"),
+    ("elevation file empty", elevation(""), RUN, r"road\.csv: the road elevation file is empty"),
+    ("elevation file header only", elevation("distance_m,elevation_m\n"), RUN, r"road\.csv:1: a road elevation needs at least two rows"),
+    ("elevation file wrong header", elevation("s,z\n0,1\n10,1\n"), RUN, r"road\.csv:1:1: expected the header 'distance_m,elevation_m', found 's,z'"),
+    ("elevation distance not increasing", elevation("distance_m,elevation_m\n0,1\n10,1\n5,1\n"), RUN, r"road\.csv:4:1: distance_m = 5 does not increase \(the row before has 10\)"),
+    ("elevation not from 0 m", elevation("distance_m,elevation_m\n3,1\n10,1\n"), RUN, r"road\.csv:2:1: distance_m = 3 in the first row; a road starts at distance_m = 0"),
+    ("elevation NaN", elevation("distance_m,elevation_m\n0,1\n10,nan\n"), RUN, r"road\.csv:3:4: elevation_m = nan is outside \[-1000, 10000\] m"),
+    ("elevation too steep", elevation("distance_m,elevation_m\n0,0\n100,0\n200,30\n300,80\n400,80\n", "\nsmoothing_m = 0"), RUN,
+     r"road\.csv:5:1: the elevation changes by 50 m over the 100 m from distance_m = 200 \(line 4\), after smoothing over 0 m: a grade of 57\.7.* %, outside \[-40, 40\] %"),
+    ("elevation smoothing negative", elevation("distance_m,elevation_m\n0,1\n10,1\n", "\nsmoothing_m = -1"), RUN, S + r"key 'road\.smoothing_m': -1 is outside \[0, 100000\] m"),
     ("road start beyond 85 deg of latitude", scenario(r"^grade_pct = 2.0", "grade_pct = 2.0\nstart_latitude_deg = 86"), RUN, S + r"key 'road\.start_latitude_deg': 86 is outside \[-85, 85\] deg"),
     ("road start longitude beyond 180 deg", scenario(r"^grade_pct = 2.0", "grade_pct = 2.0\nstart_longitude_deg = -180.5"), RUN, S + r"key 'road\.start_longitude_deg': -180\.5 is outside \[-180, 180\] deg"),
     ("road heading of 360 deg", scenario(r"^grade_pct = 2.0", "grade_pct = 2.0\nheading_deg = 360"), RUN, S + r"key 'road\.heading_deg': 360 is outside \[0, 360\) deg; a heading of north is 0"),
