@@ -14,8 +14,8 @@ namespace wb {
 namespace {
 
 constexpr double kDefaultTracePeriodS = 0.1;  // the trace period a scenario gets unless it says otherwise
-constexpr double kDeclutchOverIdle = 1.15;
-constexpr double kDefaultElevationSmoothingM = 50.0;  // road.smoothing_m of an elevation file: about a truck's length, several samples    // a manual driver's clutch goes down at 15 % above idle, braking in first
+constexpr double kDeclutchOverIdle = 1.15;    // a manual driver's clutch goes down at 15 % above idle, braking in first
+constexpr double kDefaultElevationSmoothingM = 50.0;  // road.smoothing_m: several rows of a 10 m terrain model, a few truck lengths
 
 // x is a whole multiple of step, up to rounding.
 bool is_multiple(double x, double step) {
