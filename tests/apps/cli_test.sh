@@ -43,6 +43,13 @@ sed "s#\"vehicles/#\"$lib/vehicles/#; s#\"cycles/#\"$lib/cycles/#; s/^grade_pct 
   "$lib/truck_udds_hdv.toml" | sed 's/^seed = 1/seed = 1\nduration_s = 400/' > "$work/sine.toml"
 expect_exit 0 "run on a sinusoid road" "$wb" run "$work/sine.toml" -o "$work/sine"
 check_rerun "sinusoid road" "$work/sine"
+# Passengers boarding and leaving (payload events), each at its stop, re-run from the resolved scenario.
+sed "s#\"vehicles/#\"$lib/vehicles/#; s#\"cycles/#\"$lib/cycles/#" "$lib/shuttle_ocbc_passengers.toml" |
+  sed 's/^seed = 1/seed = 1\nduration_s = 500/' > "$work/passengers.toml"
+expect_exit 0 "run with payload events" "$wb" run "$work/passengers.toml" -o "$work/passengers"
+check_rerun "payload events" "$work/passengers"
+[ "$(grep -c '"stop": ' "$work/passengers/metrics.json")" -eq 3 ] || fail "payload events: metrics.json lacks the three events"
+grep -q '"t_s": null' "$work/passengers/metrics.json" && fail "payload events: an event did not happen"
 
 expect_exit 0 "bench" "$wb" bench --repeat 1
 grep -q "real-time factor" "$work/out.txt" || fail "bench prints no real-time factor"
