@@ -39,6 +39,27 @@ TEST_CASE("the shipped UDDS-HDV cycle loads with its published duration and dist
   CHECK(cycle.speed_mps(2000.0) == cycle.speed_mps(1060.0));  // held past the end
 }
 
+TEST_CASE("the VECTO missions' cycles load with the duration, distance, top speed and stops of their provenance",
+          "[drive_cycle]") {
+  const struct {
+    const char* file;
+    double duration_s, distance_km, vmax_kmh;
+    std::size_t stops;
+  } cycles[] = {{"vecto_longhaul_40t", 5463.0, 108.22, 85.0, 6},
+                {"vecto_regional_delivery_40t", 1613.0, 25.84, 85.0, 5},
+                {"vecto_urban_delivery_18t", 3282.0, 27.82, 85.0, 27},
+                {"vecto_urban_bus_13m", 8130.0, 39.55, 68.1, 119}};
+  for (const auto& c : cycles) {
+    INFO(c.file);
+    const DriveCycle cycle = DriveCycle::load_csv(std::string(WB_CYCLES_DIR) + "/" + c.file + ".csv");
+    CHECK(cycle.duration_s() == c.duration_s);
+    CHECK(cycle.distance_m(cycle.duration_s()) == Approx(1000.0 * c.distance_km).margin(5.0));  // the figures are rounded to 10 m
+    const std::vector<double>& v = cycle.table().y();
+    CHECK(*std::max_element(v.begin(), v.end()) / kKmhToMps == Approx(c.vmax_kmh).margin(1e-9));
+    CHECK(cycle.stops().size() == c.stops);
+  }
+}
+
 TEST_CASE("a cycle converts km/h to m/s and interpolates", "[drive_cycle]") {
   ScratchDir dir;
   const DriveCycle cycle =
