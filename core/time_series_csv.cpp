@@ -85,4 +85,15 @@ std::vector<TimeSeriesRow> TimeSeriesCsv::parse(std::string_view rest, const std
   return rows;
 }
 
+TimeSeriesColumns TimeSeriesCsv::columns(const std::vector<TimeSeriesRow>& rows, double (*convert)(double)) {
+  TimeSeriesColumns c;
+  c.t.reserve(rows.size());
+  c.value.reserve(rows.size());
+  for (const TimeSeriesRow& row : rows) {
+    c.t.push_back(row.t_s);
+    c.value.push_back(convert ? convert(row.value) : row.value);
+  }
+  return c;
+}
+
 }  // namespace wb

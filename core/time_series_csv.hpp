@@ -24,6 +24,12 @@ struct TimeSeriesRow {
   int value_column = 0;   ///< 1-based column where the second field starts
 };
 
+/// A time series as two columns: the times (or distances) and the values, converted.
+struct TimeSeriesColumns {
+  std::vector<double> t;      ///< the first field of each row
+  std::vector<double> value;  ///< the second, through the reader's conversion (to SI)
+};
+
 /// A two-column CSV time series format: its header and what a file of it is called in messages.
 class TimeSeriesCsv {
  public:
@@ -42,6 +48,8 @@ class TimeSeriesCsv {
   /// strictly, an empty file or fewer than min_rows rows.
   std::vector<TimeSeriesRow> parse(std::string_view text, const std::string& path, const RowCheck& check) const;
 
+  /// The rows as columns, each value through `convert` (a unit's conversion; none by default).
+  static TimeSeriesColumns columns(const std::vector<TimeSeriesRow>& rows, double (*convert)(double) = nullptr);
   /// Throws the InputError "path:line:column: what".
   [[noreturn]] static void fail(const std::string& path, int line, int column, const std::string& what);
 

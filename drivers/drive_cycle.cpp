@@ -44,15 +44,8 @@ DriveCycle DriveCycle::parse_csv(std::string text, const std::string& path) {
       TimeSeriesCsv::fail(path, row.line, 1, "t_s = " + format_number(row.t_s) + " is outside [0, " + format_number(kMaxDurationS) + "]");
     }
   };
-  const std::vector<TimeSeriesRow> rows = cycle_format().parse(text, path, check);
-  std::vector<double> t, v;
-  t.reserve(rows.size());
-  v.reserve(rows.size());
-  for (const TimeSeriesRow& row : rows) {
-    t.push_back(row.t_s);
-    v.push_back(row.value * kKmhToMps);
-  }
-  return DriveCycle(stem(path), LinearTable(std::move(t), std::move(v)), std::move(text));
+  TimeSeriesColumns c = TimeSeriesCsv::columns(cycle_format().parse(text, path, check), [](double kmh) { return kmh * kKmhToMps; });
+  return DriveCycle(stem(path), LinearTable(std::move(c.t), std::move(c.value)), std::move(text));
 }
 
 std::vector<CycleStop> DriveCycle::stops() const {

@@ -121,13 +121,9 @@ GradeProfile parse_elevation_profile(std::string_view text, const std::string& p
     }
   };
   const std::vector<TimeSeriesRow> rows = elevation_format().parse(text, path, check);
-  std::vector<double> s, y;
-  s.reserve(rows.size());
-  y.reserve(rows.size());
-  for (const TimeSeriesRow& row : rows) {
-    s.push_back(row.t_s);
-    y.push_back(row.value);
-  }
+  const TimeSeriesColumns columns = TimeSeriesCsv::columns(rows);
+  const std::vector<double>& s = columns.t;
+  const std::vector<double>& y = columns.value;
   const std::vector<double> y_smooth = smoothed(s, y, smoothing_m);
   GradeProfile p;
   std::size_t steepest = 0;

@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "core/parameter_check.hpp"
 #include "core/time_series_csv.hpp"
+#include "road_profiles/road.hpp"
 
 namespace wb {
 namespace {
@@ -45,15 +46,8 @@ GradeReference GradeReference::parse(std::istream& in, const std::string& path) 
                               format_number(kMaxGradePct) + "]");
     }
   };
-  const std::vector<TimeSeriesRow> rows = reference_format().parse(text, path, check);
-  std::vector<double> t, grade;
-  t.reserve(rows.size());
-  grade.reserve(rows.size());
-  for (const TimeSeriesRow& row : rows) {
-    t.push_back(row.t_s);
-    grade.push_back(std::atan(row.value / 100.0));
-  }
-  return GradeReference(path, std::move(t), std::move(grade));
+  TimeSeriesColumns c = TimeSeriesCsv::columns(reference_format().parse(text, path, check), grade_pct_to_rad);
+  return GradeReference(path, std::move(c.t), std::move(c.value));
 }
 
 double GradeReference::grade_rad_at(double t_s) const {
