@@ -165,7 +165,8 @@ LongitudinalPlant::Evaluation LongitudinalPlant::evaluate(const double* y, Energ
   e.mass_kg = body.mass_kg + (trailer && !trailer_dynamic ? trailer->mass_kg : 0.0);
   e.rolling_n = running_gear_->resistance_coefficient(v, surface) * body.mass_kg * kGravity * cos_g;
   e.grade_n = e.mass_kg * kGravity * sin_g;
-  e.aero_n = 0.5 * body.air_density_kgpm3 * body.drag_area_m2 * v * std::abs(v);
+  const double air_mps = v + road_.headwind_mps(s);  // the air's speed against the vehicle
+  e.aero_n = 0.5 * body.air_density_kgpm3 * body.drag_area_m2 * air_mps * std::abs(air_mps);
   double trailer_v = v;
   if (trailer) {
     if (trailer_dynamic) trailer_v = y[L.trailer_v];

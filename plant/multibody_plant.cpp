@@ -565,7 +565,8 @@ MultibodyPlant::Evaluation MultibodyPlant::evaluate(const double* y, EnergyLedge
   e.hold_n = e.friction_n + hold_rolling;
 
   // Air drag at the powered body's centre of mass, against its speed along the road.
-  const double aero = 0.5 * params_.body.air_density_kgpm3 * params_.body.drag_area_m2 * e.speed * std::abs(e.speed);
+  const double air_mps = e.speed + road_.road().headwind_mps(e.distance);  // the air's speed against the vehicle
+  const double aero = 0.5 * params_.body.air_density_kgpm3 * params_.body.drag_area_m2 * air_mps * std::abs(air_mps);
   apply(0, body.p, -aero * tangent, -1, {});
 
   // The trailer on the fifth wheel: play and stiffness along the tractor's axis, the plate across it.

@@ -1,8 +1,10 @@
 #include "road_profiles/road.hpp"
 
 #include <cmath>
+#include <string>
 
 #include "core/parameter_check.hpp"
+#include "core/units.hpp"
 
 namespace wb {
 
@@ -25,6 +27,33 @@ Road Road::with_place(const RoadPlace& place) const {
   Road placed = *this;
   placed.place_ = place;
   return placed;
+}
+
+double Wind::headwind_at(double distance_m) const {
+  double w = headwind_mps;
+  for (const Gust& g : gusts) {
+    const double x = (distance_m - g.distance_m) / g.length_m;
+    if (x > 0.0 && x < 1.0) w += 0.5 * g.amplitude_mps * (1.0 - std::cos(2.0 * kPi * x));
+  }
+  return w;
+}
+
+void Wind::validate() const {
+  constexpr double kMaxWindMps = 40.0;
+  require_in("road.headwind_mps", headwind_mps, Interval::closed(-kMaxWindMps, kMaxWindMps));
+  for (std::size_t i = 0; i < gusts.size(); ++i) {
+    const std::string where = "road.gusts[" + std::to_string(i) + "].";
+    require_in(where + "distance_m", gusts[i].distance_m, Interval::closed(0.0, 1e8));
+    require_in(where + "length_m", gusts[i].length_m, Interval::open_closed(0.0, 1e5));
+    require_in(where + "amplitude_mps", gusts[i].amplitude_mps, Interval::closed(-kMaxWindMps, kMaxWindMps));
+  }
+}
+
+Road Road::with_wind(const Wind& wind) const {
+  wind.validate();
+  Road blown = *this;
+  blown.wind_ = wind;
+  return blown;
 }
 
 double grade_pct_to_rad(double grade_pct) { return std::atan(grade_pct / 100.0); }

@@ -24,6 +24,27 @@ struct RoadPlace {
   void validate() const;
 };
 
+/// A gust: a "1 − cos" bump of headwind over a stretch of road, the shape of the discrete gust
+/// of aircraft loads (rising from 0 to its amplitude at the middle and back).
+struct Gust {
+  double distance_m = 0.0;     ///< where it starts [m], ≥ 0
+  double length_m = 0.0;       ///< how long a stretch it blows over [m], > 0
+  double amplitude_mps = 0.0;  ///< its peak headwind [m/s], negative for a tailwind gust
+};
+
+/// The wind along the road as the vehicle meets it: the component against its direction of
+/// travel (headwind positive), steady plus gusts, w(s) = w_0 + Σ A_i/2·(1 − cos(2π(s − s_i)/L_i))
+/// on each gust's stretch. The air's speed relative to the vehicle is v + w(s).
+struct Wind {
+  double headwind_mps = 0.0;  ///< the steady part w_0 [m/s], negative for a tailwind
+  std::vector<Gust> gusts;    ///< on top of it
+  /// w(s) [m/s].
+  double headwind_at(double distance_m) const;
+  /// Throws InputError naming the field, its value and its range (|w| ≤ 40 m/s, a gale force 12's
+  /// upper end with margin; gust lengths > 0, starts ≥ 0).
+  void validate() const;
+};
+
 /// A road: grade against distance, piecewise linear between breakpoints, constant past the ends;
 /// one surface all along (asphalt unless it says otherwise).
 class Road {
@@ -44,12 +65,17 @@ class Road {
   const RoadPlace& place() const { return place_; }
   /// The same road placed at `place` (validated).
   Road with_place(const RoadPlace& place) const;
+  /// The headwind at distance s [m/s] (Wind::headwind_at).
+  double headwind_mps(double distance_m) const { return wind_.gusts.empty() ? wind_.headwind_mps : wind_.headwind_at(distance_m); }
+  /// The same road with `wind` blowing along it (validated).
+  Road with_wind(const Wind& wind) const;
 
  private:
   Road(LinearTable grade, Surface surface) : grade_(std::move(grade)), surface_(std::move(surface)) {}
   LinearTable grade_;
   Surface surface_;
   RoadPlace place_;
+  Wind wind_;
 };
 
 /// Grade angle [rad] of a grade in percent (rise over run × 100).

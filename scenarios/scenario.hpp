@@ -97,6 +97,7 @@ struct ScenarioSpec {
                                         ///< whoever replaces the breakpoints clears it
   std::string road_surface = "asphalt"; ///< the road's surface (road_profiles/surface.hpp)
   RoadPlace road_place;                 ///< where the road lies on the earth (its start and heading)
+  Wind road_wind;                       ///< the wind along it
   std::string cycle_path;             ///< drive cycle CSV, as resolved (absolute or relative to the cwd)
   std::shared_ptr<const DriveCycle> cycle;  ///< the cycle, read once and shared by every run of a study
   SpeedProfileDriverParams driver;    ///< driver habits; mass and beliefs are filled from the vehicle

@@ -303,6 +303,12 @@ void write_resolved_scenario(std::ostream& out, const ScenarioSpec& s) {
   road.insert("start_latitude_deg", s.road_place.start_latitude_deg);
   road.insert("start_longitude_deg", s.road_place.start_longitude_deg);
   road.insert("heading_deg", s.road_place.heading_deg);
+  road.insert("headwind_mps", s.road_wind.headwind_mps);
+  toml::array gusts;
+  for (const Gust& g : s.road_wind.gusts) {
+    gusts.push_back(toml::table{{"distance_m", g.distance_m}, {"length_m", g.length_m}, {"amplitude_mps", g.amplitude_mps}});
+  }
+  if (!gusts.empty()) road.insert("gusts", std::move(gusts));
   toml::array estimators;
   for (const EstimatorSpec& e : s.estimators) {
     toml::table t{{"type", e.type}, {"name", e.name}};

@@ -39,7 +39,7 @@ check_rerun "odd grade and tick" "$work/odd"
 # A road from an elevation file (its path written absolute) and a sinusoid road, re-run from their keys.
 expect_exit 0 "run on an elevation-file road" "$wb" run "$lib/truck_rolling_road.toml" -o "$work/rolling"
 check_rerun "elevation-file road" "$work/rolling"
-sed "s#\"vehicles/#\"$lib/vehicles/#; s#\"cycles/#\"$lib/cycles/#; s/^grade_pct = 2.0/profile = \"sinusoid\"\nmean_grade_pct = 0.7\namplitude_pct = 1.9\nwavelength_m = 910\nlength_m = 7000\nphase_deg = 33.3/" \
+sed "s#\"vehicles/#\"$lib/vehicles/#; s#\"cycles/#\"$lib/cycles/#; s/^grade_pct = 2.0/profile = \"sinusoid\"\nmean_grade_pct = 0.7\namplitude_pct = 1.9\nwavelength_m = 910\nlength_m = 7000\nphase_deg = 33.3\nheadwind_mps = 4.3\n[[road.gusts]]\ndistance_m = 1200\nlength_m = 130\namplitude_mps = 7.7/" \
   "$lib/truck_udds_hdv.toml" | sed 's/^seed = 1/seed = 1\nduration_s = 400/' > "$work/sine.toml"
 expect_exit 0 "run on a sinusoid road" "$wb" run "$work/sine.toml" -o "$work/sine"
 check_rerun "sinusoid road" "$work/sine"

@@ -50,6 +50,40 @@ TEST_CASE("coast-down in neutral on a flat road follows m·dv/dt = -(F0 + c·v²
   CHECK(plant.truth().distance_m == Approx(distance).epsilon(1e-3));
 }
 
+TEST_CASE("coast-down into a steady headwind w follows m·du/dt = -(F0 + c·u²) in the airspeed u = v + w", "[plant]") {
+  const VehicleParams p = test::truck_params();
+  Wind wind;
+  wind.headwind_mps = 6.0;
+  const Road road = Road::constant_grade(0.0).with_wind(wind);
+  LongitudinalPlant plant(p, road);
+  const double v0 = 25.0, u0 = v0 + wind.headwind_mps;
+  plant.reset(0.0, 0.0, v0);
+  const double m = p.body.mass_kg + test::wheels_of(p).inertia_kgm2 / (test::wheels_of(p).radius_m * test::wheels_of(p).radius_m);
+  const double f0 = test::wheels_of(p).rolling_resistance_coeff * p.body.mass_kg * kGravity;
+  const double c = 0.5 * p.body.air_density_kgpm3 * p.body.drag_area_m2;
+  const double k = std::sqrt(f0 * c) / m;
+  const double phase0 = std::atan(u0 * std::sqrt(c / f0));
+  for (int second = 1; second <= 60; ++second) {
+    plant.advance(neutral_coast(), second);
+    CAPTURE(second);
+    REQUIRE(plant.truth().speed_mps == Approx(std::sqrt(f0 / c) * std::tan(phase0 - k * second) - wind.headwind_mps).epsilon(1e-3));
+  }
+}
+
+TEST_CASE("a gust is a 1 - cos bump of headwind over its stretch, on top of the steady wind", "[plant]") {
+  Wind wind;
+  wind.headwind_mps = -2.0;  // a tailwind
+  wind.gusts = {{100.0, 50.0, 10.0}};
+  CHECK(wind.headwind_at(99.0) == -2.0);
+  CHECK(wind.headwind_at(100.0) == -2.0);
+  CHECK(wind.headwind_at(112.5) == Approx(-2.0 + 5.0 * (1.0 - std::cos(kPi / 2.0))));
+  CHECK(wind.headwind_at(125.0) == Approx(8.0));
+  CHECK(wind.headwind_at(150.0) == Approx(-2.0));
+  CHECK(Road::constant_grade(0.0).with_wind(wind).headwind_mps(125.0) == Approx(8.0));
+  wind.gusts[0].length_m = 0.0;
+  CHECK_THROWS_WITH(Road::constant_grade(0.0).with_wind(wind), Catch::Contains("road.gusts[0].length_m"));
+}
+
 TEST_CASE("constant tractive force on a constant grade: acceleration from the force balance with reflected inertia",
           "[plant]") {
   VehicleParams p = test::truck_params();

@@ -282,22 +282,26 @@ TEST_CASE("multibody: coasting uphill decelerates by g·(sin θ + C_r·cos θ) p
   const ScenarioSpec s = shipped("truck_udds_hdv");
   const VehicleParams p = true_vehicle(s);
   const double grade = grade_pct_to_rad(5.0);
-  const Road road = Road::constant_grade(grade);
-  MultibodyPlant plant(p, road, multibody());
-  plant.reset(0.0, 0.0, 20.0);
-  hold(plant, Controls{}, 1.0, 0.01);  // the tyres settle into their rolling slip
-  const TruthSample a = plant.truth();
-  hold(plant, Controls{}, 3.0, 0.01);
-  const TruthSample b = plant.truth();
-  const double measured = (b.speed_mps - a.speed_mps) / (b.t_s - a.t_s);
-  const WheelsParams& w = std::get<WheelsParams>(p.running_gear);
-  const double v = 0.5 * (a.speed_mps + b.speed_mps);
-  const double resist = p.body.mass_kg * kGravity * (std::sin(grade) + (w.rolling_resistance_coeff + w.rolling_resistance_per_mps * v) * std::cos(grade)) +
-                        0.5 * p.body.air_density_kgpm3 * p.body.drag_area_m2 * v * v;
-  const double expected = -resist / (p.body.mass_kg + w.inertia_kgm2 / (w.radius_m * w.radius_m));
-  CAPTURE(measured, expected);
-  CHECK(measured < 0.0);  // never faster uphill
-  CHECK(measured == Approx(expected).epsilon(0.01));
+  for (const double headwind_mps : {0.0, 8.0}) {  // the drag of the airspeed v + w
+    Wind wind;
+    wind.headwind_mps = headwind_mps;
+    const Road road = Road::constant_grade(grade).with_wind(wind);
+    MultibodyPlant plant(p, road, multibody());
+    plant.reset(0.0, 0.0, 20.0);
+    hold(plant, Controls{}, 1.0, 0.01);  // the tyres settle into their rolling slip
+    const TruthSample a = plant.truth();
+    hold(plant, Controls{}, 3.0, 0.01);
+    const TruthSample b = plant.truth();
+    const double measured = (b.speed_mps - a.speed_mps) / (b.t_s - a.t_s);
+    const WheelsParams& w = std::get<WheelsParams>(p.running_gear);
+    const double v = 0.5 * (a.speed_mps + b.speed_mps);
+    const double resist = p.body.mass_kg * kGravity * (std::sin(grade) + (w.rolling_resistance_coeff + w.rolling_resistance_per_mps * v) * std::cos(grade)) +
+                          0.5 * p.body.air_density_kgpm3 * p.body.drag_area_m2 * (v + headwind_mps) * (v + headwind_mps);
+    const double expected = -resist / (p.body.mass_kg + w.inertia_kgm2 / (w.radius_m * w.radius_m));
+    CAPTURE(headwind_mps, measured, expected);
+    CHECK(measured < 0.0);  // never faster uphill
+    CHECK(measured == Approx(expected).epsilon(0.01));
+  }
 }
 
 TEST_CASE("multibody: every vehicle's energy balances within 0.5 % over a drive with shifts, braking and hills",
