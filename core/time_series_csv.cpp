@@ -73,7 +73,8 @@ std::vector<TimeSeriesRow> TimeSeriesCsv::parse(std::string_view rest, const std
     check(row, rows);
     if (!rows.empty() && !(row.t_s > rows.back().t_s)) {
       fail(path, line_number, 1,
-           "t_s = " + format_number(row.t_s) + " does not increase (the row before has " + format_number(rows.back().t_s) + ")");
+           header_.substr(0, header_.find(',')) + " = " + format_number(row.t_s) + " does not increase (the row before has " +
+               format_number(rows.back().t_s) + ")");
     }
     rows.push_back(row);
   }

@@ -1,10 +1,12 @@
 #pragma once
 /// @file
-/// The reader both CSV time series of weighbridge share: a drive cycle (`t_s,speed_kmh`,
-/// drivers/drive_cycle.hpp) and a replay's grade reference (`t_s,grade_pct`,
-/// scenarios/grade_reference.hpp). It knows the common format; each file kind adds its own ranges.
+/// The reader the CSV series of weighbridge share: a drive cycle (`t_s,speed_kmh`,
+/// drivers/drive_cycle.hpp), a replay's grade reference (`t_s,grade_pct`,
+/// scenarios/grade_reference.hpp) and a road's elevation (`distance_m,elevation_m`,
+/// road_profiles/road_profiles.hpp). It knows the common format; each file kind adds its own ranges.
 ///
-/// Format: a header line, then one row `t_s,VALUE` per line, two numbers, times strictly increasing.
+/// Format: a header line, then one row `t_s,VALUE` per line, two numbers, times strictly increasing
+/// (messages name the first column as the header does: `t_s`, or `distance_m` for a road's series).
 /// A UTF-8 byte-order mark before the header, CRLF line ends, blank lines and spaces around a number
 /// are accepted. Every refusal is an InputError "path:line:column: ..." quoting the line with
 /// non-printable bytes escaped.

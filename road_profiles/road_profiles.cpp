@@ -110,10 +110,6 @@ GradeProfile parse_elevation_profile(std::string_view text, const std::string& p
     if (before.empty() && s != 0.0) {
       TimeSeriesCsv::fail(path, row.line, 1, "distance_m = " + format_number(s) + " in the first row; a road starts at distance_m = 0");
     }
-    if (!before.empty() && !(s > before.back().t_s)) {
-      TimeSeriesCsv::fail(path, row.line, 1,
-                          "distance_m = " + format_number(s) + " does not increase (the row before has " + format_number(before.back().t_s) + ")");
-    }
     if (!(y >= kMinElevation_m && y <= kMaxElevation_m)) {
       TimeSeriesCsv::fail(path, row.line, row.value_column,
                           "elevation_m = " + format_number(y) + " is outside [" + format_number(kMinElevation_m) + ", " +
