@@ -39,13 +39,12 @@ double Wind::headwind_at(double distance_m) const {
 }
 
 void Wind::validate() const {
-  constexpr double kMaxWindMps = 40.0;
-  require_in("road.headwind_mps", headwind_mps, Interval::closed(-kMaxWindMps, kMaxWindMps));
+  require_in("road.headwind_mps", headwind_mps, Interval::closed(-kMaxSpeedMps, kMaxSpeedMps));
   for (std::size_t i = 0; i < gusts.size(); ++i) {
     const std::string where = "road.gusts[" + std::to_string(i) + "].";
-    require_in(where + "distance_m", gusts[i].distance_m, Interval::closed(0.0, 1e8));
-    require_in(where + "length_m", gusts[i].length_m, Interval::open_closed(0.0, 1e5));
-    require_in(where + "amplitude_mps", gusts[i].amplitude_mps, Interval::closed(-kMaxWindMps, kMaxWindMps));
+    require_in(where + "distance_m", gusts[i].distance_m, Interval::closed(0.0, kMaxGustStartM));
+    require_in(where + "length_m", gusts[i].length_m, Interval::open_closed(0.0, kMaxGustLengthM));
+    require_in(where + "amplitude_mps", gusts[i].amplitude_mps, Interval::closed(-kMaxSpeedMps, kMaxSpeedMps));
   }
 }
 

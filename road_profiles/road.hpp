@@ -36,12 +36,15 @@ struct Gust {
 /// travel (headwind positive), steady plus gusts, w(s) = w_0 + Σ A_i/2·(1 − cos(2π(s − s_i)/L_i))
 /// on each gust's stretch. The air's speed relative to the vehicle is v + w(s).
 struct Wind {
+  static constexpr double kMaxSpeedMps = 40.0;     ///< |w_0|, |A| up to a gale force 12's upper end with margin [m/s]
+  static constexpr double kMaxGustStartM = 1e8;    ///< where a gust may start, at most [m]
+  static constexpr double kMaxGustLengthM = 1e5;   ///< a gust's length, at most [m]
   double headwind_mps = 0.0;  ///< the steady part w_0 [m/s], negative for a tailwind
   std::vector<Gust> gusts;    ///< on top of it
   /// w(s) [m/s].
   double headwind_at(double distance_m) const;
-  /// Throws InputError naming the field, its value and its range (|w| ≤ 40 m/s, a gale force 12's
-  /// upper end with margin; gust lengths > 0, starts ≥ 0).
+  /// Throws InputError naming the field, its value and its range (the limits above; gust lengths
+  /// > 0, starts ≥ 0).
   void validate() const;
 };
 

@@ -359,13 +359,13 @@ void read_road(TomlTable& t, ScenarioSpec& s) {
   } catch (const InputError& e) {
     throw InputError(t.where("surface"), e.what());
   }
-  s.road_wind.headwind_mps = t.number_or("headwind_mps", 0.0, -40.0, 40.0, "m/s");
+  constexpr double kWind = Wind::kMaxSpeedMps;
+  s.road_wind.headwind_mps = t.number_or("headwind_mps", 0.0, -kWind, kWind, "m/s");
   for (TomlTable& g : t.tables("gusts")) {
     Gust gust;
-    gust.distance_m = g.number("distance_m", 0.0, 1e8, "m");
-    gust.length_m = g.number("length_m", 0.0, 1e5, "m");
-    if (!(gust.length_m > 0.0)) throw InputError(g.where("length_m"), "must be above 0");
-    gust.amplitude_mps = g.number("amplitude_mps", -40.0, 40.0, "m/s");
+    gust.distance_m = g.number("distance_m", 0.0, Wind::kMaxGustStartM, "m");
+    gust.length_m = g.positive_number("length_m", Wind::kMaxGustLengthM, "m");
+    gust.amplitude_mps = g.number("amplitude_mps", -kWind, kWind, "m/s");
     g.finish();
     s.road_wind.gusts.push_back(gust);
   }

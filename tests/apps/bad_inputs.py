@@ -151,7 +151,7 @@ CASES = [
     ("weight noise beyond its range", add_to_scenario("[sensors]\ngross_combination_weight_sigma_kg = 20000\n"), RUN, S + r"key 'sensors\.gross_combination_weight_sigma_kg': 20000 is outside \[0, 10000\] kg"),
     ("relative wheel speed bias beyond its field", add_to_scenario("[sensors]\nwheel_relative_speed_bias_kmh = -8\n"), RUN, S + r"key 'sensors\.wheel_relative_speed_bias_kmh': -8 is outside \[-7, 7\] km/h"),
     ("headwind beyond a gale", scenario(r"^grade_pct = 2\.0", "grade_pct = 2.0\nheadwind_mps = 45"), RUN, S + r"key 'road\.headwind_mps': 45 is outside \[-40, 40\] m/s"),
-    ("gust of no length", scenario(r"^grade_pct = 2\.0", "grade_pct = 2.0\n[[road.gusts]]\ndistance_m = 100\nlength_m = 0\namplitude_mps = 5"), RUN, S + r"key 'road\.gusts\[0\]\.length_m': must be above 0"),
+    ("gust of no length", scenario(r"^grade_pct = 2\.0", "grade_pct = 2.0\n[[road.gusts]]\ndistance_m = 100\nlength_m = 0\namplitude_mps = 5"), RUN, S + r"key 'road\.gusts\[0\]\.length_m': 0 is outside \(0, 100000\] m"),
     ("gust without its amplitude", scenario(r"^grade_pct = 2\.0", "grade_pct = 2.0\n[[road.gusts]]\ndistance_m = 100\nlength_m = 50"), RUN, S + r"key 'road\.gusts\[0\]': missing key 'road\.gusts\[0\]\.amplitude_mps'"),
     ("study level whose payload events would unload below empty", {"scenario.toml": SCENARIO + "\n[[payload_events]]\nstop = 1\nmass_change_kg = -5000\n"}, SWEEP, r"study\.toml:\d+:\d+: key 'factors\.payload_kg': level 0 kg: after the scenario's payload_events\[0\] the payload would be -5000 kg, outside \[0, \d+\] kg"),
     ("payload event past the cycle's stops", add_to_scenario("[[payload_events]]\nstop = 99\nmass_change_kg = 500\n"), RUN, S + r"key 'payload_events\[0\]\.stop': 99 is outside \[1, \d+\]"),
