@@ -41,16 +41,12 @@ StudySpec read_study(TomlTable& root) {
   s.payload_kg = factors.has("payload_kg") ? factors.numbers("payload_kg", 0.0, max_payload_kg(s.base.vehicle), "kg")
                                            : std::vector<double>{s.base.truth.payload_kg};
   // The scenario's payload events, checked at its own payload, hold for every level too.
-  const double room = max_payload_kg(s.base.vehicle);
   for (const double level : s.payload_kg) {
-    double payload = level;
-    for (std::size_t e = 0; e < s.base.payload_events.size(); ++e) {
-      payload += s.base.payload_events[e].mass_change_kg;
-      if (payload < 0.0 || payload > room) {
-        throw InputError(factors.where("payload_kg"), "level " + format_number(level) + " kg: after the scenario's payload_events[" +
-                                                          std::to_string(e) + "] the payload would be " + format_number(payload) +
-                                                          " kg, outside [0, " + format_number(room) + "] kg");
-      }
+    if (const auto out = payload_excursion(s.base.vehicle, level, s.base.payload_events)) {
+      throw InputError(factors.where("payload_kg"), "level " + format_number(level) + " kg: after the scenario's payload_events[" +
+                                                        std::to_string(out->event) + "] the payload would be " +
+                                                        format_number(out->payload_kg) + " kg, outside [0, " +
+                                                        format_number(max_payload_kg(s.base.vehicle)) + "] kg");
     }
   }
   if (factors.has("grade_pct")) s.grade_pct = factors.numbers("grade_pct", -40.0, 40.0, "%");

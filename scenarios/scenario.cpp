@@ -18,6 +18,16 @@ double max_payload_kg(const VehicleModel& v) {
   return std::min(2.0 * (v.max_mass_kg - v.unladen_mass_kg), 2e5 - v.unladen_mass_kg);
 }
 
+std::optional<PayloadExcursion> payload_excursion(const VehicleModel& vehicle, double payload_kg,
+                                                  const std::vector<PayloadEvent>& events) {
+  const double room = max_payload_kg(vehicle);
+  for (std::size_t e = 0; e < events.size(); ++e) {
+    payload_kg += events[e].mass_change_kg;
+    if (payload_kg < 0.0 || payload_kg > room) return PayloadExcursion{e, payload_kg};
+  }
+  return std::nullopt;
+}
+
 VehicleParams true_vehicle(const ScenarioSpec& scenario) {
   const TruthDeviation& d = scenario.truth;
   VehicleParams p = scenario.vehicle.params;

@@ -111,6 +111,16 @@ struct ScenarioSpec {
 /// Largest payload a scenario may load: twice the rated payload (overload studies), and a total
 /// mass within what the plant accepts (BodyParams: 2e5 kg).
 double max_payload_kg(const VehicleModel& vehicle);
+/// Where payload events would take the payload out of [0, max_payload_kg]: the first event that
+/// does, and the payload after it.
+struct PayloadExcursion {
+  std::size_t event = 0;   ///< its index in the events
+  double payload_kg = 0;   ///< the payload after it [kg]
+};
+/// The first excursion of the payload from `payload_kg` on through `events`; none when every
+/// payload after an event stays within [0, max_payload_kg(vehicle)].
+std::optional<PayloadExcursion> payload_excursion(const VehicleModel& vehicle, double payload_kg,
+                                                  const std::vector<PayloadEvent>& events);
 /// The true vehicle of a scenario: the nominal one with its payload and deviations applied.
 VehicleParams true_vehicle(const ScenarioSpec& scenario);
 /// What the calibration engineer believes: the nominal vehicle, for estimators, from its parts.

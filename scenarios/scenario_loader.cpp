@@ -591,7 +591,6 @@ EstimatorSpec read_estimator(TomlTable& t, const VehicleModel& vehicle) {
 void read_payload_events(TomlTable& root, ScenarioSpec& s) {
   std::vector<CycleStop> stops = s.cycle->stops();
   while (!stops.empty() && stops.back().start_s >= s.duration_s) stops.pop_back();
-  double payload_kg = s.truth.payload_kg;
   for (TomlTable& t : root.tables("payload_events")) {
     if (s.fidelity == Fidelity::kMultibody) {
       throw InputError(t.where(""), "payload events need scenario.fidelity = \"longitudinal\" (the multibody plant's bodies are built once)");
@@ -606,13 +605,12 @@ void read_payload_events(TomlTable& root, ScenarioSpec& s) {
     e.stop = static_cast<int>(t.integer("stop", first, static_cast<long long>(stops.size())));
     const double room = max_payload_kg(s.vehicle);
     e.mass_change_kg = t.number("mass_change_kg", -room, room, "kg");
-    payload_kg += e.mass_change_kg;
-    if (payload_kg < 0.0 || payload_kg > room) {
-      throw InputError(t.where("mass_change_kg"), "the payload after it would be " + format_number(payload_kg) +
+    s.payload_events.push_back(e);
+    if (const auto out = payload_excursion(s.vehicle, s.truth.payload_kg, s.payload_events)) {  // the new one: the others held
+      throw InputError(t.where("mass_change_kg"), "the payload after it would be " + format_number(out->payload_kg) +
                                                       " kg, outside [0, " + format_number(room) + "] kg");
     }
     t.finish();
-    s.payload_events.push_back(e);
   }
 }
 
