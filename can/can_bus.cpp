@@ -280,6 +280,11 @@ double CanBus::calibration_value(const SignalSpec& signal) const {
   WB_CHECK(false, "no calibration constant feeds signal '" + signal.signal + "'");
 }
 
+std::uint64_t CanBus::field_raw(const SignalSpec& signal, double t_s) {
+  const double si = signal.from_calibration ? calibration_value(signal) : sensors_.measure(sensor_of_[signal.index], t_s, history_);
+  return encode_raw(signal, si / signal.to_si);
+}
+
 void CanBus::encode(std::size_t m, double t_s, CanFrame& frame) {
   const MessageSpec& message = catalog_.messages()[m];
   frame.t_s = t_s;  // due now; stamped when it is delivered (deliver)
@@ -289,8 +294,7 @@ void CanBus::encode(std::size_t m, double t_s, CanFrame& frame) {
   std::uint64_t payload = ~std::uint64_t{0};  // every byte 0xFF: not available
   for (const SignalSpec& signal : message.signals) {
     if (signal.index == SignalSet::kAbsent) continue;  // nothing measures it: not available
-    const double si = signal.from_calibration ? calibration_value(signal) : sensors_.measure(sensor_of_[signal.index], t_s, history_);
-    payload = pack_bits(payload, signal.start_bit, signal.bit_length, encode_raw(signal, si / signal.to_si));
+    payload = pack_bits(payload, signal.start_bit, signal.bit_length, field_raw(signal, t_s));
   }
   store_payload(frame.data, payload);
 }
@@ -300,8 +304,7 @@ void CanBus::send_multi_packet(std::size_t m, double t_s) {
   std::vector<std::uint8_t> payload(message.size_bytes, kNotAvailableByte);
   for (const SignalSpec& signal : message.signals) {
     if (signal.index == SignalSet::kAbsent) continue;
-    const double si = signal.from_calibration ? calibration_value(signal) : sensors_.measure(sensor_of_[signal.index], t_s, history_);
-    pack_bits(payload.data(), payload.size(), signal.start_bit, signal.bit_length, encode_raw(signal, si / signal.to_si));
+    pack_bits(payload.data(), payload.size(), signal.start_bit, signal.bit_length, field_raw(signal, t_s));
   }
   std::vector<CanFrame> frames =
       bam_frames(message.pgn, static_cast<std::uint8_t>(message.can_id & kSourceAddressMask), payload);

@@ -148,6 +148,8 @@ class CanBus {
   void encode(std::size_t m, double t_s, CanFrame& frame);
   void send_multi_packet(std::size_t m, double t_s);
   double calibration_value(const SignalSpec& signal) const;
+  // The raw field of a signal a frame sent at t_s carries: its sensor's reading, or its constant.
+  std::uint64_t field_raw(const SignalSpec& signal, double t_s);
   bool node_down(std::size_t m, double t_s) const;
   void put_on_wire(std::size_t m, CanFrame& frame, std::vector<CanFrame>& out);
   static void deliver(const CanFrame& frame, std::vector<CanFrame>& out);  // stamps it to the microsecond
