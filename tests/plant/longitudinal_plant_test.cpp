@@ -25,29 +25,39 @@ Controls full_pedal_in(int gear) {
   return c;
 }
 
+// A coast in neutral on a flat road into a steady headwind w (0: still air), in closed form. In
+// neutral the engine and gearbox are disconnected: only the wheels' inertia adds to the mass m.
+// With the airspeed u = v + w, m·du/dt = −(F0 + c·u²): u(t) = √(F0/c)·tan(φ0 − k·t), k = √(F0·c)/m,
+// φ0 = atan(u0·√(c/F0)); and ∫v dt = (m/c)·ln(cos(φ0 − k·t)/cos φ0) − w·t.
+struct NeutralCoast {
+  NeutralCoast(const VehicleParams& p, double v0_mps, double headwind_mps) : v0(v0_mps), w(headwind_mps) {
+    const WheelsParams& wheels = test::wheels_of(p);
+    m = p.body.mass_kg + wheels.inertia_kgm2 / (wheels.radius_m * wheels.radius_m);
+    f0 = wheels.rolling_resistance_coeff * p.body.mass_kg * kGravity;
+    c = 0.5 * p.body.air_density_kgpm3 * p.body.drag_area_m2;
+    k = std::sqrt(f0 * c) / m;
+    phase0 = std::atan((v0 + w) * std::sqrt(c / f0));
+  }
+  double speed_mps(double t_s) const { return std::sqrt(f0 / c) * std::tan(phase0 - k * t_s) - w; }
+  double distance_m(double t_s) const { return m / c * std::log(std::cos(phase0 - k * t_s) / std::cos(phase0)) - w * t_s; }
+
+  double v0, w, m = 0, f0 = 0, c = 0, k = 0, phase0 = 0;
+};
+
 }  // namespace
 
 TEST_CASE("coast-down in neutral on a flat road follows m·dv/dt = -(F0 + c·v²)", "[plant]") {
   const VehicleParams p = test::truck_params();
   const Road road = Road::constant_grade(0.0);
   LongitudinalPlant plant(p, road);
-  const double v0 = 25.0;
-  plant.reset(0.0, 0.0, v0);
-  // In neutral the engine and gearbox are disconnected: only the wheels' inertia adds to the mass.
-  const double m = p.body.mass_kg + test::wheels_of(p).inertia_kgm2 / (test::wheels_of(p).radius_m * test::wheels_of(p).radius_m);
-  const double f0 = test::wheels_of(p).rolling_resistance_coeff * p.body.mass_kg * kGravity;
-  const double c = 0.5 * p.body.air_density_kgpm3 * p.body.drag_area_m2;
-  const double k = std::sqrt(f0 * c) / m;
-  const double phase0 = std::atan(v0 * std::sqrt(c / f0));
+  const NeutralCoast coast(p, 25.0, 0.0);
+  plant.reset(0.0, 0.0, coast.v0);
   for (int second = 1; second <= 60; ++second) {
     plant.advance(neutral_coast(), second);
-    const double expected = std::sqrt(f0 / c) * std::tan(phase0 - k * second);
     CAPTURE(second);
-    REQUIRE(plant.truth().speed_mps == Approx(expected).epsilon(1e-3));
+    REQUIRE(plant.truth().speed_mps == Approx(coast.speed_mps(second)).epsilon(1e-3));
   }
-  // The closed form also fixes the distance: ∫v dt = (m/c)·ln(cos(φ0 − k·t)/cos φ0).
-  const double distance = m / c * std::log(std::cos(phase0 - k * 60.0) / std::cos(phase0));
-  CHECK(plant.truth().distance_m == Approx(distance).epsilon(1e-3));
+  CHECK(plant.truth().distance_m == Approx(coast.distance_m(60.0)).epsilon(1e-3));
 }
 
 TEST_CASE("coast-down into a steady headwind w follows m·du/dt = -(F0 + c·u²) in the airspeed u = v + w", "[plant]") {
@@ -56,17 +66,12 @@ TEST_CASE("coast-down into a steady headwind w follows m·du/dt = -(F0 + c·u²)
   wind.headwind_mps = 6.0;
   const Road road = Road::constant_grade(0.0).with_wind(wind);
   LongitudinalPlant plant(p, road);
-  const double v0 = 25.0, u0 = v0 + wind.headwind_mps;
-  plant.reset(0.0, 0.0, v0);
-  const double m = p.body.mass_kg + test::wheels_of(p).inertia_kgm2 / (test::wheels_of(p).radius_m * test::wheels_of(p).radius_m);
-  const double f0 = test::wheels_of(p).rolling_resistance_coeff * p.body.mass_kg * kGravity;
-  const double c = 0.5 * p.body.air_density_kgpm3 * p.body.drag_area_m2;
-  const double k = std::sqrt(f0 * c) / m;
-  const double phase0 = std::atan(u0 * std::sqrt(c / f0));
+  const NeutralCoast coast(p, 25.0, wind.headwind_mps);
+  plant.reset(0.0, 0.0, coast.v0);
   for (int second = 1; second <= 60; ++second) {
     plant.advance(neutral_coast(), second);
     CAPTURE(second);
-    REQUIRE(plant.truth().speed_mps == Approx(std::sqrt(f0 / c) * std::tan(phase0 - k * second) - wind.headwind_mps).epsilon(1e-3));
+    REQUIRE(plant.truth().speed_mps == Approx(coast.speed_mps(second)).epsilon(1e-3));
   }
 }
 
