@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.22)
+cmake_minimum_required(VERSION 3.24)  # LINK_LIBRARY:WHOLE_ARCHIVE (estimators/CMakeLists.txt)
 project(weighbridge VERSION 0.1.0 LANGUAGES CXX)
 
 # Simbody 3.7's headers do not compile as C++20 (ambiguous operator==): the project is C++17.

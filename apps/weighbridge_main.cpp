@@ -14,6 +14,7 @@
 #include <limits>
 #include <map>
 #include <thread>
+#include <variant>
 
 #include "apps/progress_printer.hpp"
 #include "can/dbc_reader.hpp"
@@ -123,13 +124,34 @@ int sweep_command(const std::string& study_path, const std::string& out_dir, int
   return kExitOk;
 }
 
+// "default 0.995, [0.9, 1]" and the like, for `list estimators`.
+std::string parameter_range(const wb::ParameterSpec& p) {
+  switch (p.kind) {
+    case wb::ParameterKind::kNumber:
+    case wb::ParameterKind::kInteger:
+      return fmt::format("default {}, [{}, {}]{}", std::get<double>(p.default_value), p.min, p.max,
+                         p.kind == wb::ParameterKind::kInteger ? " whole" : "");
+    case wb::ParameterKind::kNumbers:
+      return fmt::format("default [{}], {}..{} numbers in [{}, {}]", fmt::join(std::get<std::vector<double>>(p.default_value), ", "),
+                         p.min_count, p.max_count, p.min, p.max);
+    case wb::ParameterKind::kPath: {
+      const std::string& d = std::get<std::string>(p.default_value);
+      return d.empty() ? std::string("file path, none by default") : "file path, default " + d;
+    }
+  }
+  return "";
+}
+
 int list_command(const std::string& what) {
   if (what == "estimators") {
     for (const wb::EstimatorInfo& e : wb::estimator_catalog()) {
       fmt::print("{}: {}\n", e.type, e.summary);
-      for (const wb::EstimatorOption& o : e.options) {
-        fmt::print("    {:<24} default {:<10} range [{}, {}]  {}\n", o.key, o.default_value, o.min, o.max, o.doc);
+      for (const std::vector<wb::SignalName>& alternatives : e.needs) {
+        std::string names;
+        for (const wb::SignalName& signal : alternatives) names += (names.empty() ? "" : " or ") + std::string(signal.name);
+        fmt::print("    needs {}\n", names);
       }
+      for (const wb::ParameterSpec& p : e.parameters) fmt::print("    {:<28} {}  {}\n", p.key, parameter_range(p), p.doc);
     }
     return kExitOk;
   }

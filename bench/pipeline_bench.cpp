@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -15,6 +16,7 @@
 #include "can/can_bus.hpp"
 #include "can/candump_log.hpp"
 #include "can/can_decoder.hpp"
+#include "core/error.hpp"
 #include "estimators/estimator_registry.hpp"
 #include "plant/longitudinal_plant.hpp"
 #include "plant/make_plant.hpp"
@@ -147,36 +149,69 @@ BENCHMARK_TEMPLATE(BM_ReadDecodeLog, wb::AscReader, wb::AscWriter)->Unit(benchma
 // One rls_mff update per decoded frame, on the frame stream of the benchmark drive (recorded once:
 // the snapshot each update saw), so the figure is the estimator's alone. Reported per frame; the
 // counter says how many of them carried a new wheel speed (the updates that run the RLS).
-void BM_RlsMffUpdate(benchmark::State& state) {
-  const wb::ScenarioSpec& s = highway();
-  std::vector<std::pair<double, wb::SignalSnapshot>> stream;
+// The decoded bus of a reference drive, as every frame leaves it: (frame time, snapshot), up to
+// 100 000 frames.
+struct RecordedBus {
+  wb::ScenarioSpec scenario;
+  std::vector<std::pair<double, wb::SignalSnapshot>> frames;
+};
+
+const RecordedBus& recorded_bus(const std::string& name) {
+  static std::map<std::string, RecordedBus> buses;
+  RecordedBus& b = buses[name];
+  if (!b.frames.empty()) return b;
+  b.scenario = wb::load_scenario(std::string(WB_SOURCE_LIBRARY_DIR) + "/" + name + ".toml");
   wb::RunSinks sinks;
-  sinks.after_update = [&](std::size_t, const wb::Estimator&, const wb::SignalSnapshot& snapshot) {
-    if (stream.size() < 200000) stream.emplace_back(0.0, snapshot);
+  sinks.after_update = [&](std::size_t index, const wb::Estimator&, const wb::SignalSnapshot& snapshot) {
+    if (index == 0 && b.frames.size() < 100000) b.frames.emplace_back(0.0, snapshot);
   };
-  wb::run_closed_loop(s, sinks);
-  for (auto& [t, snapshot] : stream) {  // the frame time: the newest receive time in the snapshot
+  wb::run_closed_loop(b.scenario, sinks);
+  for (auto& [t, snapshot] : b.frames) {  // the frame time: the newest receive time in the snapshot
     for (std::size_t i = 0; i < snapshot.size(); ++i) t = std::max(t, snapshot.get(i).t_s);
   }
-  const wb::EstimatorSpec& e = s.estimators.front();
-  const wb::NominalVehicle nominal = wb::nominal_vehicle(s.vehicle);
-  const wb::SignalSet& signals = wb::message_catalog(s.vehicle.catalog).signals();
-  std::unique_ptr<wb::Estimator> estimator = wb::make_estimator(e.type, e.name, e.options, nominal, signals);
+  return b;
+}
+
+// One estimator's update on every frame of a recorded drive, with its default parameters.
+void BM_EstimatorUpdate(benchmark::State& state, const std::string& type, const std::string& drive) {
+  const RecordedBus& bus = recorded_bus(drive);
+  const wb::NominalVehicle nominal = wb::nominal_vehicle(bus.scenario.vehicle);
+  const wb::SignalSet& signals = wb::message_catalog(bus.scenario.vehicle.catalog).signals();
+  std::unique_ptr<wb::Estimator> estimator = wb::make_estimator(type, type, {}, nominal, signals);
   std::size_t i = 0;
   for (auto _ : state) {
-    const auto& [t, snapshot] = stream[i];
+    const auto& [t, snapshot] = bus.frames[i];
     estimator->update(t, snapshot);
     benchmark::DoNotOptimize(estimator->estimate());
-    if (++i == stream.size()) {  // start the drive again with a fresh estimator
+    if (++i == bus.frames.size()) {  // start the drive again with a fresh estimator
       state.PauseTiming();
-      estimator = wb::make_estimator(e.type, e.name, e.options, nominal, signals);
+      estimator = wb::make_estimator(type, type, {}, nominal, signals);
       i = 0;
       state.ResumeTiming();
     }
   }
-  state.counters["frames_recorded"] = static_cast<double>(stream.size());
+  state.counters["frames_recorded"] = static_cast<double>(bus.frames.size());
 }
-BENCHMARK(BM_RlsMffUpdate);
+
+// One update benchmark per registered estimator, on the first reference drive whose bus and vehicle
+// it runs on with its default parameters (an estimator that needs a file, e.g. weights, has none).
+void register_estimator_benchmarks() {
+  const std::vector<std::string> drives = {"truck_highway_30min", "shuttle_ocbc", "tracked_cbd_cement"};
+  for (const wb::EstimatorInfo& info : wb::estimator_catalog()) {
+    for (const std::string& drive : drives) {
+      const wb::ScenarioSpec s = wb::load_scenario(std::string(WB_SOURCE_LIBRARY_DIR) + "/" + drive + ".toml");
+      const wb::SignalSet& signals = wb::message_catalog(s.vehicle.catalog).signals();
+      try {
+        wb::make_estimator(info.type, info.type, {}, wb::nominal_vehicle(s.vehicle), signals);
+      } catch (const wb::InputError&) {
+        continue;  // not on this vehicle or bus
+      }
+      benchmark::RegisterBenchmark(("BM_EstimatorUpdate/" + info.type + "/" + drive).c_str(),
+                                   [type = info.type, drive](benchmark::State& state) { BM_EstimatorUpdate(state, type, drive); });
+      break;
+    }
+  }
+}
 
 // A whole run without trace files (scenario path relative to the repository); the counter is the
 // real-time factor. The rigid 30-minute drive is the foundation's model, the others each vehicle's
@@ -204,4 +239,11 @@ BENCHMARK_CAPTURE(BM_Run, tracked_cbd_cement_multibody, "bench/scenarios/tracked
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  register_estimator_benchmarks();  // after static initialisation, when every estimator has registered
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

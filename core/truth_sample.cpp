@@ -17,6 +17,7 @@ TruthSample interpolate_truth(const TruthSample& a, const TruthSample& b, double
   out.output_shaft_speed_radps = lerp(a.output_shaft_speed_radps, b.output_shaft_speed_radps);
   out.mass_kg = lerp(a.mass_kg, b.mass_kg);
   out.grade_rad = lerp(a.grade_rad, b.grade_rad);
+  out.rolling_resistance_coeff = lerp(a.rolling_resistance_coeff, b.rolling_resistance_coeff);
   out.elevation_m = lerp(a.elevation_m, b.elevation_m);
   out.latitude_deg = lerp(a.latitude_deg, b.latitude_deg);
   out.longitude_deg = lerp(a.longitude_deg, b.longitude_deg);

@@ -25,6 +25,9 @@ struct TruthSample {
   double output_shaft_speed_radps = 0.0;  ///< gearbox output shaft: the driven wheels' speed times the final drive [rad/s]
   double mass_kg = 0.0;                 ///< true total vehicle mass [kg]
   double grade_rad = 0.0;               ///< road grade angle at the vehicle, positive uphill [rad]
+  /// effective rolling-resistance coefficient: the rolling resistance of every tyre or track on its
+  /// surface at its speed, over m·g·cos θ [-] (what an estimator's C_r, or a track's f, stands for)
+  double rolling_resistance_coeff = 0.0;
   double elevation_m = 0.0;             ///< height of the road under the vehicle above its start [m]
   double latitude_deg = 0.0;            ///< where the vehicle is on the earth [deg], north positive
   double longitude_deg = 0.0;           ///< [deg], east positive

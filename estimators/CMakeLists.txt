@@ -1,13 +1,19 @@
-wb_library(wb_estimators
+# The estimators' archive. Each estimator registers itself from its own source file, which nothing
+# else references, so the archive is linked whole (WHOLE_ARCHIVE): a plain static link would drop
+# those objects and, with them, the registrations. Everything links wb_estimators, never the archive.
+wb_library(wb_estimators_archive
   SOURCES
     nominal_vehicle.cpp
     low_pass_filter.cpp
     multi_forgetting_rls.cpp
     update_gate.cpp
     longitudinal_regression.cpp
-    rls_mff.cpp
+    estimator_parameters.cpp
     estimator_registry.cpp
+    rls_mff.cpp
   DEPS wb_core Eigen3::Eigen)
 # The information boundary as a wall, not a convention: core/truth_sample.hpp (and with it every
 # plant and sensor header) refuses to compile in an estimator's source.
-target_compile_definitions(wb_estimators PRIVATE WB_ESTIMATOR_SIDE)
+target_compile_definitions(wb_estimators_archive PRIVATE WB_ESTIMATOR_SIDE)
+add_library(wb_estimators INTERFACE)
+target_link_libraries(wb_estimators INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,wb_estimators_archive>")

@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "core/units.hpp"
+#include "estimators/estimator_registry.hpp"
 
 namespace wb {
 namespace {
@@ -15,6 +16,76 @@ constexpr double kMaxGradeTerm = 0.5;  // |C_r·cos θ + sin θ| ≤ 0.5: grades
 void check(bool ok, const char* key, double value, const char* range) {
   require_input(ok, std::string("rls_mff: ") + key + " = " + std::to_string(value) + " is outside " + range);
 }
+
+// The registry entry: parameters by name, with the defaults of RlsMffOptions, in scenario units.
+std::vector<ParameterSpec> rls_mff_parameters() {
+  const RlsMffOptions d;  // the defaults, in SI
+  using P = ParameterSpec;
+  return {
+      P::number("lambda_mass", d.lambda_mass, 0.9, 1.0, "forgetting factor of 1/m per 10 Hz update [-] ([Shuttle 2024] §3.7)"),
+      P::number("lambda_grade", d.lambda_grade, 0.5, 1.0,
+                "forgetting factor of C_r·cos θ + sin θ per 10 Hz update [-] ([Shuttle 2024] §3.7)"),
+      P::number("initial_mass_kg", d.initial_mass_kg, 0.0, 1.0e6,
+                "start mass [kg]; 0 = midway between nominal unladen and max mass (not the truth); projected onto "
+                "[0.5·unladen, 2·max]"),
+      P::number("initial_grade_deg", d.initial_grade_rad / kDegToRad, -25.0, 25.0, "start grade, positive uphill [deg]"),
+      P::number("p0_inv_mass_per_n2", d.p0_inv_mass, 1e-16, 1e-2,
+                "initial P of 1/m [1/N²]: prior variance of 1/m over the mass band / equation-error variance, "
+                "(2.3e-5)²/0.07² for the 4x2 truck"),
+      P::number("p0_grade_term_s4_per_m2", d.p0_grade_term, 1e-8, 1e2,
+                "initial P of the grade term [s⁴/m²], about 100× its steady state (1 − lambda_grade)/g²"),
+      P::number("p_min_inv_mass_per_n2", d.p_min_inv_mass, 0.0, 1e-2,
+                "lower clamp of P of 1/m (keeps the gain alive; inactive by default) [1/N²]"),
+      P::number("p_max_inv_mass_per_n2", d.p_max_inv_mass, 1e-16, 1e-2,
+                "upper clamp of P of 1/m (against covariance wind-up; = the initial P) [1/N²]"),
+      P::number("p_min_grade_term_s4_per_m2", d.p_min_grade_term, 0.0, 1e2, "lower clamp of P of the grade term [s⁴/m²]"),
+      P::number("p_max_grade_term_s4_per_m2", d.p_max_grade_term, 1e-8, 1e2,
+                "upper clamp of P of the grade term (against wind-up) [s⁴/m²]"),
+      P::number("filter_cutoff_hz", d.regression.filter_cutoff_hz, 0.05, 4.0,
+                "cut-off of the 2nd-order Butterworth pre-filters on acceleration and force [Hz], < 0.5/speed_period_s"),
+      P::number("speed_period_s", d.regression.speed_period_s, 0.005, 1.0,
+                "nominal wheel-speed frame period the pre-filters are designed for [s] (CCVS1: 0.1)"),
+      P::number("min_speed_kmh", d.regression.min_speed_mps / kKmhToMps, 0.0, 200.0, "no update below this speed [km/h]"),
+      P::number("shift_hold_s", d.regression.shift_hold_s, 0.0, 30.0,
+                "no update this long after a gear change or clutch release [s]"),
+      P::number("settle_s", d.regression.settle_s, 0.0, 60.0,
+                "the gate conditions must hold this long before updates (pre-filters settle) [s]"),
+      P::number("min_excitation_mps2", d.min_excitation_mps2, 0.0, 5.0,
+                "an update counts as excited above this force variation per mass [m/s²]"),
+      P::integer("min_excited_updates", d.min_excited_updates, 0, 1000000, "excited updates before the estimate is valid [-]"),
+  };
+}
+
+std::unique_ptr<Estimator> make_rls_mff(const EstimatorContext& c) {
+  const EstimatorParameters& p = c.parameters;
+  RlsMffOptions o;
+  o.lambda_mass = p.number("lambda_mass");
+  o.lambda_grade = p.number("lambda_grade");
+  o.initial_mass_kg = p.number("initial_mass_kg");
+  o.initial_grade_rad = p.number("initial_grade_deg") * kDegToRad;
+  o.p0_inv_mass = p.number("p0_inv_mass_per_n2");
+  o.p0_grade_term = p.number("p0_grade_term_s4_per_m2");
+  o.p_min_inv_mass = p.number("p_min_inv_mass_per_n2");
+  o.p_max_inv_mass = p.number("p_max_inv_mass_per_n2");
+  o.p_min_grade_term = p.number("p_min_grade_term_s4_per_m2");
+  o.p_max_grade_term = p.number("p_max_grade_term_s4_per_m2");
+  o.regression.filter_cutoff_hz = p.number("filter_cutoff_hz");
+  o.regression.speed_period_s = p.number("speed_period_s");
+  o.regression.min_speed_mps = p.number("min_speed_kmh") * kKmhToMps;
+  o.regression.shift_hold_s = p.number("shift_hold_s");
+  o.regression.settle_s = p.number("settle_s");
+  o.min_excitation_mps2 = p.number("min_excitation_mps2");
+  o.min_excited_updates = static_cast<std::uint32_t>(p.integer("min_excited_updates"));
+  return std::make_unique<RlsMff>(c.name, c.vehicle, c.signals, o);
+}
+
+const EstimatorRegistration kRegistration{EstimatorInfo{
+    "rls_mff",
+    "mass and grade by RLS with one forgetting factor per parameter, joint form with full covariance "
+    "(multiple forgetting after Vahidi, Stefanopoulou & Peng 2005; [Shuttle 2024] §3.5)",
+    {{bus_signal::kWheelSpeed}, {bus_signal::kActualEngineTorque, bus_signal::kMotorTorque}},
+    rls_mff_parameters(),
+    make_rls_mff}};
 
 }  // namespace
 
@@ -69,7 +140,7 @@ RlsMff::RlsMff(std::string name, const NominalVehicle& vehicle, const SignalSet&
   rls_.reset(theta0);  // projects an initial mass outside the band onto it
   last_good_mass_kg_ = 1.0 / rls_.theta()(MassGradeState::kInvMass);
   refresh_estimate(false);
-  estimate_.valid = false;
+  estimate_.mass_kg.valid = estimate_.grade_rad.valid = false;
 }
 
 void RlsMff::update(double t_s, const SignalSnapshot& signals) {
@@ -123,9 +194,11 @@ void RlsMff::refresh_estimate(bool projected) {
   diagnostics_.p_correlation = rls_.p()(m, g) / std::sqrt(rls_.p()(m, m) * rls_.p()(g, g));
   const bool mass_ok = inv_mass > 0.0 && std::isfinite(inv_mass);
   if (mass_ok) last_good_mass_kg_ = 1.0 / inv_mass;
-  estimate_.mass_kg = last_good_mass_kg_;
-  estimate_.grade_rad = std::asin(std::clamp(grade_term / grade_norm_, -1.0, 1.0)) - grade_offset_rad_;
-  estimate_.valid = mass_ok && !projected && diagnostics_.excited_updates >= options_.min_excited_updates;
+  // P is the covariance only up to the unknown equation-error variance: no variance is reported.
+  estimate_.mass_kg.value = last_good_mass_kg_;
+  estimate_.grade_rad.value = std::asin(std::clamp(grade_term / grade_norm_, -1.0, 1.0)) - grade_offset_rad_;
+  estimate_.mass_kg.valid = mass_ok && !projected && diagnostics_.excited_updates >= options_.min_excited_updates;
+  estimate_.grade_rad.valid = estimate_.mass_kg.valid;
 }
 
 }  // namespace wb

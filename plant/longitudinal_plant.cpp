@@ -457,6 +457,7 @@ TruthSample LongitudinalPlant::truth() const {
   s.front_wheel_speed_radps = s.speed_mps / radius_m_;  // an undriven wheel rolls without slip here
   s.mass_kg = params_.total_mass_kg();
   s.grade_rad = e.grade_rad;
+  s.rolling_resistance_coeff = (e.rolling_n + e.trailer_rolling_n) / (s.mass_kg * kGravity * std::cos(e.grade_rad));
   place_on_road(geometry_, s.distance_m, s);
   powertrain_.report(mode_, controls_, e.pm_speed, e.pm_torque, accessory_nm_, s);
   s.shaft_torque_nm = e.wheel_torque;

@@ -127,6 +127,7 @@ struct MultibodyPlant::Evaluation {
   double wheel_speed = 0.0, input_speed = 0.0, pm_speed = 0.0, pm_torque = 0.0, wheel_torque = 0.0;
   double retarder_n = 0.0, regen_n = 0.0, friction_n = 0.0, coupling_n = 0.0;
   double drive_n = 0.0, hold_n = 0.0, grade_force_n = 0.0;
+  double rolling_coeff_normal_n = 0.0;  // Σ f_i·N_i of the contacts: the truth's rolling resistance [N]
   double spring_energy_j = 0.0;  // suspension (with its preload), tyres, coupling, held contacts
   std::array<AxleState, kMaxAxles> axles{};
   std::array<double, kMaxStates> ydot{};
@@ -535,6 +536,7 @@ MultibodyPlant::Evaluation MultibodyPlant::evaluate(const double* y, EnergyLedge
       const double against = std::clamp(speed_t[i] / kRollingSpeed_mps, -1.0, 1.0);
       const double rolling = coeff * normal[i] * against, cornering = corner_coeff * normal[i] * against;
       hold_rolling += (coeff + corner_coeff) * normal[i];
+      e.rolling_coeff_normal_n += coeff * normal[i];
       // The held contact's force acts where the tyre meets the road (the wheels do not turn to carry
       // its moment about the centre); a rolling tyre's at the centre, its moment in the wheel's spin.
       const Vec2 at = at_rest_ ? centre[i] - contact_height[i] * contact_n[i] : centre[i];
@@ -819,6 +821,7 @@ TruthSample MultibodyPlant::truth() const {
   s.front_wheel_speed_radps = model_->tracks ? e.speed / model_->radius_m : y_[static_cast<std::size_t>(model_->groups.front().omega)];
   s.mass_kg = params_.total_mass_kg();
   s.grade_rad = e.grade_rad;
+  s.rolling_resistance_coeff = e.rolling_coeff_normal_n / (s.mass_kg * kGravity * std::cos(e.grade_rad));
   powertrain_.report(mode_, controls_, e.pm_speed, e.pm_torque, accessory_nm_, s);
   s.shaft_torque_nm = e.wheel_torque;
   s.retarder_force_n = e.retarder_n;

@@ -207,6 +207,7 @@ ReplayResult replay_checked(const ReplayOptions& options, const GradeReference* 
   TruthSample truth;
   truth.mass_kg = options.true_mass_kg.value_or(std::numeric_limits<double>::quiet_NaN());
   truth.grade_rad = std::numeric_limits<double>::quiet_NaN();  // without a reference, never scored
+  truth.rolling_resistance_coeff = std::numeric_limits<double>::quiet_NaN();  // a log has no true one
   for (long long n = first_tick + 1; more; ++n) {
     check_interrupt();
     const double t_end = static_cast<double>(n) * tick;

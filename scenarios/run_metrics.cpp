@@ -16,7 +16,16 @@ const std::vector<MetricField>& metric_fields() {
        "time from which the estimate stays valid within ±5 % to the end [s]; NaN if it never does"},
       {"share_within_10pct", &EstimatorMetrics::share_within_10pct, "share of scored time valid within ±10 % [0-1]"},
       {"grade_rms_error_deg", &EstimatorMetrics::grade_rms_error_deg, "RMS grade error over valid scored ticks [deg]"},
-      {"valid_share", &EstimatorMetrics::valid_share, "share of scored time with a valid estimate [0-1]"},
+      {"valid_share", &EstimatorMetrics::valid_share, "share of scored time with a valid mass estimate [0-1]"},
+      {"rolling_resistance_rms_error", &EstimatorMetrics::rolling_resistance_rms_error,
+       "RMS error of the rolling-resistance coefficient over its valid scored ticks [-]"},
+      {"final_rolling_resistance_error", &EstimatorMetrics::final_rolling_resistance_error,
+       "rolling-resistance coefficient error at the end of the run, signed [-]"},
+      {"mass_nees", &EstimatorMetrics::mass_nees,
+       "mean normalised estimation error squared of the mass, (m̂ − m)²/σ², over valid scored ticks with a variance [-]; 1 if consistent"},
+      {"grade_nees", &EstimatorMetrics::grade_nees, "mean normalised estimation error squared of the grade [-]"},
+      {"rolling_resistance_nees", &EstimatorMetrics::rolling_resistance_nees,
+       "mean normalised estimation error squared of the rolling-resistance coefficient [-]"},
   };
   return fields;
 }
@@ -25,32 +34,44 @@ double MetricsAccumulator::reconverge_since_change() const {
   return inside_5_now_ ? std::max(0.0, entered_5_s_ - changed_s_) : std::nan("");
 }
 
+void QuantityScore::add(const EstimatedQuantity& estimate, double truth, double unit) {
+  if (!estimate.valid || !std::isfinite(estimate.value)) return;
+  ++estimated;
+  if (!std::isfinite(truth)) return;  // a replay's grade reference may not cover this tick
+  const double error = estimate.value - truth;
+  sum_sq += (error / unit) * (error / unit);
+  ++count;
+  if (std::isfinite(estimate.variance) && estimate.variance > 0.0) {
+    nees_sum += error * error / estimate.variance;
+    ++nees_count;
+  }
+}
+
 void MetricsAccumulator::add(const TruthSample& truth, const Estimate& estimate) {
   if (std::isfinite(last_mass_kg_) && truth.mass_kg != last_mass_kg_) {
     if (std::isfinite(changed_s_)) reconverge_s_.push_back(reconverge_since_change());
     changed_s_ = truth.t_s;
   }
   last_mass_kg_ = truth.mass_kg;
-  const bool valid = estimate.valid && std::isfinite(estimate.mass_kg);
+  const EstimatedQuantity& mass = estimate.mass_kg;
+  const bool valid = mass.valid && std::isfinite(mass.value);
   ever_valid_ = ever_valid_ || valid;
-  const double error_pct = valid ? (estimate.mass_kg - truth.mass_kg) / truth.mass_kg * 100.0 : std::nan("");
+  const double error_pct = valid ? (mass.value - truth.mass_kg) / truth.mass_kg * 100.0 : std::nan("");
   last_error_pct_ = error_pct;
   const bool inside_5 = valid && std::abs(error_pct) <= 5.0;
   if (inside_5 && !inside_5_now_) entered_5_s_ = truth.t_s;  // entered (again) at this tick
   inside_5_now_ = inside_5;
+  const EstimatedQuantity& rr = estimate.rolling_resistance_coeff;
+  last_rr_error_ = rr.valid ? rr.value - truth.rolling_resistance_coeff : std::nan("");
   if (truth.t_s < options_.score_after_s) return;
   ++scored_;
+  mass_.add(mass, truth.mass_kg, 1.0);
+  grade_.add(estimate.grade_rad, truth.grade_rad, kDegToRad);
+  rolling_resistance_.add(rr, truth.rolling_resistance_coeff, 1.0);
   if (!valid) return;
   ++valid_;
   sum_sq_mass_ += error_pct * error_pct;
   if (std::abs(error_pct) <= 10.0) ++within_10_;
-  if (!std::isfinite(estimate.grade_rad)) return;
-  ++grade_estimated_;
-  if (std::isfinite(truth.grade_rad)) {  // a replay's grade reference may not cover this tick
-    const double grade_error_deg = (estimate.grade_rad - truth.grade_rad) / kDegToRad;
-    sum_sq_grade_ += grade_error_deg * grade_error_deg;
-    ++grade_count_;
-  }
 }
 
 EstimatorMetrics MetricsAccumulator::result() const {
@@ -62,7 +83,12 @@ EstimatorMetrics MetricsAccumulator::result() const {
     m.share_within_10pct = static_cast<double>(within_10_) / static_cast<double>(scored_);
     m.valid_share = static_cast<double>(valid_) / static_cast<double>(scored_);
   }
-  if (grade_count_ > 0) m.grade_rms_error_deg = std::sqrt(sum_sq_grade_ / static_cast<double>(grade_count_));
+  m.grade_rms_error_deg = grade_.rms();
+  m.rolling_resistance_rms_error = rolling_resistance_.rms();
+  m.final_rolling_resistance_error = last_rr_error_;
+  m.mass_nees = mass_.nees();
+  m.grade_nees = grade_.nees();
+  m.rolling_resistance_nees = rolling_resistance_.nees();
   m.reconverge_5pct_s = reconverge_s_;
   if (std::isfinite(changed_s_)) m.reconverge_5pct_s.push_back(reconverge_since_change());
   if (std::any_of(m.reconverge_5pct_s.begin(), m.reconverge_5pct_s.end(), [](double t) { return std::isnan(t); })) {
@@ -77,11 +103,21 @@ EstimatorMetrics MetricsAccumulator::result() const {
     m.nan_reasons["time_to_5pct_s"] =
         !ever_valid_ ? never : !valid_at_end ? "not valid at the end of the run" : "outside ±5 % at the end of the run";
   }
-  if (std::isnan(m.grade_rms_error_deg)) {
-    m.nan_reasons["grade_rms_error_deg"] = valid_ == 0              ? not_scored
-                                           : grade_estimated_ == 0 ? "the estimator gives no grade"
-                                                                   : "no true grade on the valid scored ticks (no grade reference there)";
-  }
+  const auto explain = [&](const char* metric, double value, const std::string& why) {
+    if (std::isnan(value)) m.nan_reasons[metric] = why;
+  };
+  explain("grade_rms_error_deg", m.grade_rms_error_deg,
+          grade_.estimated == 0 ? "no valid grade in the scored window (or the estimator gives none)"
+                                : "no true grade on the valid scored ticks (no grade reference there)");
+  const std::string no_rr = "no valid rolling resistance in the scored window (or the estimator gives none)";
+  explain("rolling_resistance_rms_error", m.rolling_resistance_rms_error,
+          rolling_resistance_.estimated == 0 ? no_rr : "no true rolling resistance (a replay has none)");
+  explain("final_rolling_resistance_error", m.final_rolling_resistance_error,
+          "no valid rolling resistance at the end of the run (or no true one)");
+  const std::string no_variance = "the estimator reports no variance for it on the valid scored ticks";
+  explain("mass_nees", m.mass_nees, valid_ == 0 ? not_scored : no_variance);
+  explain("grade_nees", m.grade_nees, grade_.count == 0 ? "no grade scored" : no_variance);
+  explain("rolling_resistance_nees", m.rolling_resistance_nees, rolling_resistance_.count == 0 ? "no rolling resistance scored" : no_variance);
   return m;
 }
 

@@ -29,7 +29,12 @@ struct EstimatorMetrics {
   double time_to_5pct_s = std::nan("");        ///< first time after which the estimate stays valid and |e| ≤ 5 % [s]
   double share_within_10pct = 0.0;             ///< share of scored ticks valid with |e| ≤ 10 % [0, 1]
   double grade_rms_error_deg = std::nan("");   ///< RMS grade error over valid scored ticks [deg]
-  double valid_share = 0.0;                    ///< share of scored ticks with a valid estimate [0, 1]
+  double valid_share = 0.0;                    ///< share of scored ticks with a valid mass estimate [0, 1]
+  double rolling_resistance_rms_error = std::nan("");    ///< RMS C_r error over its valid scored ticks [-]
+  double final_rolling_resistance_error = std::nan("");  ///< C_r error at the end of the run [-], signed
+  double mass_nees = std::nan("");  ///< mean (m̂ − m)²/σ² over valid scored ticks with a variance [-]; 1 if consistent
+  double grade_nees = std::nan("");               ///< the same for the grade [-]
+  double rolling_resistance_nees = std::nan("");  ///< the same for C_r [-]
   /// Per change of the true mass (a payload event), in time order: the time from the change until
   /// the estimate stays valid within ±5 % of the new mass, up to the next change or the end [s];
   /// NaN if it is not there by then.
@@ -48,6 +53,21 @@ struct MetricField {
 /// Every metric, in column order.
 const std::vector<MetricField>& metric_fields();
 
+/// One estimated quantity scored over the valid scored ticks: RMS error (in `unit`s) and NEES.
+struct QuantityScore {
+  long estimated = 0;     ///< valid scored ticks
+  long count = 0;         ///< ... with a truth
+  double sum_sq = 0.0;    ///< Σ (error/unit)²
+  long nees_count = 0;    ///< ... with a variance
+  double nees_sum = 0.0;  ///< Σ error²/variance
+  /// Adds a tick; an invalid estimate or a NaN truth adds nothing to the errors.
+  void add(const EstimatedQuantity& estimate, double truth, double unit);
+  /// RMS error [unit], NaN with no tick scored.
+  double rms() const { return count > 0 ? std::sqrt(sum_sq / static_cast<double>(count)) : std::nan(""); }
+  /// Mean NEES, NaN with no variance reported.
+  double nees() const { return nees_count > 0 ? nees_sum / static_cast<double>(nees_count) : std::nan(""); }
+};
+
 /// Accumulates the metrics of one estimator over a run.
 class MetricsAccumulator {
  public:
@@ -63,11 +83,12 @@ class MetricsAccumulator {
   long scored_ = 0;
   long valid_ = 0;
   long within_10_ = 0;
-  long grade_estimated_ = 0;  // valid scored ticks whose estimate has a grade
-  long grade_count_ = 0;      // ... and whose truth has one too (a replay's reference may not)
+  QuantityScore mass_;  // its NEES (its % errors are below)
+  QuantityScore grade_;
+  QuantityScore rolling_resistance_;
   double sum_sq_mass_ = 0.0;
-  double sum_sq_grade_ = 0.0;
   double last_error_pct_ = std::nan("");
+  double last_rr_error_ = std::nan("");
   double entered_5_s_ = 0.0;  // first tick of the current stretch valid and within ±5 %
   bool inside_5_now_ = false;
   bool ever_valid_ = false;

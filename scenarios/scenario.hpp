@@ -56,7 +56,7 @@ struct TruthDeviation {
 struct EstimatorSpec {
   std::string type;               ///< catalog type, e.g. "rls_mff"
   std::string name;               ///< instance name in outputs (default: the type)
-  EstimatorOptionValues options;  ///< every option of the type, defaults filled in
+  EstimatorParameters parameters;  ///< every parameter of its type, defaults filled in
 };
 
 /// What the metrics score.

@@ -755,6 +755,26 @@ void read_bus(TomlTable& t, const MessageCatalog& catalog, BusOptions& bus) {
   revalidate(t.where(""), [&] { bus.validate(catalog); });
 }
 
+// One estimator parameter of table `t`, read as its spec says; a path relative to the file.
+ParameterValue read_parameter(TomlTable& t, const ParameterSpec& spec) {
+  switch (spec.kind) {
+    case ParameterKind::kNumber: return t.number(spec.key, spec.min, spec.max, "");
+    case ParameterKind::kInteger:
+      return static_cast<double>(t.integer(spec.key, static_cast<long long>(spec.min), static_cast<long long>(spec.max)));
+    case ParameterKind::kNumbers: {
+      std::vector<double> xs = t.numbers(spec.key, spec.min, spec.max, "", spec.min_count);
+      if (xs.size() > spec.max_count) {
+        throw InputError(t.where(spec.key), "holds " + std::to_string(xs.size()) + " numbers; at most " +
+                                                std::to_string(spec.max_count) + " are accepted");
+      }
+      return xs;
+    }
+    case ParameterKind::kPath:
+      return std::filesystem::absolute(resolve_path(t.file(), t.string(spec.key))).lexically_normal().string();
+  }
+  WB_CHECK(false, "parameter kind of '" + spec.key + "'");
+}
+
 EstimatorSpec read_estimator(TomlTable& t, const VehicleModel& vehicle) {
   EstimatorSpec e;
   e.type = t.string("type");
@@ -770,13 +790,14 @@ EstimatorSpec read_estimator(TomlTable& t, const VehicleModel& vehicle) {
     return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.';
   });
   if (!plain) throw InputError(t.where("name"), "'" + e.name + "' may hold only letters, digits, '_', '-' and '.'");
-  for (const EstimatorOption& o : info->options) {
-    e.options[o.key] = t.number_or(o.key, o.default_value, o.min, o.max, "");
+  e.parameters = EstimatorParameters::defaults(info->parameters);
+  for (const ParameterSpec& spec : info->parameters) {
+    if (t.has(spec.key)) e.parameters.set(spec.key, read_parameter(t, spec));
   }
   // Build it once: combinations the per-key ranges cannot express (p0 above its clamp, a cut-off
-  // above Nyquist, a fraction where an integer is due) are reported here, at the table.
+  // above Nyquist, a weights file that does not fit) are reported here, at the table.
   try {
-    make_estimator(e.type, e.name, e.options, nominal_vehicle(vehicle), message_catalog(vehicle.catalog).signals());
+    make_estimator(e.type, e.name, e.parameters, nominal_vehicle(vehicle), message_catalog(vehicle.catalog).signals());
   } catch (const InputError& error) {
     throw InputError(t.where(""), error.what());
   }

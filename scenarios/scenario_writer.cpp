@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <variant>
 #include <vector>
@@ -15,6 +16,22 @@
 
 namespace wb {
 namespace {
+
+// One estimator parameter as its kind is written: a whole number as a TOML integer, an array as an
+// array, a path as a string.
+void insert_parameter(toml::table& t, const ParameterSpec& spec, const EstimatorParameters& p) {
+  switch (spec.kind) {
+    case ParameterKind::kNumber: t.insert(spec.key, p.number(spec.key)); break;
+    case ParameterKind::kInteger: t.insert(spec.key, static_cast<std::int64_t>(p.integer(spec.key))); break;
+    case ParameterKind::kNumbers: {
+      toml::array xs;
+      for (const double x : p.numbers(spec.key)) xs.push_back(x);
+      t.insert(spec.key, std::move(xs));
+      break;
+    }
+    case ParameterKind::kPath: t.insert(spec.key, p.path(spec.key)); break;
+  }
+}
 
 toml::table shift_table(const ShiftSchedule& s) {
   const double rpm = kRpmToRadPerS;
@@ -330,7 +347,7 @@ void write_resolved_scenario(std::ostream& out, const ScenarioSpec& s) {
   toml::array estimators;
   for (const EstimatorSpec& e : s.estimators) {
     toml::table t{{"type", e.type}, {"name", e.name}};
-    for (const auto& [key, value] : e.options) t.insert(key, value);
+    for (const ParameterSpec& spec : find_estimator(e.type)->parameters) insert_parameter(t, spec, e.parameters);
     estimators.push_back(std::move(t));
   }
   toml::array payload_events;

@@ -151,15 +151,15 @@ Errors excitation_run(RlsMff& est, const BusNoise& noise, double duration_s, dou
     const wb::Estimate x = est.estimate();
     if (est.diagnostics().accepted_updates != seen) {
       seen = est.diagnostics().accepted_updates;
-      sum2 += std::pow(x.grade_rad - script.grade_rad, 2);
+      sum2 += std::pow(x.grade_rad.value - script.grade_rad, 2);
       ++n;
     }
-    e.max_mass_rel = std::max(e.max_mass_rel, std::abs(x.mass_kg - kMass) / kMass);
-    e.max_grade_rad = std::max(e.max_grade_rad, std::abs(x.grade_rad - script.grade_rad));
+    e.max_mass_rel = std::max(e.max_mass_rel, std::abs(x.mass_kg.value - kMass) / kMass);
+    e.max_grade_rad = std::max(e.max_grade_rad, std::abs(x.grade_rad.value - script.grade_rad));
   });
   e.rms_grade_rad = n > 0 ? std::sqrt(sum2 / n) : 0.0;
-  e.final_mass_rel = std::abs(est.estimate().mass_kg - kMass) / kMass;
-  e.valid_at_end = est.estimate().valid;
+  e.final_mass_rel = std::abs(est.estimate().mass_kg.value - kMass) / kMass;
+  e.valid_at_end = est.estimate().mass_kg.valid;
   return e;
 }
 
@@ -224,9 +224,9 @@ TEST_CASE("RlsMff: construction and defaults", "[rls_mff]") {
   const wb::NominalVehicle truck = wb::test::truck_4x2_19t();
   RlsMff est("mff", truck, TruckSignalSimulator::signals(), RlsMffOptions{});
   CHECK(est.name() == "mff");
-  CHECK(est.estimate().mass_kg == Approx(13250.0));
-  CHECK(est.estimate().grade_rad == Approx(0.0).margin(1e-15));
-  CHECK_FALSE(est.estimate().valid);
+  CHECK(est.estimate().mass_kg.value == Approx(13250.0));
+  CHECK(est.estimate().grade_rad.value == Approx(0.0).margin(1e-15));
+  CHECK_FALSE(est.estimate().mass_kg.valid);
   CHECK(est.options().initial_mass_kg == Approx(13250.0));
   CHECK(est.diagnostics().accepted_updates == 0);
 }
@@ -341,14 +341,14 @@ TEST_CASE("RlsMff: the noise prediction against an ensemble of seeds", "[validat
   const RlsMffOptions options;
   RlsMff clean("clean", truck, TruckSignalSimulator::signals(), options);
   const Errors floor = excitation_run(clean, BusNoise{}, 900.0, 60.0);
-  const double clean_mass = clean.estimate().mass_kg;
+  const double clean_mass = clean.estimate().mass_kg.value;
   double sum_m2 = 0.0, sum_g2 = 0.0, p1 = 0.0, bias_sum = 0.0;
   constexpr int kSeeds = 24;
   for (int seed = 1; seed <= kSeeds; ++seed) {
     RlsMff est("noisy", truck, TruckSignalSimulator::signals(), options);
     const Errors e = excitation_run(est, BusNoise{0.02, 0.01, static_cast<std::uint64_t>(seed)}, 900.0, 60.0);
-    sum_m2 += std::pow((est.estimate().mass_kg - clean_mass) / kMass, 2);
-    bias_sum += (est.estimate().mass_kg - clean_mass) / kMass;
+    sum_m2 += std::pow((est.estimate().mass_kg.value - clean_mass) / kMass, 2);
+    bias_sum += (est.estimate().mass_kg.value - clean_mass) / kMass;
     sum_g2 += e.rms_grade_rad * e.rms_grade_rad;
     p1 = est.diagnostics().p_inv_mass;
   }
@@ -384,12 +384,12 @@ TEST_CASE("RlsMff: stop-and-go city driving converges from the default start mas
       run(est, sim, bus, 0.0, 900.0, [&](double t) {
         max_torque = std::max(max_torque, script.net_torque_nm(t) / truck.reference_torque_nm + script.friction_fraction);
         if (t < 300.0) return;
-        max_err = std::max(max_err, std::abs(est.estimate().mass_kg - mass) / mass);
-        always_valid = always_valid && est.estimate().valid;
+        max_err = std::max(max_err, std::abs(est.estimate().mass_kg.value - mass) / mass);
+        always_valid = always_valid && est.estimate().mass_kg.valid;
       });
       const double accepted_s = 0.1 * static_cast<double>(est.diagnostics().accepted_updates);
       INFO("max |mass error| after 300 s " << 100.0 * max_err << " %, final "
-           << 100.0 * (est.estimate().mass_kg - mass) / mass << " %, accepted " << accepted_s << " s of 900 s");
+           << 100.0 * (est.estimate().mass_kg.value - mass) / mass << " %, accepted " << accepted_s << " s of 900 s");
       CHECK(max_err < 0.02);
       CHECK(always_valid);
       CHECK(est.diagnostics().p_losses == 0);
@@ -430,16 +430,16 @@ TEST_CASE("RlsMff: braking, clutch and neutral hold the estimate", "[rls_mff]") 
     run(est, sim, bus, sim.t_s(), w.to, [&](double t) {
       INFO("t = " << t);
       REQUIRE(est.diagnostics().accepted_updates == updates);
-      REQUIRE(est.estimate().mass_kg == held.mass_kg);
-      REQUIRE(est.estimate().grade_rad == held.grade_rad);
+      REQUIRE(est.estimate().mass_kg.value == held.mass_kg.value);
+      REQUIRE(est.estimate().grade_rad.value == held.grade_rad.value);
     });
     run(est, sim, bus, sim.t_s(), w.to + 1.0);
     CHECK(est.diagnostics().accepted_updates > updates);  // and it resumes
   }
   // Not corrupted: close to the truth after the events (brake force never entered the regression).
   run(est, sim, bus, sim.t_s(), 400.0);
-  CHECK(std::abs(est.estimate().mass_kg - kMass) / kMass < 0.02);
-  CHECK(std::abs(est.estimate().grade_rad - script.grade_rad) < 0.05 * wb::kDegToRad);
+  CHECK(std::abs(est.estimate().mass_kg.value - kMass) / kMass < 0.02);
+  CHECK(std::abs(est.estimate().grade_rad.value - script.grade_rad) < 0.05 * wb::kDegToRad);
 }
 
 TEST_CASE("RlsMff: NaN and missing signals do not corrupt the estimate", "[rls_mff]") {
@@ -455,11 +455,11 @@ TEST_CASE("RlsMff: NaN and missing signals do not corrupt the estimate", "[rls_m
     SignalSnapshot bus = TruckSignalSimulator::snapshot();
     RlsMff est("mff", truck, TruckSignalSimulator::signals(), RlsMffOptions{});
     run(est, sim, bus, 0.0, 900.0, [&](double) {
-      REQUIRE(std::isfinite(est.estimate().mass_kg));
-      REQUIRE(std::isfinite(est.estimate().grade_rad));
+      REQUIRE(std::isfinite(est.estimate().mass_kg.value));
+      REQUIRE(std::isfinite(est.estimate().grade_rad.value));
     });
-    CHECK(std::abs(est.estimate().mass_kg - kMass) / kMass < 0.005);
-    CHECK(est.estimate().valid);
+    CHECK(std::abs(est.estimate().mass_kg.value - kMass) / kMass < 0.005);
+    CHECK(est.estimate().mass_kg.valid);
   }
   SECTION("a signal that is never received: no update, the initial estimate stays") {
     for (const wb::SignalName missing : kReadSignals) {
@@ -471,15 +471,15 @@ TEST_CASE("RlsMff: NaN and missing signals do not corrupt the estimate", "[rls_m
       RlsMff est("mff", truck, TruckSignalSimulator::signals(), RlsMffOptions{});
       run(est, sim, bus, 0.0, 60.0);
       CHECK(est.diagnostics().accepted_updates == 0);
-      CHECK(est.estimate().mass_kg == Approx(13250.0));
-      CHECK_FALSE(est.estimate().valid);
+      CHECK(est.estimate().mass_kg.value == Approx(13250.0));
+      CHECK_FALSE(est.estimate().mass_kg.valid);
     }
   }
   SECTION("an empty bus") {
     RlsMff est("mff", truck, TruckSignalSimulator::signals(), RlsMffOptions{});
     const SignalSnapshot empty = TruckSignalSimulator::snapshot();
     for (int k = 1; k <= 1000; ++k) est.update(0.01 * k, empty);
-    CHECK(est.estimate().mass_kg == Approx(13250.0));
+    CHECK(est.estimate().mass_kg.value == Approx(13250.0));
     CHECK(est.diagnostics().samples == 0);
   }
 }

@@ -52,8 +52,8 @@ RecordedRun run_recorded(const ScenarioSpec& scenario) {
     const auto& mff = dynamic_cast<const RlsMff&>(estimator);
     run.options = mff.options();
     run.diagnostics = mff.diagnostics();
-    run.final_mass_kg = mff.estimate().mass_kg;
-    run.valid_at_end = mff.estimate().valid;
+    run.final_mass_kg = mff.estimate().mass_kg.value;
+    run.valid_at_end = mff.estimate().mass_kg.valid;
     const RlsMffDiagnostics& d = run.diagnostics;
     if (d.accepted_updates == seen) return;
     seen = d.accepted_updates;

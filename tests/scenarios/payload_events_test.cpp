@@ -86,13 +86,13 @@ TEST_CASE("the settling time after a change of the true mass is timed against th
   MetricsAccumulator m(MetricsOptions{});
   TruthSample truth;
   Estimate estimate;
-  estimate.valid = true;
+  estimate.mass_kg.valid = true;
   // 10 000 kg, estimated right; at 10 s the truth becomes 12 000 kg; the estimate moves to it at
   // 100 kg/s from 12 s, so it is within 5 % (11 400 kg) from 26 s on: 16 s after the change.
   for (int k = 0; k <= 6000; ++k) {
     truth.t_s = 0.01 * k;
     truth.mass_kg = truth.t_s < 10.0 ? 10000.0 : 12000.0;
-    estimate.mass_kg = std::min(12000.0, 10000.0 + std::max(0.0, truth.t_s - 12.0) * 100.0);
+    estimate.mass_kg.value = std::min(12000.0, 10000.0 + std::max(0.0, truth.t_s - 12.0) * 100.0);
     m.add(truth, estimate);
   }
   const EstimatorMetrics r = m.result();
@@ -104,7 +104,7 @@ TEST_CASE("the settling time after a change of the true mass is timed against th
   for (int k = 0; k <= 3000; ++k) {
     truth.t_s = 0.01 * k;
     truth.mass_kg = truth.t_s < 10.0 ? 10000.0 : 12000.0;
-    estimate.mass_kg = 10000.0;
+    estimate.mass_kg.value = 10000.0;
     stuck.add(truth, estimate);
   }
   const EstimatorMetrics s = stuck.result();

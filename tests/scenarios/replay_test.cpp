@@ -225,7 +225,7 @@ RunGrade run_grade_over_replay_ticks(const test::TempDir& dir, const Recorded& r
     std::stringstream in(estimate);
     for (std::string x; std::getline(in, x, ',');) f.push_back(x);
     REQUIRE(std::abs(std::stod(f.at(0)) - t) < 1e-6);
-    REQUIRE(f.at(4) == "1");  // valid, so the run scored it
+    REQUIRE(f.at(6) == "1");  // grade_valid, so the run scored it
     const double e = (std::stod(f.at(3)) - truth.at("grade_rad")[row]) / kDegToRad;
     sum_sq += e * e;
     sum_abs += std::abs(e);

@@ -17,7 +17,12 @@ TruthSample truth_at(double t) {
   return s;
 }
 
-Estimate estimate(double mass, double grade, bool valid = true) { return Estimate{mass, grade, valid}; }
+Estimate estimate(double mass, double grade, bool valid = true) {
+  Estimate e;
+  e.mass_kg = {mass, std::nan(""), valid};
+  e.grade_rad = {grade, std::nan(""), valid};
+  return e;
+}
 
 }  // namespace
 
@@ -75,7 +80,29 @@ TEST_CASE("ticks without a true grade are left out of the grade error only", "[s
   CHECK(none.result().nan_reasons.at("grade_rms_error_deg") == "no true grade on the valid scored ticks (no grade reference there)");
   MetricsAccumulator no_estimate(MetricsOptions{});
   no_estimate.add(truth_at(1.0), estimate(10000.0, std::nan("")));
-  CHECK(no_estimate.result().nan_reasons.at("grade_rms_error_deg") == "the estimator gives no grade");
+  CHECK(no_estimate.result().nan_reasons.at("grade_rms_error_deg") == "no valid grade in the scored window (or the estimator gives none)");
+}
+
+TEST_CASE("the rolling-resistance error and the NEES against a hand calculation", "[scenarios]") {
+  // C_r true 0.008; estimated 0.009 for 10 ticks, then 0.006 for 10: RMS √((10·1e-6 + 10·4e-6)/20).
+  // Mass variance (100 kg)²: errors of +100 kg then −300 kg give NEES (10·1 + 10·9)/20 = 5.
+  MetricsAccumulator m(MetricsOptions{});
+  for (int t = 0; t < 20; ++t) {
+    TruthSample truth = truth_at(t);
+    truth.rolling_resistance_coeff = 0.008;
+    Estimate e = estimate(t < 10 ? 10100.0 : 9700.0, 0.01);
+    e.mass_kg.variance = 100.0 * 100.0;
+    e.rolling_resistance_coeff = {t < 10 ? 0.009 : 0.006, std::nan(""), true};
+    m.add(truth, e);
+  }
+  const EstimatorMetrics r = m.result();
+  CHECK(r.rolling_resistance_rms_error == Approx(std::sqrt((10 * 1e-6 + 10 * 4e-6) / 20.0)));
+  CHECK(r.final_rolling_resistance_error == Approx(-0.002));
+  CHECK(r.mass_nees == Approx(5.0));
+  CHECK(std::isnan(r.grade_nees));  // no grade variance
+  CHECK(r.nan_reasons.at("grade_nees") == "the estimator reports no variance for it on the valid scored ticks");
+  CHECK(r.nan_reasons.count("rolling_resistance_rms_error") == 0);
+  CHECK(r.nan_reasons.count("mass_nees") == 0);
 }
 
 }  // namespace wb

@@ -43,7 +43,7 @@ TEST_CASE("a valid scenario loads with its defaults filled in", "[scenarios]") {
   CHECK(s.tick_s == 0.01);
   REQUIRE(s.estimators.size() == 1);
   CHECK(s.estimators.front().name == "rls_mff");
-  CHECK(s.estimators.front().options.size() == find_estimator("rls_mff")->options.size());
+  CHECK(s.estimators.front().parameters.values().size() == find_estimator("rls_mff")->parameters.size());
   CHECK(s.driver.shifting.upshift_speed_radps == Approx(1900.0 * kRpmToRadPerS));
   CHECK(s.driveline == DrivelineModel::kFull);
   CHECK(s.road_surfaces.size() == 1);
@@ -116,7 +116,7 @@ TEST_CASE("the resolved scenario reads back to the same scenario", "[scenarios]"
   CHECK(again.str() == text.str());  // a fixed point: nothing lost or changed on the way
   CHECK(std::get<DieselEngineParams>(b.vehicle.params.driveline.prime_mover).speed_radps ==
         std::get<DieselEngineParams>(a.vehicle.params.driveline.prime_mover).speed_radps);
-  CHECK(b.estimators.front().options == a.estimators.front().options);
+  CHECK(b.estimators.front().parameters.values() == a.estimators.front().parameters.values());
   CHECK(b.truth.payload_kg == a.truth.payload_kg);
 }
 
