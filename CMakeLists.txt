@@ -41,11 +41,14 @@ find_package(Catch2 2 REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(pugixml REQUIRED)
 
+include(GNUInstallDirs)
+
 # Every library includes by path from the repository root: #include "plant/longitudinal_plant.hpp".
 function(wb_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})
-  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/weighbridge>)
   target_link_libraries(${name} PUBLIC ${ARG_DEPS})
 endfunction()
 
@@ -62,6 +65,23 @@ add_subdirectory(apps)
 if(WB_BENCH)
   add_subdirectory(bench)
 endif()
+
+# The installed library (cmake --install build --prefix P): the static libraries, their headers by
+# the same paths, the shipped scenario library, and a CMake package, so a program outside the
+# project links it and registers its own estimators (examples/custom_estimator).
+set(wb_installed_libraries wb_core wb_road_profiles wb_driveline wb_plant wb_drivers wb_can wb_estimators_archive
+    wb_estimators wb_scenarios wb_montecarlo)
+install(TARGETS ${wb_installed_libraries} EXPORT weighbridgeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY core road_profiles driveline plant drivers can estimators scenarios montecarlo
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/weighbridge FILES_MATCHING PATTERN "*.hpp" PATTERN "library" EXCLUDE)
+install(DIRECTORY scenarios/library/ DESTINATION ${CMAKE_INSTALL_DATADIR}/weighbridge/library)
+install(EXPORT weighbridgeTargets NAMESPACE weighbridge:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/weighbridge)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/weighbridgeConfig.cmake.in ${PROJECT_BINARY_DIR}/weighbridgeConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/weighbridge PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/weighbridgeConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/weighbridgeConfig.cmake ${PROJECT_BINARY_DIR}/weighbridgeConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/weighbridge)
 
 enable_testing()
 add_subdirectory(tests)

@@ -16,4 +16,8 @@ wb_library(wb_estimators_archive
 # plant and sensor header) refuses to compile in an estimator's source.
 target_compile_definitions(wb_estimators_archive PRIVATE WB_ESTIMATOR_SIDE)
 add_library(wb_estimators INTERFACE)
-target_link_libraries(wb_estimators INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,wb_estimators_archive>")
+# The installed package names it with its namespace (an export does not rewrite names inside the
+# LINK_LIBRARY expression).
+target_link_libraries(wb_estimators INTERFACE
+                      "$<BUILD_INTERFACE:$<LINK_LIBRARY:WHOLE_ARCHIVE,wb_estimators_archive>>"
+                      "$<INSTALL_INTERFACE:$<LINK_LIBRARY:WHOLE_ARCHIVE,weighbridge::wb_estimators_archive>>")
