@@ -93,6 +93,8 @@ TEST_CASE("coasting from asphalt onto gravel, the rolling resistance rises by th
     const double expected = -(factor * coast.f0 + coast.c * t.speed_mps * t.speed_mps) / coast.m;
     CAPTURE(t.distance_m);
     REQUIRE(t.accel_mps2 == Approx(expected).epsilon(1e-12));
+    // the truth's effective coefficient, what an estimator's C_r stands for: the surface's f on a flat road
+    REQUIRE(t.rolling_resistance_coeff == Approx(factor * test::wheels_of(p).rolling_resistance_coeff).epsilon(1e-12));
   }
   CHECK(before > 100);
   CHECK(after > 100);

@@ -304,6 +304,9 @@ TEST_CASE("multibody: coasting uphill decelerates by g·(sin θ + C_r·cos θ) p
     CAPTURE(headwind_mps, measured, expected);
     CHECK(measured < 0.0);  // never faster uphill
     CHECK(measured == Approx(expected).epsilon(0.01));
+    // the truth's effective C_r: Σ f·N_i over m·g·cos θ, the axle loads summing to m·g·cos θ (within
+    // 1 %: the pitch and heave of the decelerating body shift them, the sum barely)
+    CHECK(b.rolling_resistance_coeff == Approx(w.rolling_resistance_coeff + w.rolling_resistance_per_mps * b.speed_mps).epsilon(0.01));
   }
 }
 
