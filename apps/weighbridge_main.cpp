@@ -51,10 +51,13 @@ std::string metric_text(double value, const char* spec) {
   return std::isfinite(value) ? fmt::format(fmt::runtime(spec), value) : "-";
 }
 
-// Each distinct reason once, with the metrics it explains: "- final_mass_error_pct, ...: never valid".
-void print_nan_reasons(const wb::EstimatorMetrics& m) {
+// Each distinct reason once, with the metrics it explains: "- final_mass_error_pct, ...: never valid";
+// of the metrics in `shown` only (metrics.json has them all).
+void print_nan_reasons(const wb::EstimatorMetrics& m, const std::vector<std::string>& shown) {
   std::map<std::string, std::vector<std::string>> metrics_by_reason;
-  for (const auto& [metric, reason] : m.nan_reasons) metrics_by_reason[reason].push_back(metric);
+  for (const auto& [metric, reason] : m.nan_reasons) {
+    if (std::find(shown.begin(), shown.end(), metric) != shown.end()) metrics_by_reason[reason].push_back(metric);
+  }
   for (const auto& [reason, metrics] : metrics_by_reason) fmt::print("    - {}: {}\n", fmt::join(metrics, ", "), reason);
 }
 
@@ -83,10 +86,25 @@ int run_command(const std::string& scenario_path, const std::string& out_dir) {
     fmt::print("  {:<12} final error {} %, RMS {} %, within ±10 % {:.1f} % of the time, grade RMS {} deg\n",
                r.estimator_names[i], metric_text(m.final_mass_error_pct, "{:+.2f}"), metric_text(m.rms_mass_error_pct, "{:.2f}"),
                100.0 * m.share_within_10pct, metric_text(m.grade_rms_error_deg, "{:.3f}"));
+    std::vector<std::string> shown = {"final_mass_error_pct", "rms_mass_error_pct", "grade_rms_error_deg"};
+    // The rolling resistance and the consistency of the variances, for an estimator that gives them.
+    const bool gives_rr = m.nan_reasons.count("rolling_resistance_rms_error") == 0 ||
+                          m.nan_reasons.at("rolling_resistance_rms_error") != "the estimator gives no rolling resistance";
+    const bool gives_variance = m.nan_reasons.count("mass_nees") == 0 || m.nan_reasons.at("mass_nees") != "the estimator reports no variance";
+    if (gives_rr) {
+      fmt::print("  {:<12} rolling resistance: final error {}, RMS {}\n", "", metric_text(m.final_rolling_resistance_error, "{:+.5f}"),
+                 metric_text(m.rolling_resistance_rms_error, "{:.5f}"));
+      shown.insert(shown.end(), {"final_rolling_resistance_error", "rolling_resistance_rms_error"});
+    }
+    if (gives_variance) {
+      fmt::print("  {:<12} NEES (1 if its variances are right): mass {}, grade {}, rolling resistance {}\n", "",
+                 metric_text(m.mass_nees, "{:.2f}"), metric_text(m.grade_nees, "{:.2f}"), metric_text(m.rolling_resistance_nees, "{:.2f}"));
+      shown.insert(shown.end(), {"mass_nees", "grade_nees", "rolling_resistance_nees"});
+    }
     std::vector<std::string> settled;
     for (const double t : m.reconverge_5pct_s) settled.push_back(metric_text(t, "{:.1f}"));
     if (!settled.empty()) fmt::print("  {:<12} within ±5 % of each new mass after {} s\n", "", fmt::join(settled, ", "));
-    print_nan_reasons(m);
+    print_nan_reasons(m, shown);
   }
   if (!r.ok) {
     fmt::print(stderr, "weighbridge: the run failed: {}\n", r.failure);
@@ -115,7 +133,7 @@ int sweep_command(const std::string& study_path, const std::string& out_dir, int
   });
   progress.finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  fmt::print("{}", wb::format_summary_table(study.name, outcome.cells));
+  fmt::print("{}", wb::format_summary_table(study.name, outcome.cells, outcome.factor_keys));
   fmt::print("{} runs on {} threads in {:.1f} s -> {}/runs.csv, {}/summary.csv\n", runs, threads, wall, out_dir, out_dir);
   if (outcome.failed_runs > 0) {
     fmt::print(stderr, "weighbridge: {} runs failed (see {}/study.json)\n", outcome.failed_runs, out_dir);

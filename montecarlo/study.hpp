@@ -1,6 +1,9 @@
 #pragma once
 /// @file
-/// A grid study: a base scenario swept over payload mass and road grade, several seeds per cell.
+/// A grid study: a base scenario swept over payload mass, road grade and any other key of the
+/// scenario file (a true-versus-nominal mismatch, the driver's style, the sensor preset, an
+/// estimator parameter...), several seeds per cell. Every cell's scenario is read before any run
+/// starts, so a level the scenario cannot take is refused at the factor, with the loader's reason.
 /// Run i of the study takes its seed from (master_seed, i) (docs/conventions.md, Randomness), so results do not
 /// depend on the number of threads or the order runs finish in.
 
@@ -16,6 +19,16 @@
 
 namespace wb {
 
+/// A factor on any key of the base scenario file, with its levels in the study file's order.
+struct StudyFactor {
+  /// The dotted key as the scenario file has it ("truth.rolling_resistance_scale", "driver.style",
+  /// "sensors.preset"); "estimator.NAME.KEY" is the [[estimator]] table named NAME (or, without a
+  /// name, of type NAME).
+  std::string key;
+  toml::array levels;    ///< the values it takes: numbers, strings or booleans
+  SourceLocation where;  ///< where the study file gives it
+};
+
 /// A validated study file.
 struct StudySpec {
   std::string name;                ///< study name
@@ -26,6 +39,9 @@ struct StudySpec {
   std::vector<double> payload_kg;  ///< payload factor levels [kg]
   /// constant-grade factor levels [%]; empty when grade is no factor: every run keeps the base road
   std::vector<double> grade_pct;
+  std::vector<StudyFactor> factors;  ///< factors on any other scenario key, in the study file's order
+  std::string base_path;             ///< the base scenario's file (relative paths in it are relative to it)
+  toml::table base_document;         ///< the base scenario as parsed, which each run's factor levels override
 };
 
 /// One run of a study: its cell, its replicate and its seed.
@@ -33,6 +49,7 @@ struct RunPlan {
   std::size_t index = 0;        ///< run index in the study
   double payload_kg = 0.0;      ///< payload of this run [kg]
   std::optional<double> grade_pct;  ///< constant grade of this run [%]; none: the base scenario's road
+  std::vector<std::size_t> levels;  ///< the level of each of StudySpec::factors, by index
   int replicate = 0;            ///< 0 .. seeds_per_cell-1
   std::uint64_t seed = 0;       ///< run seed
 };
@@ -41,13 +58,18 @@ struct RunPlan {
 struct StudyResult {
   std::vector<RunPlan> plans;      ///< one per run
   std::vector<RunResult> results;  ///< one per run
+  std::vector<std::string> factor_keys;                 ///< StudySpec::factors' keys
+  std::vector<std::vector<std::string>> factor_levels;  ///< their levels' texts (level_text), by factor
 };
 
 /// Reads a study file; throws InputError with file, line and key.
 StudySpec load_study(const std::string& path);
 /// Reads a study from its parsed root table (paths relative to root.file()'s folder).
 StudySpec read_study(TomlTable& root);
-/// The runs of a study, cell by cell (payload outer, grade inner), replicates innermost.
+/// The text of a factor level in tables: a number as format_number() writes it, a string as it is.
+std::string level_text(const toml::node& level);
+/// The runs of a study, cell by cell (payload outer, then grade, then the other factors in the study
+/// file's order, the last innermost), replicates innermost.
 std::vector<RunPlan> plan_runs(const StudySpec& study);
 /// The scenario of one run: the base with the run's seed and factor levels (the road only where
 /// grade is a factor; a random road without road.seed drawn from the run's seed), and its own

@@ -10,8 +10,9 @@ namespace wb {
 
 /// What a sweep leaves for the terminal.
 struct SweepOutcome {
-  std::vector<CellSummary> cells;  ///< the summary, for printing
-  int failed_runs = 0;             ///< runs that diverged
+  std::vector<CellSummary> cells;       ///< the summary, for printing
+  std::vector<std::string> factor_keys; ///< the other factors' keys (columns of CellSummary::levels)
+  int failed_runs = 0;                  ///< runs that diverged
 };
 
 /// Runs `study` on `threads` threads and writes its tables into `directory`, which appears only

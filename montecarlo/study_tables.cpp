@@ -35,14 +35,26 @@ MetricSummary summarise_values(const std::vector<double>& values) {
   return s;
 }
 
-// "metric: reason; metric: reason", quoted as RFC 4180 says when a reason holds a comma or quote.
-std::string reasons_field(const std::map<std::string, std::string>& reasons) {
-  std::string text;
-  for (const auto& [metric, reason] : reasons) text += (text.empty() ? "" : "; ") + metric + ": " + reason;
-  if (text.find_first_of(",\"") == std::string::npos) return text;
+// A CSV field, quoted as RFC 4180 says when it holds a comma or a quote.
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
   std::string quoted = "\"";
   for (const char ch : text) quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
   return quoted + "\"";
+}
+
+// "metric: reason; metric: reason", as one CSV field.
+std::string reasons_field(const std::map<std::string, std::string>& reasons) {
+  std::string text;
+  for (const auto& [metric, reason] : reasons) text += (text.empty() ? "" : "; ") + metric + ": " + reason;
+  return csv_field(text);
+}
+
+// A run's levels of the other factors, each followed by a comma (quoted where a level needs it).
+std::string levels_fields(const StudyResult& study, const RunPlan& p) {
+  std::string fields;
+  for (std::size_t f = 0; f < p.levels.size(); ++f) fields += csv_field(study.factor_levels[f][p.levels[f]]) + ",";
+  return fields;
 }
 
 bool grade_is_factor(const StudyResult& study) { return !study.plans.empty() && study.plans.front().grade_pct.has_value(); }
@@ -51,7 +63,9 @@ bool grade_is_factor(const StudyResult& study) { return !study.plans.empty() && 
 
 void write_runs_csv(std::ostream& out, const StudyResult& study) {
   const bool grade = grade_is_factor(study);
-  out << "run,payload_kg," << (grade ? "grade_pct," : "") << "replicate,seed,true_mass_kg,estimator,status,"
+  out << "run,payload_kg," << (grade ? "grade_pct," : "");
+  for (const std::string& key : study.factor_keys) out << key << ',';
+  out << "replicate,seed,true_mass_kg,estimator,status,"
       << "distance_m,cycle_distance_m,speed_rms_error_mps";
   for (const MetricField& f : metric_fields()) out << ',' << f.name;
   out << ",nan_reasons\n";
@@ -59,8 +73,8 @@ void write_runs_csv(std::ostream& out, const StudyResult& study) {
     const RunPlan& p = study.plans[i];
     const RunResult& r = study.results[i];
     for (std::size_t e = 0; e < r.metrics.size(); ++e) {
-      out << fmt::format("{},{},{}{},{},{},{},{},{},{},{}", p.index, format_number(p.payload_kg),
-                         grade ? format_number(*p.grade_pct) + "," : "", p.replicate, p.seed, csv_number(r.true_mass_kg),
+      out << fmt::format("{},{},{}{}{},{},{},{},{},{},{},{}", p.index, format_number(p.payload_kg),
+                         grade ? format_number(*p.grade_pct) + "," : "", levels_fields(study, p), p.replicate, p.seed, csv_number(r.true_mass_kg),
                          r.estimator_names[e], r.ok ? "ok" : "failed", csv_number(r.driving.distance_m),
                          csv_number(r.driving.cycle_distance_m), csv_number(r.speed_rms_error_mps));
       for (const MetricField& f : metric_fields()) out << ',' << csv_number(r.metrics[e].*f.member);
@@ -76,13 +90,14 @@ std::vector<CellSummary> summarise(const StudyResult& study) {
   while (i < study.plans.size()) {
     std::size_t end = i;  // the replicates of a cell are consecutive in plan order
     while (end < study.plans.size() && study.plans[end].payload_kg == study.plans[i].payload_kg &&
-           study.plans[end].grade_pct == study.plans[i].grade_pct) {
+           study.plans[end].grade_pct == study.plans[i].grade_pct && study.plans[end].levels == study.plans[i].levels) {
       ++end;
     }
     for (std::size_t e = 0; e < study.results[i].estimator_names.size(); ++e) {
       CellSummary c;
       c.payload_kg = study.plans[i].payload_kg;
       c.grade_pct = study.plans[i].grade_pct;
+      for (std::size_t f = 0; f < study.plans[i].levels.size(); ++f) c.levels.push_back(study.factor_levels[f][study.plans[i].levels[f]]);
       c.true_mass_kg = study.results[i].true_mass_kg;
       c.estimator = study.results[i].estimator_names[e];
       for (const MetricField& f : metric_fields()) {
@@ -103,20 +118,24 @@ std::vector<CellSummary> summarise(const StudyResult& study) {
   return cells;
 }
 
-void write_summary_csv(std::ostream& out, const std::vector<CellSummary>& cells) {
+void write_summary_csv(std::ostream& out, const std::vector<CellSummary>& cells, const std::vector<std::string>& factor_keys) {
   const bool grade = !cells.empty() && cells.front().grade_pct.has_value();
-  out << "payload_kg," << (grade ? "grade_pct," : "") << "true_mass_kg,estimator,runs,failed";
+  out << "payload_kg," << (grade ? "grade_pct," : "");
+  for (const std::string& key : factor_keys) out << key << ',';
+  out << "true_mass_kg,estimator,runs,failed";
   for (const MetricField& f : metric_fields()) out << ",mean_" << f.name << ",std_" << f.name << ",finite_" << f.name;
   out << '\n';
   for (const CellSummary& c : cells) {
-    out << fmt::format("{},{}{},{},{},{}", format_number(c.payload_kg), grade ? format_number(*c.grade_pct) + "," : "",
-                       csv_number(c.true_mass_kg), c.estimator, c.runs, c.failed);
+    out << format_number(c.payload_kg) << ',' << (grade ? format_number(*c.grade_pct) + "," : "");
+    for (const std::string& level : c.levels) out << csv_field(level) << ',';
+    out << fmt::format("{},{},{},{}", csv_number(c.true_mass_kg), c.estimator, c.runs, c.failed);
     for (const MetricSummary& m : c.metrics) out << ',' << csv_number(m.mean) << ',' << csv_number(m.std) << ',' << m.finite;
     out << '\n';
   }
 }
 
-std::string format_summary_table(const std::string& study_name, const std::vector<CellSummary>& cells) {
+std::string format_summary_table(const std::string& study_name, const std::vector<CellSummary>& cells,
+                                 const std::vector<std::string>& factor_keys) {
   const auto& fields = metric_fields();
   const auto column = [&](const char* name) {
     for (std::size_t i = 0; i < fields.size(); ++i) {
@@ -131,16 +150,27 @@ std::string format_summary_table(const std::string& study_name, const std::vecto
   const std::size_t grade = column("grade_rms_error_deg");
   const auto cell = [](double v, const char* spec) { return std::isfinite(v) ? fmt::format(fmt::runtime(spec), v) : "-"; };
   std::string out = fmt::format("study {}: mean over seeds (± sample std) per cell\n", study_name);
-  out += fmt::format("{:>10} {:>7} {:>9} {:<10} {:>5} {:>17} {:>12} {:>11} {:>7} {:>10} {:>9}\n", "payload_kg", "grade_%",
-                     "mass_kg", "estimator", "runs", "final_err_%", "rms_err_%", "t_5%_s", "in_5%", "in_10%_%",
-                     "grade_deg");
+  // The other factors' columns, each as wide as its key or its widest level.
+  std::vector<std::size_t> widths;
+  for (const std::string& key : factor_keys) widths.push_back(key.size());
+  for (const CellSummary& c : cells) {
+    for (std::size_t f = 0; f < c.levels.size(); ++f) widths[f] = std::max(widths[f], c.levels[f].size());
+  }
+  const auto levels = [&](const std::vector<std::string>& texts) {
+    std::string row;
+    for (std::size_t f = 0; f < texts.size(); ++f) row += fmt::format(" {:>{}}", texts[f], widths[f]);
+    return row;
+  };
+  out += fmt::format("{:>10} {:>7}{} {:>9} {:<10} {:>5} {:>17} {:>12} {:>11} {:>7} {:>10} {:>9}\n", "payload_kg", "grade_%",
+                     levels(factor_keys), "mass_kg", "estimator", "runs", "final_err_%", "rms_err_%", "t_5%_s", "in_5%",
+                     "in_10%_%", "grade_deg");
   for (const CellSummary& c : cells) {
     const MetricSummary& f = c.metrics[final_error];
     const std::string final_text = std::isfinite(f.mean)
                                        ? fmt::format("{:+.2f}±{}", f.mean, std::isfinite(f.std) ? fmt::format("{:.2f}", f.std) : "-")
                                        : "-";
-    out += fmt::format("{:>10.0f} {:>7} {:>9.0f} {:<10} {:>5} {:>17} {:>12} {:>11} {:>7} {:>10} {:>9}\n", c.payload_kg,
-                       c.grade_pct ? fmt::format("{:.1f}", *c.grade_pct) : std::string("base"), c.true_mass_kg, c.estimator, c.failed ? fmt::format("{}!{}", c.runs, c.failed) : fmt::format("{}", c.runs),
+    out += fmt::format("{:>10.0f} {:>7}{} {:>9.0f} {:<10} {:>5} {:>17} {:>12} {:>11} {:>7} {:>10} {:>9}\n", c.payload_kg,
+                       c.grade_pct ? fmt::format("{:.1f}", *c.grade_pct) : std::string("base"), levels(c.levels), c.true_mass_kg, c.estimator, c.failed ? fmt::format("{}!{}", c.runs, c.failed) : fmt::format("{}", c.runs),
                        final_text, cell(c.metrics[rms].mean, "{:.2f}"), cell(c.metrics[t5].mean, "{:.0f}"),
                        fmt::format("{}/{}", c.metrics[t5].finite, c.runs - c.failed),
                        cell(100.0 * c.metrics[within].mean, "{:.1f}"), cell(c.metrics[grade].mean, "{:.3f}"));

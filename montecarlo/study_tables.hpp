@@ -20,10 +20,11 @@ struct MetricSummary {
   int finite = 0;     ///< runs where the metric is finite
 };
 
-/// One (payload, grade, estimator) cell of a study.
+/// One (payload, grade, other factors' levels, estimator) cell of a study.
 struct CellSummary {
   double payload_kg = 0.0;             ///< payload [kg]
   std::optional<double> grade_pct;     ///< grade [%]; none when grade is no factor (the base road)
+  std::vector<std::string> levels;     ///< the level of each other factor (StudyResult::factor_keys)
   double true_mass_kg = 0.0;           ///< true mass [kg]
   std::string estimator;               ///< estimator name
   int runs = 0;                        ///< runs in the cell
@@ -31,14 +32,16 @@ struct CellSummary {
   std::vector<MetricSummary> metrics;  ///< one per metric_fields() entry
 };
 
-/// Writes runs.csv: the factor columns (grade_pct only when grade is a factor), how the vehicle
+/// Writes runs.csv: the factor columns (grade_pct only when grade is a factor, then one per other
+/// factor, named by its key), how the vehicle
 /// drove, every metric and the reasons of the NaN ones.
 void write_runs_csv(std::ostream& out, const StudyResult& study);
 /// Groups the runs by cell and estimator, in plan order.
 std::vector<CellSummary> summarise(const StudyResult& study);
-/// Writes summary.csv.
-void write_summary_csv(std::ostream& out, const std::vector<CellSummary>& cells);
+/// Writes summary.csv; `factor_keys` name the columns of CellSummary::levels.
+void write_summary_csv(std::ostream& out, const std::vector<CellSummary>& cells, const std::vector<std::string>& factor_keys);
 /// The accuracy table for the terminal.
-std::string format_summary_table(const std::string& study_name, const std::vector<CellSummary>& cells);
+std::string format_summary_table(const std::string& study_name, const std::vector<CellSummary>& cells,
+                                 const std::vector<std::string>& factor_keys);
 
 }  // namespace wb

@@ -34,6 +34,11 @@ double MetricsAccumulator::reconverge_since_change() const {
   return inside_5_now_ ? std::max(0.0, entered_5_s_ - changed_s_) : std::nan("");
 }
 
+void QuantityScore::note(const EstimatedQuantity& estimate) {
+  reported = reported || std::isfinite(estimate.value);
+  has_variance = has_variance || std::isfinite(estimate.variance);
+}
+
 void QuantityScore::add(const EstimatedQuantity& estimate, double truth, double unit) {
   if (!estimate.valid || !std::isfinite(estimate.value)) return;
   ++estimated;
@@ -63,6 +68,9 @@ void MetricsAccumulator::add(const TruthSample& truth, const Estimate& estimate)
   inside_5_now_ = inside_5;
   const EstimatedQuantity& rr = estimate.rolling_resistance_coeff;
   last_rr_error_ = rr.valid ? rr.value - truth.rolling_resistance_coeff : std::nan("");
+  mass_.note(mass);
+  grade_.note(estimate.grade_rad);
+  rolling_resistance_.note(rr);
   if (truth.t_s < options_.score_after_s) return;
   ++scored_;
   mass_.add(mass, truth.mass_kg, 1.0);
@@ -107,17 +115,23 @@ EstimatorMetrics MetricsAccumulator::result() const {
     if (std::isnan(value)) m.nan_reasons[metric] = why;
   };
   explain("grade_rms_error_deg", m.grade_rms_error_deg,
-          grade_.estimated == 0 ? "no valid grade in the scored window (or the estimator gives none)"
-                                : "no true grade on the valid scored ticks (no grade reference there)");
-  const std::string no_rr = "no valid rolling resistance in the scored window (or the estimator gives none)";
+          !grade_.reported        ? "the estimator gives no grade"
+          : grade_.estimated == 0 ? "no valid grade in the scored window"
+                                  : "no true grade on the valid scored ticks (no grade reference there)");
+  const std::string no_rr = "the estimator gives no rolling resistance";
   explain("rolling_resistance_rms_error", m.rolling_resistance_rms_error,
-          rolling_resistance_.estimated == 0 ? no_rr : "no true rolling resistance (a replay has none)");
+          !rolling_resistance_.reported        ? no_rr
+          : rolling_resistance_.estimated == 0 ? "no valid rolling resistance in the scored window"
+                                               : "no true rolling resistance (a replay has none)");
   explain("final_rolling_resistance_error", m.final_rolling_resistance_error,
-          "no valid rolling resistance at the end of the run (or no true one)");
-  const std::string no_variance = "the estimator reports no variance for it on the valid scored ticks";
-  explain("mass_nees", m.mass_nees, valid_ == 0 ? not_scored : no_variance);
-  explain("grade_nees", m.grade_nees, grade_.count == 0 ? "no grade scored" : no_variance);
-  explain("rolling_resistance_nees", m.rolling_resistance_nees, rolling_resistance_.count == 0 ? "no rolling resistance scored" : no_variance);
+          !rolling_resistance_.reported ? no_rr : "no valid rolling resistance at the end of the run, or no true one");
+  const auto explain_nees = [&](const char* metric, double value, const QuantityScore& q) {
+    explain(metric, value, !q.has_variance ? "the estimator reports no variance"
+                                           : "no valid estimate with a variance in the scored window");
+  };
+  explain_nees("mass_nees", m.mass_nees, mass_);
+  explain_nees("grade_nees", m.grade_nees, grade_);
+  explain_nees("rolling_resistance_nees", m.rolling_resistance_nees, rolling_resistance_);
   return m;
 }
 

@@ -55,12 +55,16 @@ const std::vector<MetricField>& metric_fields();
 
 /// One estimated quantity scored over the valid scored ticks: RMS error (in `unit`s) and NEES.
 struct QuantityScore {
+  bool reported = false;      ///< a finite value at any tick, valid or not
+  bool has_variance = false;  ///< a finite variance at any tick
   long estimated = 0;     ///< valid scored ticks
   long count = 0;         ///< ... with a truth
   double sum_sq = 0.0;    ///< Σ (error/unit)²
   long nees_count = 0;    ///< ... with a variance
   double nees_sum = 0.0;  ///< Σ error²/variance
-  /// Adds a tick; an invalid estimate or a NaN truth adds nothing to the errors.
+  /// Notes what the estimator reports at any tick, scored or not.
+  void note(const EstimatedQuantity& estimate);
+  /// Adds a scored tick; an invalid estimate or a NaN truth adds nothing to the errors.
   void add(const EstimatedQuantity& estimate, double truth, double unit);
   /// RMS error [unit], NaN with no tick scored.
   double rms() const { return count > 0 ? std::sqrt(sum_sq / static_cast<double>(count)) : std::nan(""); }

@@ -10,12 +10,13 @@
 #include "core/text_excerpt.hpp"
 
 namespace wb {
-namespace {
 
 SourceLocation location_of(const toml::node& node, const std::string& file, const std::string& key) {
   const toml::source_region& src = node.source();
   return SourceLocation{file, static_cast<int>(src.begin.line), static_cast<int>(src.begin.column), key};
 }
+
+namespace {
 
 std::string type_name(const toml::node& node) {
   switch (node.type()) {
@@ -78,6 +79,14 @@ bool TomlTable::holds_string(const std::string& key) const {
 }
 
 bool TomlTable::has(const std::string& key) { return lookup(key) != nullptr; }
+
+std::vector<std::string> TomlTable::keys() const {
+  std::vector<std::string> keys;
+  for (const auto& [key, node] : *table_) keys.emplace_back(key.str());
+  return keys;
+}
+
+const toml::node* TomlTable::node(const std::string& key) { return lookup(key); }
 
 
 const toml::node* TomlTable::lookup(const std::string& key) {

@@ -14,6 +14,9 @@
 
 namespace wb {
 
+/// Where `node` of `file` is, for messages about the dotted `key`.
+SourceLocation location_of(const toml::node& node, const std::string& file, const std::string& key);
+
 /// Parses a TOML file; a syntax error or a missing file throws InputError with its location.
 /// `referenced_from` names where the path came from (empty for a command-line argument).
 /// A directory is refused as such, at `referenced_from`.
@@ -58,6 +61,11 @@ class TomlTable {
   bool holds_string(const std::string& key) const;
   /// Throws InputError for the first key present but never looked up, listing the accepted keys.
   void finish() const;
+  /// The keys present, in the table's order, none of them counted as accepted.
+  std::vector<std::string> keys() const;
+  /// The node at a present key, whatever it holds, counted as accepted; nullptr when absent. For
+  /// a caller that reads a free-form table itself (a study's factors).
+  const toml::node* node(const std::string& key);
 
   /// Location of a key (or of the table itself for an empty key).
   SourceLocation where(const std::string& key) const;

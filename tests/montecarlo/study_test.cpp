@@ -44,8 +44,8 @@ TEST_CASE("a study gives byte-identical runs.csv on 1 and 2 threads", "[montecar
   const StudyResult two = run_study(s, 2);
   CHECK(runs_csv(one) == runs_csv(two));
   std::ostringstream a, b;
-  write_summary_csv(a, summarise(one));
-  write_summary_csv(b, summarise(two));
+  write_summary_csv(a, summarise(one), one.factor_keys);
+  write_summary_csv(b, summarise(two), two.factor_keys);
   CHECK(a.str() == b.str());
 }
 
@@ -68,6 +68,85 @@ TEST_CASE("a malformed study is rejected with its location", "[montecarlo]") {
   const std::string path = dir.write("study.toml", "[study]\nname = \"x\"\nscenario = \"" + test::library_dir() +
                                                        "/truck_udds_hdv.toml\"\n[factors]\npayload_kg = [0, -5]\n");
   CHECK_THROWS_WITH(load_study(path), Catch::Contains(path + ":5:") && Catch::Contains("factors.payload_kg[1]"));
+}
+
+}  // namespace wb
+
+namespace wb {
+namespace {
+
+// A study of the demo scenario over any keys: a true-versus-nominal mismatch, an estimator
+// parameter and the driver's style, on a 150 s drive.
+std::string factor_study(const test::TempDir& dir, const std::string& factors) {
+  dir.write("base.toml", "[scenario]\nname = \"base\"\nvehicle = \"" + test::library_dir() + "/vehicles/truck_4x2_19t.toml\"\n"
+                         "duration_s = 150\n[truth]\npayload_kg = 5500\n[driver]\ncycle = \"" + test::library_dir() +
+                         "/cycles/udds_hdv_heavy_duty.csv\"\n[[estimator]]\ntype = \"rls_mff\"\nname = \"mff\"\n");
+  return dir.write("study.toml", "[study]\nname = \"factors\"\nscenario = \"base.toml\"\nseeds_per_cell = 2\n[factors]\n" + factors);
+}
+
+}  // namespace
+
+TEST_CASE("a factor on any scenario key reaches each run's scenario, cell by cell", "[montecarlo]") {
+  test::TempDir dir;
+  const StudySpec s = load_study(factor_study(dir, "truth.rolling_resistance_scale = [1.0, 1.3]\n"
+                                                   "\"driver.style\" = [\"smooth\", \"aggressive\"]\n"
+                                                   "estimator.mff.lambda_mass = [0.999, 0.9995]\n"));
+  REQUIRE(s.factors.size() == 3);
+  CHECK(s.factors[0].key == "truth.rolling_resistance_scale");
+  CHECK(s.factors[1].key == "driver.style");
+  CHECK(s.factors[2].key == "estimator.mff.lambda_mass");
+  const std::vector<RunPlan> plans = plan_runs(s);
+  REQUIRE(plans.size() == 2 * 2 * 2 * 2);  // three factors of two levels, two seeds per cell
+  // The last factor innermost, the replicates inside it: run 13 is levels (1, 1, 0), replicate 1.
+  CHECK(plans[13].levels == std::vector<std::size_t>{1, 1, 0});
+  CHECK(plans[13].replicate == 1);
+  const ScenarioSpec x = scenario_for(s, plans[13]);
+  CHECK(x.truth.rolling_resistance_scale == 1.3);
+  CHECK(x.driver.style.name == "aggressive");
+  CHECK(x.estimators.front().parameters.number("lambda_mass") == 0.999);
+  CHECK(scenario_for(s, plans[15]).estimators.front().parameters.number("lambda_mass") == 0.9995);
+  CHECK(x.seed == plans[13].seed);
+  CHECK(x.truth.payload_kg == 5500.0);
+}
+
+TEST_CASE("a study over any key: its columns in runs.csv and summary.csv, the same on 1 and 2 threads", "[montecarlo]") {
+  test::TempDir dir;
+  const StudySpec s = load_study(factor_study(dir, "truth.rolling_resistance_scale = [1.0, 1.3]\n"));
+  const StudyResult one = run_study(s, 1), two = run_study(s, 2);
+  CHECK(runs_csv(one) == runs_csv(two));
+  const std::string csv = runs_csv(one);
+  CHECK(csv.rfind("run,payload_kg,truth.rolling_resistance_scale,replicate,seed,", 0) == 0);
+  CHECK(csv.find("\n2,5500,1.3,0,") != std::string::npos);
+  std::ostringstream summary;
+  write_summary_csv(summary, summarise(one), one.factor_keys);
+  CHECK(summary.str().rfind("payload_kg,truth.rolling_resistance_scale,true_mass_kg,estimator,runs,failed,", 0) == 0);
+  const std::vector<CellSummary> cells = summarise(one);
+  REQUIRE(cells.size() == 2);
+  CHECK(cells[1].levels == std::vector<std::string>{"1.3"});
+  CHECK(cells[1].runs == 2);
+}
+
+TEST_CASE("a factor the base scenario cannot take is refused at the factor before any run", "[montecarlo]") {
+  test::TempDir dir;
+  using Catch::Contains;
+  const auto refused = [&](const std::string& factors) {
+    try {
+      load_study(factor_study(dir, factors));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  CHECK_THAT(refused("truth.no_such_key = [1, 2]\n"), Contains("study.toml:6:") && Contains("factors.truth.no_such_key") &&
+                                                          Contains("level 1: ") && Contains("no_such_key"));
+  CHECK_THAT(refused("truth.rolling_resistance_scale = [1.0, 50.0]\n"),
+             Contains("factors.truth.rolling_resistance_scale") && Contains("level 50: ") && Contains("rolling_resistance_scale"));
+  CHECK_THAT(refused("estimator.kalman.lambda = [0.99]\n"), Contains("the base scenario has no [[estimator]] named 'kalman'"));
+  CHECK_THAT(refused("\"driver.style\" = [\"smooth\", \"smooth\"]\n"), Contains("level smooth is given twice"));
+  CHECK_THAT(refused("truth.rolling_resistance_scale = []\n"), Contains("has no levels"));
+  CHECK_THAT(refused("truth.rolling_resistance_scale = 1.3\n"), Contains("expected an array of levels, or a table of factors"));
+  CHECK_THAT(refused("truth.rolling_resistance_scale = [[1.3]]\n"), Contains("a level is a number, a string or a boolean"));
+  CHECK_THAT(refused("\"driver.style\" = [\"brisk\"]\n"), Contains("level brisk: ") && Contains("brisk"));
 }
 
 }  // namespace wb

@@ -80,7 +80,7 @@ TEST_CASE("ticks without a true grade are left out of the grade error only", "[s
   CHECK(none.result().nan_reasons.at("grade_rms_error_deg") == "no true grade on the valid scored ticks (no grade reference there)");
   MetricsAccumulator no_estimate(MetricsOptions{});
   no_estimate.add(truth_at(1.0), estimate(10000.0, std::nan("")));
-  CHECK(no_estimate.result().nan_reasons.at("grade_rms_error_deg") == "no valid grade in the scored window (or the estimator gives none)");
+  CHECK(no_estimate.result().nan_reasons.at("grade_rms_error_deg") == "the estimator gives no grade");
 }
 
 TEST_CASE("the rolling-resistance error and the NEES against a hand calculation", "[scenarios]") {
@@ -100,7 +100,7 @@ TEST_CASE("the rolling-resistance error and the NEES against a hand calculation"
   CHECK(r.final_rolling_resistance_error == Approx(-0.002));
   CHECK(r.mass_nees == Approx(5.0));
   CHECK(std::isnan(r.grade_nees));  // no grade variance
-  CHECK(r.nan_reasons.at("grade_nees") == "the estimator reports no variance for it on the valid scored ticks");
+  CHECK(r.nan_reasons.at("grade_nees") == "the estimator reports no variance");
   CHECK(r.nan_reasons.count("rolling_resistance_rms_error") == 0);
   CHECK(r.nan_reasons.count("mass_nees") == 0);
 }
