@@ -40,6 +40,7 @@ find_package(TBB REQUIRED)
 find_package(Catch2 2 REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(pugixml REQUIRED)
+find_package(Boost 1.74 REQUIRED)
 
 include(GNUInstallDirs)
 

@@ -23,6 +23,9 @@ StudySpec load_study(const std::string& path) {
 
 namespace {
 
+constexpr std::size_t kMaxCheckedCells = 1024;  // each cell's scenario is read in about 4 ms
+constexpr double kMaxRuns = 1e6;
+
 std::vector<std::string> split_key(const std::string& key) {
   std::vector<std::string> parts;
   std::size_t from = 0;
@@ -44,33 +47,62 @@ toml::table* estimator_table(toml::table& doc, const std::string& name) {
   return nullptr;
 }
 
-// Sets the factor's key of a scenario document to `level`, creating the tables on its way.
-void set_scenario_key(toml::table& doc, const StudyFactor& factor, const toml::node& level) {
-  std::vector<std::string> parts = split_key(factor.key);
+// Sets `key` (StudyFactor::key, given at `where`) of a scenario document to `level`, creating the
+// tables on its way.
+void set_scenario_key(toml::table& doc, const std::string& key, const SourceLocation& where, const toml::node& level) {
+  std::vector<std::string> parts = split_key(key);
   toml::table* table = &doc;
   if (parts.front() == "estimator") {
-    if (parts.size() < 3) throw InputError(factor.where, "an estimator's key is estimator.NAME.KEY, NAME its [[estimator]] name");
+    if (parts.size() < 3) throw InputError(where, "an estimator's key is estimator.NAME.KEY, NAME its [[estimator]] name");
     table = estimator_table(doc, parts[1]);
-    if (table == nullptr) throw InputError(factor.where, "the base scenario has no [[estimator]] named '" + parts[1] + "'");
+    if (table == nullptr) throw InputError(where, "the base scenario has no [[estimator]] named '" + parts[1] + "'");
     parts.erase(parts.begin(), parts.begin() + 2);
   }
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     if (!table->contains(parts[i])) table->insert(parts[i], toml::table{});
     table = (*table)[parts[i]].as_table();
-    if (table == nullptr) throw InputError(factor.where, "'" + parts[i] + "' of the base scenario is not a table");
+    if (table == nullptr) throw InputError(where, "'" + parts[i] + "' of the base scenario is not a table");
   }
   level.visit([&](const auto& value) { table->insert_or_assign(parts.back(), value); });
 }
 
 // The factors under `t` ([factors] or a table in it, at `prefix`): every array is the levels of
 // the key its path spells. payload_kg and grade_pct at the top are read apart.
-void read_factors(TomlTable& t, const std::string& prefix, std::vector<StudyFactor>& out) {
+// A table {uniform = [a, b]}, {normal = [mean, sd]} or {lognormal = [mean, sd]} (of ln x), or none.
+std::optional<FactorDistribution> read_distribution(TomlTable& t, const std::string& key) {
+  const toml::table& table = *t.node(key)->as_table();
+  if (table.size() != 1) return std::nullopt;
+  const std::string kind = std::string(table.begin()->first.str());
+  if (kind != "uniform" && kind != "normal" && kind != "lognormal") return std::nullopt;
+  TomlTable d = t.table(key);
+  const std::vector<double> ab = d.numbers(kind, -1e9, 1e9, "", 2);
+  if (ab.size() != 2) throw InputError(d.where(kind), "expected two numbers");
+  FactorDistribution f;
+  f.kind = kind == "uniform" ? FactorDistribution::Kind::kUniform
+           : kind == "normal" ? FactorDistribution::Kind::kNormal
+                              : FactorDistribution::Kind::kLogNormal;
+  f.a = ab[0];
+  f.b = ab[1];
+  if (f.kind == FactorDistribution::Kind::kUniform && !(f.a < f.b)) {
+    throw InputError(d.where(kind), "an empty range: expected [low, high] with low < high");
+  }
+  if (f.kind != FactorDistribution::Kind::kUniform && !(f.b > 0.0)) {
+    throw InputError(d.where(kind), "expected [mean, standard deviation] with a standard deviation above 0");
+  }
+  return f;
+}
+
+void read_factors(TomlTable& t, const std::string& prefix, std::vector<StudyFactor>& out, std::vector<SampledFactor>& sampled) {
   for (const std::string& key : t.keys()) {
     if (prefix.empty() && (key == "payload_kg" || key == "grade_pct")) continue;
     const toml::node& node = *t.node(key);
     if (node.is_table()) {
+      if (const std::optional<FactorDistribution> d = read_distribution(t, key)) {
+        sampled.push_back(SampledFactor{prefix + key, *d, t.where(key)});
+        continue;
+      }
       TomlTable sub = t.table(key);
-      read_factors(sub, prefix + key + ".", out);
+      read_factors(sub, prefix + key + ".", out, sampled);
       continue;
     }
     const toml::array* levels = node.as_array();
@@ -109,12 +141,16 @@ std::vector<std::vector<std::size_t>> cells_of(const std::vector<StudyFactor>& f
   return cells;
 }
 
-// The base scenario with one level of each factor.
-ScenarioSpec cell_scenario(const StudySpec& study, const std::vector<std::size_t>& levels) {
-  if (study.factors.empty()) return study.base;
+// The base scenario with one level of each factor and a value of each sampled one (`draws`: none,
+// or one per sampled factor, NaN for one left at the base scenario's value).
+ScenarioSpec cell_scenario(const StudySpec& study, const std::vector<std::size_t>& levels, const std::vector<double>& draws = {}) {
+  if (study.factors.empty() && draws.empty()) return study.base;
   toml::table doc = study.base_document;
   for (std::size_t i = 0; i < study.factors.size(); ++i) {
-    set_scenario_key(doc, study.factors[i], *study.factors[i].levels.get(levels[i]));
+    set_scenario_key(doc, study.factors[i].key, study.factors[i].where, *study.factors[i].levels.get(levels[i]));
+  }
+  for (std::size_t i = 0; i < draws.size(); ++i) {
+    if (!std::isnan(draws[i])) set_scenario_key(doc, study.sampled[i].key, study.sampled[i].where, toml::value<double>(draws[i]));
   }
   TomlTable root(doc, study.base_path, "");
   return read_scenario(root);
@@ -145,7 +181,9 @@ void check_payloads(const StudySpec& s, const ScenarioSpec& cell, const SourceLo
 }
 
 // Reads every cell's scenario once: a level the base scenario cannot take is refused now, at its
-// factor (alone) or at [factors] (a combination), before any run starts.
+// factor (alone) or at [factors] (a combination), before any run starts. Of a grid of more than
+// kMaxCheckedCells cells, each level is read alone only (a combination of keys that each take
+// their levels is rarely refused).
 void check_cells(const StudySpec& s, const SourceLocation& factors_where, const SourceLocation& payload_where) {
   const std::vector<std::size_t> base_levels(s.factors.size(), 0);
   for (std::size_t f = 0; f < s.factors.size(); ++f) {
@@ -159,6 +197,12 @@ void check_cells(const StudySpec& s, const SourceLocation& factors_where, const 
       }
     }
   }
+  std::size_t cells = 1;
+  for (const StudyFactor& f : s.factors) cells *= f.levels.size();
+  if (cells > kMaxCheckedCells) {
+    check_payloads(s, s.base, payload_where);
+    return;
+  }
   for (const std::vector<std::size_t>& levels : cells_of(s.factors)) {
     ScenarioSpec cell;
     try {
@@ -167,6 +211,29 @@ void check_cells(const StudySpec& s, const SourceLocation& factors_where, const 
       throw InputError(factors_where, "the cell " + cell_text(s, levels) + ": " + e.what());
     }
     check_payloads(s, cell, payload_where);
+  }
+}
+
+// Reads the scenario at each sampled factor's lowest and highest draw over the runs (the other
+// factors at their first level and the base's value): a draw the key cannot take (a normal's tail
+// beyond a key's range) is refused now, naming the run.
+void check_draws(const StudySpec& s) {
+  if (s.sampled.empty()) return;
+  const std::vector<RunPlan> plans = plan_runs(s);
+  const std::vector<std::size_t> first_levels(s.factors.size(), 0);
+  for (std::size_t i = 0; i < s.sampled.size(); ++i) {
+    const auto [low, high] = std::minmax_element(plans.begin(), plans.end(),
+                                                 [i](const RunPlan& a, const RunPlan& b) { return a.draws[i] < b.draws[i]; });
+    for (const RunPlan* p : {&*low, &*high}) {
+      std::vector<double> draws(s.sampled.size(), std::nan(""));
+      draws[i] = p->draws[i];
+      try {
+        cell_scenario(s, first_levels, draws);
+      } catch (const InputError& e) {
+        throw InputError(s.sampled[i].where, "run " + std::to_string(p->index) + " draws " + format_number(draws[i]) + ": " +
+                                                 e.what() + "; narrow the distribution");
+      }
+    }
   }
 }
 
@@ -188,6 +255,13 @@ StudySpec read_study(TomlTable& root) {
   const SourceLocation scenario_key = study.where("scenario");
   s.master_seed = static_cast<std::uint64_t>(study.integer_or("master_seed", 1, 0, std::numeric_limits<long long>::max()));
   s.seeds_per_cell = static_cast<int>(study.integer_or("seeds_per_cell", 1, 1, 10000));
+  if (study.has("sampling")) {
+    try {
+      s.sampling = sampling_named(study.string("sampling"));
+    } catch (const InputError& e) {
+      throw InputError(study.where("sampling"), e.what());
+    }
+  }
   study.finish();
   s.base_document = parse_toml_file(s.base_path, scenario_key);
   {
@@ -209,12 +283,20 @@ StudySpec read_study(TomlTable& root) {
   };
   reject_repeats("payload_kg", s.payload_kg);
   reject_repeats("grade_pct", s.grade_pct);
-  read_factors(factors, "", s.factors);
+  read_factors(factors, "", s.factors, s.sampled);
+  double runs = static_cast<double>(s.payload_kg.size()) * static_cast<double>(std::max<std::size_t>(1, s.grade_pct.size())) * s.seeds_per_cell;
+  for (const StudyFactor& f : s.factors) runs *= static_cast<double>(f.levels.size());
+  if (runs > kMaxRuns) {
+    throw InputError(factors.where(""), "the factors make " + format_number(runs) + " runs; a study has at most " + format_number(kMaxRuns));
+  }
   // The file's order (a TOML table's keys come sorted): by where each factor is written.
-  std::stable_sort(s.factors.begin(), s.factors.end(), [](const StudyFactor& a, const StudyFactor& b) {
+  const auto in_file_order = [](const auto& a, const auto& b) {
     return std::pair(a.where.line, a.where.column) < std::pair(b.where.line, b.where.column);
-  });
+  };
+  std::stable_sort(s.factors.begin(), s.factors.end(), in_file_order);
+  std::stable_sort(s.sampled.begin(), s.sampled.end(), in_file_order);
   check_cells(s, factors.where(""), factors.where("payload_kg"));
+  check_draws(s);
   factors.finish();
   root.finish();
   return s;
@@ -225,15 +307,22 @@ std::vector<RunPlan> plan_runs(const StudySpec& study) {
   std::vector<std::optional<double>> grades(study.grade_pct.begin(), study.grade_pct.end());
   if (grades.empty()) grades.emplace_back();  // no grade factor: one "level", the base road
   const std::vector<std::vector<std::size_t>> cells = cells_of(study.factors);
+  const auto replicates = static_cast<std::size_t>(study.seeds_per_cell);
+  std::uint64_t cell_index = 0;
   for (const double payload : study.payload_kg) {
     for (const std::optional<double>& grade : grades) {
       for (const std::vector<std::size_t>& levels : cells) {
+        const std::vector<std::vector<double>> points = unit_points(
+            study.sampling, study.sampled.size(), replicates, derive_stream_seed(study.master_seed, "cell " + std::to_string(cell_index++)));
         for (int r = 0; r < study.seeds_per_cell; ++r) {
           RunPlan p;
           p.index = plans.size();
           p.payload_kg = payload;
           p.grade_pct = grade;
           p.levels = levels;
+          for (std::size_t i = 0; i < study.sampled.size(); ++i) {
+            p.draws.push_back(study.sampled[i].distribution.quantile(points[static_cast<std::size_t>(r)][i]));
+          }
           p.replicate = r;
           p.seed = derive_run_seed(study.master_seed, p.index);
           plans.push_back(p);
@@ -245,7 +334,7 @@ std::vector<RunPlan> plan_runs(const StudySpec& study) {
 }
 
 ScenarioSpec scenario_for(const StudySpec& study, const RunPlan& plan) {
-  ScenarioSpec s = cell_scenario(study, plan.levels);
+  ScenarioSpec s = cell_scenario(study, plan.levels, plan.draws);
   set_run_seed(s, plan.seed);  // a random road without road.seed is the run's own
   if (!s.cycle_generator.seed) generate_cycle(s);  // a generated cycle without a fixed seed is the run's own
   s.truth.payload_kg = plan.payload_kg;
@@ -266,6 +355,7 @@ StudyResult run_study(const StudySpec& study, int threads, const StudyProgress& 
     out.factor_levels.emplace_back();
     for (const toml::node& level : f.levels) out.factor_levels.back().push_back(level_text(level));
   }
+  for (const SampledFactor& f : study.sampled) out.sampled_keys.push_back(f.key);
   out.results.resize(out.plans.size());
   std::atomic<std::size_t> done{0}, failed{0};
   tbb::task_arena arena(threads);

@@ -2,7 +2,8 @@
 /// @file
 /// A grid study: a base scenario swept over payload mass, road grade and any other key of the
 /// scenario file (a true-versus-nominal mismatch, the driver's style, the sensor preset, an
-/// estimator parameter...), several seeds per cell. Every cell's scenario is read before any run
+/// estimator parameter...), several seeds per cell; a factor may instead be drawn from a
+/// distribution for each replicate (montecarlo/factor_sampling.hpp). Every cell's scenario is read before any run
 /// starts, so a level the scenario cannot take is refused at the factor, with the loader's reason.
 /// Run i of the study takes its seed from (master_seed, i) (docs/conventions.md, Randomness), so results do not
 /// depend on the number of threads or the order runs finish in.
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "montecarlo/factor_sampling.hpp"
 #include "scenarios/closed_loop_runner.hpp"
 #include "scenarios/scenario.hpp"
 #include "scenarios/toml_reader.hpp"
@@ -29,6 +31,13 @@ struct StudyFactor {
   SourceLocation where;  ///< where the study file gives it
 };
 
+/// A factor on any key of the base scenario, drawn from a distribution for each replicate.
+struct SampledFactor {
+  std::string key;                  ///< as StudyFactor::key
+  FactorDistribution distribution;  ///< what it is drawn from
+  SourceLocation where;             ///< where the study file gives it
+};
+
 /// A validated study file.
 struct StudySpec {
   std::string name;                ///< study name
@@ -40,6 +49,8 @@ struct StudySpec {
   /// constant-grade factor levels [%]; empty when grade is no factor: every run keeps the base road
   std::vector<double> grade_pct;
   std::vector<StudyFactor> factors;  ///< factors on any other scenario key, in the study file's order
+  std::vector<SampledFactor> sampled;  ///< factors drawn for each replicate, in the study file's order
+  Sampling sampling = Sampling::kRandom;  ///< how the replicates of a cell place their draws
   std::string base_path;             ///< the base scenario's file (relative paths in it are relative to it)
   toml::table base_document;         ///< the base scenario as parsed, which each run's factor levels override
 };
@@ -50,6 +61,7 @@ struct RunPlan {
   double payload_kg = 0.0;      ///< payload of this run [kg]
   std::optional<double> grade_pct;  ///< constant grade of this run [%]; none: the base scenario's road
   std::vector<std::size_t> levels;  ///< the level of each of StudySpec::factors, by index
+  std::vector<double> draws;        ///< the value of each of StudySpec::sampled
   int replicate = 0;            ///< 0 .. seeds_per_cell-1
   std::uint64_t seed = 0;       ///< run seed
 };
@@ -60,6 +72,7 @@ struct StudyResult {
   std::vector<RunResult> results;  ///< one per run
   std::vector<std::string> factor_keys;                 ///< StudySpec::factors' keys
   std::vector<std::vector<std::string>> factor_levels;  ///< their levels' texts (level_text), by factor
+  std::vector<std::string> sampled_keys;                ///< StudySpec::sampled's keys
 };
 
 /// Reads a study file; throws InputError with file, line and key.
@@ -69,7 +82,7 @@ StudySpec read_study(TomlTable& root);
 /// The text of a factor level in tables: a number as format_number() writes it, a string as it is.
 std::string level_text(const toml::node& level);
 /// The runs of a study, cell by cell (payload outer, then grade, then the other factors in the study
-/// file's order, the last innermost), replicates innermost.
+/// file's order, the last innermost), replicates innermost, each with its sampled factors' draws.
 std::vector<RunPlan> plan_runs(const StudySpec& study);
 /// The scenario of one run: the base with the run's seed and factor levels (the road only where
 /// grade is a factor; a random road without road.seed drawn from the run's seed), and its own

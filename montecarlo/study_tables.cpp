@@ -50,10 +50,12 @@ std::string reasons_field(const std::map<std::string, std::string>& reasons) {
   return csv_field(text);
 }
 
-// A run's levels of the other factors, each followed by a comma (quoted where a level needs it).
+// A run's levels of the other factors and its draws, each followed by a comma (quoted where a level
+// needs it).
 std::string levels_fields(const StudyResult& study, const RunPlan& p) {
   std::string fields;
   for (std::size_t f = 0; f < p.levels.size(); ++f) fields += csv_field(study.factor_levels[f][p.levels[f]]) + ",";
+  for (const double x : p.draws) fields += format_number(x) + ",";
   return fields;
 }
 
@@ -65,6 +67,7 @@ void write_runs_csv(std::ostream& out, const StudyResult& study) {
   const bool grade = grade_is_factor(study);
   out << "run,payload_kg," << (grade ? "grade_pct," : "");
   for (const std::string& key : study.factor_keys) out << key << ',';
+  for (const std::string& key : study.sampled_keys) out << key << ',';
   out << "replicate,seed,true_mass_kg,estimator,status,"
       << "distance_m,cycle_distance_m,speed_rms_error_mps";
   for (const MetricField& f : metric_fields()) out << ',' << f.name;

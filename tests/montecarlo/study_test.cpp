@@ -150,3 +150,60 @@ TEST_CASE("a factor the base scenario cannot take is refused at the factor befor
 }
 
 }  // namespace wb
+
+namespace wb {
+
+TEST_CASE("a sampled factor draws each replicate's value, Latin hypercube strata across a cell's replicates", "[montecarlo]") {
+  test::TempDir dir;
+  std::string study = factor_study(dir, "truth.rolling_resistance_scale = {uniform = [1.0, 1.4]}\n");
+  study = dir.write("study.toml", "[study]\nname = \"sampled\"\nscenario = \"base.toml\"\nseeds_per_cell = 8\nsampling = \"latin_hypercube\"\n"
+                                  "[factors]\ntruth.rolling_resistance_scale = {uniform = [1.0, 1.4]}\n");
+  const StudySpec s = load_study(study);
+  REQUIRE(s.sampled.size() == 1);
+  const std::vector<RunPlan> plans = plan_runs(s);
+  REQUIRE(plans.size() == 8);
+  std::set<int> strata;
+  for (const RunPlan& p : plans) {
+    REQUIRE(p.draws.size() == 1);
+    strata.insert(static_cast<int>((p.draws[0] - 1.0) / 0.05));  // eight strata of 0.05
+    CHECK(scenario_for(s, p).truth.rolling_resistance_scale == p.draws[0]);
+  }
+  CHECK(strata.size() == 8);
+  StudyResult r;
+  r.plans = {plans[0]};
+  r.results.resize(1);
+  r.sampled_keys = {"truth.rolling_resistance_scale"};
+  CHECK(runs_csv(r).rfind("run,payload_kg,truth.rolling_resistance_scale,replicate,", 0) == 0);
+}
+
+TEST_CASE("a sampled factor the scenario cannot take is refused before any run", "[montecarlo]") {
+  test::TempDir dir;
+  using Catch::Contains;
+  const auto refused = [&](const std::string& study_keys, const std::string& factors) {
+    factor_study(dir, "");
+    const std::string path = dir.write("study.toml", "[study]\nname = \"s\"\nscenario = \"base.toml\"\nseeds_per_cell = 50\n" +
+                                                         study_keys + "[factors]\n" + factors);
+    try {
+      load_study(path);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  CHECK(refused("", "truth.rolling_resistance_scale = {normal = [1.0, 0.05]}\n") == "accepted");
+  CHECK_THAT(refused("", "truth.rolling_resistance_scale = {normal = [1.0, 2.0]}\n"),
+             Contains("factors.truth.rolling_resistance_scale") && Contains("run ") && Contains(" draws ") &&
+                 Contains("narrow the distribution"));
+  CHECK_THAT(refused("", "truth.rolling_resistance_scale = {normal = [1.0, 0]}\n"), Contains("a standard deviation above 0"));
+  CHECK_THAT(refused("", "truth.rolling_resistance_scale = {uniform = [1.3, 1.0]}\n"), Contains("an empty range"));
+  CHECK_THAT(refused("", "truth.rolling_resistance_scale = {uniform = [1.0]}\n"), Contains("expected at least 2 numbers"));
+  CHECK_THAT(refused("", "truth.rolling_resistance_scale = {uniform = [1.0, 1.1, 1.2]}\n"), Contains("expected two numbers"));
+  CHECK_THAT(refused("sampling = \"halton\"\n", ""), Contains("key 'study.sampling'") && Contains("not a sampling"));
+  CHECK_THAT(refused("", "truth.accessory_torque_nm = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]\ntruth.rolling_resistance_scale = [1, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7, 1.8, 1.9]\n"
+                         "\"sensors.preset\" = [\"ideal\", \"production\", \"degraded\", \"baseline\"]\n"
+                         "truth.payload_kg = [0, 1000, 2000, 3000, 4000, 5000, 6000, 7000, 8000, 9000, 10000, 11000]\n"
+                         "\"driver.style\" = [\"smooth\", \"normal\", \"aggressive\"]\nmetrics.score_after_s = [0, 10]\n"),
+             Contains("the factors make 1440000 runs; a study has at most 1000000"));
+}
+
+}  // namespace wb
