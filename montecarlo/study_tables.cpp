@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -17,12 +18,17 @@ std::string csv_number(double value) { return std::isfinite(value) ? fmt::format
 MetricSummary summarise_values(const std::vector<double>& values) {
   MetricSummary s;
   double sum = 0.0;
+  std::vector<double> finite;
   for (const double v : values) {
     if (!std::isfinite(v)) continue;
     sum += v;
+    finite.push_back(v);
     ++s.finite;
   }
   s.mean = s.finite > 0 ? sum / s.finite : std::nan("");
+  s.p5 = nearest_rank_percentile(finite, 5.0);
+  s.p50 = nearest_rank_percentile(finite, 50.0);
+  s.p95 = nearest_rank_percentile(finite, 95.0);
   if (s.finite < 2) {
     s.std = std::nan("");
     return s;
@@ -62,6 +68,13 @@ std::string levels_fields(const StudyResult& study, const RunPlan& p) {
 bool grade_is_factor(const StudyResult& study) { return !study.plans.empty() && study.plans.front().grade_pct.has_value(); }
 
 }  // namespace
+
+double nearest_rank_percentile(std::vector<double> values, double p) {
+  if (values.empty()) return std::nan("");
+  std::sort(values.begin(), values.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(values.size())));
+  return values[std::max<std::size_t>(rank, 1) - 1];
+}
 
 void write_runs_csv(std::ostream& out, const StudyResult& study) {
   const bool grade = grade_is_factor(study);
@@ -126,13 +139,18 @@ void write_summary_csv(std::ostream& out, const std::vector<CellSummary>& cells,
   out << "payload_kg," << (grade ? "grade_pct," : "");
   for (const std::string& key : factor_keys) out << key << ',';
   out << "true_mass_kg,estimator,runs,failed";
-  for (const MetricField& f : metric_fields()) out << ",mean_" << f.name << ",std_" << f.name << ",finite_" << f.name;
+  for (const MetricField& f : metric_fields()) {
+    out << ",mean_" << f.name << ",std_" << f.name << ",p5_" << f.name << ",p50_" << f.name << ",p95_" << f.name << ",finite_" << f.name;
+  }
   out << '\n';
   for (const CellSummary& c : cells) {
     out << format_number(c.payload_kg) << ',' << (grade ? format_number(*c.grade_pct) + "," : "");
     for (const std::string& level : c.levels) out << csv_field(level) << ',';
     out << fmt::format("{},{},{},{}", csv_number(c.true_mass_kg), c.estimator, c.runs, c.failed);
-    for (const MetricSummary& m : c.metrics) out << ',' << csv_number(m.mean) << ',' << csv_number(m.std) << ',' << m.finite;
+    for (const MetricSummary& m : c.metrics) {
+      out << ',' << csv_number(m.mean) << ',' << csv_number(m.std) << ',' << csv_number(m.p5) << ',' << csv_number(m.p50) << ','
+          << csv_number(m.p95) << ',' << m.finite;
+    }
     out << '\n';
   }
 }

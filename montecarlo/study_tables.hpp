@@ -13,12 +13,18 @@
 
 namespace wb {
 
-/// Mean and standard deviation of one metric over the runs of a cell where it is finite.
+/// Mean, standard deviation and percentiles of one metric over the runs of a cell where it is finite.
 struct MetricSummary {
   double mean = 0.0;  ///< mean over finite values (NaN if none)
   double std = 0.0;   ///< sample standard deviation (NaN with fewer than two)
+  double p5 = 0.0;    ///< 5th percentile, nearest rank (NaN if none finite)
+  double p50 = 0.0;   ///< median, nearest rank
+  double p95 = 0.0;   ///< 95th percentile, nearest rank
   int finite = 0;     ///< runs where the metric is finite
 };
+
+/// The nearest-rank percentile `p` (0 < p ≤ 100) of `values` (finite, any order); NaN if empty.
+double nearest_rank_percentile(std::vector<double> values, double p);
 
 /// One (payload, grade, other factors' levels, estimator) cell of a study.
 struct CellSummary {

@@ -12,6 +12,7 @@ const std::vector<MetricField>& metric_fields() {
   static const std::vector<MetricField> fields = {
       {"final_mass_error_pct", &EstimatorMetrics::final_mass_error_pct, "mass error at the end of the run, signed [%]"},
       {"rms_mass_error_pct", &EstimatorMetrics::rms_mass_error_pct, "RMS mass error over valid scored ticks [%]"},
+      {"mean_abs_mass_error_pct", &EstimatorMetrics::mean_abs_mass_error_pct, "mean absolute mass error over valid scored ticks [%]"},
       {"time_to_5pct_s", &EstimatorMetrics::time_to_5pct_s,
        "time from which the estimate stays valid within ±5 % to the end [s]; NaN if it never does"},
       {"share_within_10pct", &EstimatorMetrics::share_within_10pct, "share of scored time valid within ±10 % [0-1]"},
@@ -79,13 +80,17 @@ void MetricsAccumulator::add(const TruthSample& truth, const Estimate& estimate)
   if (!valid) return;
   ++valid_;
   sum_sq_mass_ += error_pct * error_pct;
+  sum_abs_mass_ += std::abs(error_pct);
   if (std::abs(error_pct) <= 10.0) ++within_10_;
 }
 
 EstimatorMetrics MetricsAccumulator::result() const {
   EstimatorMetrics m;
   m.final_mass_error_pct = last_error_pct_;
-  if (valid_ > 0) m.rms_mass_error_pct = std::sqrt(sum_sq_mass_ / static_cast<double>(valid_));
+  if (valid_ > 0) {
+    m.rms_mass_error_pct = std::sqrt(sum_sq_mass_ / static_cast<double>(valid_));
+    m.mean_abs_mass_error_pct = sum_abs_mass_ / static_cast<double>(valid_);
+  }
   if (inside_5_now_) m.time_to_5pct_s = entered_5_s_;
   if (scored_ > 0) {
     m.share_within_10pct = static_cast<double>(within_10_) / static_cast<double>(scored_);
@@ -107,6 +112,7 @@ EstimatorMetrics MetricsAccumulator::result() const {
   const std::string not_scored = ever_valid_ ? "never valid in the scored window (metrics.score_after_s on)" : never;
   if (std::isnan(m.final_mass_error_pct)) m.nan_reasons["final_mass_error_pct"] = ever_valid_ ? "not valid at the end of the run" : never;
   if (std::isnan(m.rms_mass_error_pct)) m.nan_reasons["rms_mass_error_pct"] = not_scored;
+  if (std::isnan(m.mean_abs_mass_error_pct)) m.nan_reasons["mean_abs_mass_error_pct"] = not_scored;
   if (std::isnan(m.time_to_5pct_s)) {
     m.nan_reasons["time_to_5pct_s"] =
         !ever_valid_ ? never : !valid_at_end ? "not valid at the end of the run" : "outside ±5 % at the end of the run";

@@ -26,6 +26,7 @@ namespace wb {
 struct EstimatorMetrics {
   double final_mass_error_pct = std::nan("");  ///< e at the end of the run [%], signed
   double rms_mass_error_pct = std::nan("");    ///< RMS of e over valid ticks of the scored window [%]
+  double mean_abs_mass_error_pct = std::nan("");  ///< mean of |e| over the same ticks [%] (the shuttle thesis's figure of merit)
   double time_to_5pct_s = std::nan("");        ///< first time after which the estimate stays valid and |e| ≤ 5 % [s]
   double share_within_10pct = 0.0;             ///< share of scored ticks valid with |e| ≤ 10 % [0, 1]
   double grade_rms_error_deg = std::nan("");   ///< RMS grade error over valid scored ticks [deg]
@@ -91,6 +92,7 @@ class MetricsAccumulator {
   QuantityScore grade_;
   QuantityScore rolling_resistance_;
   double sum_sq_mass_ = 0.0;
+  double sum_abs_mass_ = 0.0;
   double last_error_pct_ = std::nan("");
   double last_rr_error_ = std::nan("");
   double entered_5_s_ = 0.0;  // first tick of the current stretch valid and within ±5 %

@@ -207,3 +207,18 @@ TEST_CASE("a sampled factor the scenario cannot take is refused before any run",
 }
 
 }  // namespace wb
+
+namespace wb {
+
+TEST_CASE("nearest-rank percentiles against a hand count", "[montecarlo]") {
+  // 20 values 1..20: P5 is the 1st, P50 the 10th, P95 the 19th (ranks ⌈p·n/100⌉).
+  std::vector<double> v;
+  for (int i = 20; i >= 1; --i) v.push_back(i);
+  CHECK(nearest_rank_percentile(v, 5.0) == 1.0);
+  CHECK(nearest_rank_percentile(v, 50.0) == 10.0);
+  CHECK(nearest_rank_percentile(v, 95.0) == 19.0);
+  CHECK(nearest_rank_percentile({7.0}, 95.0) == 7.0);
+  CHECK(std::isnan(nearest_rank_percentile({}, 50.0)));
+}
+
+}  // namespace wb

@@ -40,6 +40,7 @@ TEST_CASE("metrics against a hand calculation", "[scenarios]") {
   CHECK(r.final_mass_error_pct == Approx(-2.0));
   const double mean_sq = (10 * 400.0 + 10 * 64.0 + 10 * 9.0 + 4.0) / 31.0;
   CHECK(r.rms_mass_error_pct == Approx(std::sqrt(mean_sq)));
+  CHECK(r.mean_abs_mass_error_pct == Approx((10 * 20.0 + 10 * 8.0 + 10 * 3.0 + 2.0) / 31.0));
   CHECK(r.time_to_5pct_s == Approx(30.0));  // inside ±5 % from the tick at 30 s to the end
   CHECK(r.share_within_10pct == Approx(21.0 / 31.0));
   CHECK(r.grade_rms_error_deg == Approx(std::sqrt(10.0 / 31.0)));
