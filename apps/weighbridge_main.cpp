@@ -25,6 +25,7 @@
 #include "core/staged_file.hpp"
 #include "drivers/markov_cycle.hpp"
 #include "estimators/estimator_registry.hpp"
+#include "montecarlo/regression_check.hpp"
 #include "montecarlo/study_directory.hpp"
 #include "scenarios/replay.hpp"
 #include "scenarios/run_directory.hpp"
@@ -38,7 +39,7 @@ constexpr int kExitInput = 2;
 constexpr int kExitRuntime = 3;
 constexpr int kExitSignalBase = 128;  // the shell's convention: 130 for SIGINT, 143 for SIGTERM
 
-const std::vector<std::string> kCommands = {"run", "sweep", "list", "bench", "decode", "replay", "cycle"};
+const std::vector<std::string> kCommands = {"run", "sweep", "regress", "list", "bench", "decode", "replay", "cycle"};
 
 // The shipped library: WEIGHBRIDGE_LIBRARY if set, else the source tree's scenarios/library.
 std::string library_dir() {
@@ -122,8 +123,8 @@ int usable_threads(int requested) {
   return cores;
 }
 
-int sweep_command(const std::string& study_path, const std::string& out_dir, int requested_threads) {
-  const wb::StudySpec study = wb::load_study(study_path);
+// A study with its files in out_dir and its table on the terminal.
+wb::SweepOutcome sweep_study(const wb::StudySpec& study, const std::string& out_dir, int requested_threads) {
   const int threads = usable_threads(requested_threads);
   const std::size_t runs = wb::plan_runs(study).size();
   const auto start = std::chrono::steady_clock::now();
@@ -135,11 +136,47 @@ int sweep_command(const std::string& study_path, const std::string& out_dir, int
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   fmt::print("{}", wb::format_summary_table(study.name, outcome.cells, outcome.factor_keys));
   fmt::print("{} runs on {} threads in {:.1f} s -> {}/runs.csv, {}/summary.csv\n", runs, threads, wall, out_dir, out_dir);
-  if (outcome.failed_runs > 0) {
-    fmt::print(stderr, "weighbridge: {} runs failed (see {}/study.json)\n", outcome.failed_runs, out_dir);
-    return kExitStudyFailed;
+  if (outcome.failed_runs > 0) fmt::print(stderr, "weighbridge: {} runs failed (see {}/study.json)\n", outcome.failed_runs, out_dir);
+  return outcome;
+}
+
+int sweep_command(const std::string& study_path, const std::string& out_dir, int requested_threads) {
+  const wb::SweepOutcome outcome = sweep_study(wb::load_study(study_path), out_dir, requested_threads);
+  return outcome.failed_runs > 0 ? kExitStudyFailed : kExitOk;
+}
+
+// A study against its baseline: what moved, exit 1 on a regression; or, with update, a new baseline
+// (keeping the tolerances of the old one).
+int regress_command(const std::string& study_path, const std::string& out_dir, int requested_threads, const std::string& baseline_path,
+                    const std::string& junit_path, bool update) {
+  const wb::StudySpec study = wb::load_study(study_path);
+  const bool have_baseline = std::filesystem::exists(baseline_path);
+  const wb::Baseline baseline = have_baseline || !update ? wb::read_baseline(baseline_path) : wb::Baseline{};
+  const wb::SweepOutcome outcome = sweep_study(study, out_dir, requested_threads);
+  const wb::Baseline now = wb::make_baseline(study.name, outcome.cells, outcome.factor_keys, baseline.tolerances);
+  if (update) {
+    wb::StagedFile out(baseline_path);
+    wb::write_baseline(out.stream(), now);
+    out.commit();
+    fmt::print("baseline of {} cells -> {}\n", now.cells.size(), baseline_path);
+    return outcome.failed_runs > 0 ? kExitStudyFailed : kExitOk;
   }
-  return kExitOk;
+  const std::vector<wb::StatisticChange> changes = wb::compare_to_baseline(baseline, now);
+  std::size_t regressed = 0, improved = 0;
+  for (const wb::StatisticChange& c : changes) {
+    if (c.verdict == wb::StatisticChange::Verdict::kSame) continue;
+    const bool worse = c.verdict == wb::StatisticChange::Verdict::kRegressed;
+    (worse ? regressed : improved) += 1;
+    fmt::print("{} {} [{}]: {}\n", worse ? "REGRESSED" : "improved ", c.statistic, c.cell, c.why);
+  }
+  fmt::print("regress {} against {}: {} statistics, {} regressed, {} improved\n", study.name, baseline_path, changes.size(), regressed,
+             improved);
+  if (!junit_path.empty()) {
+    wb::StagedFile out(junit_path);
+    wb::write_junit(out.stream(), study.name, changes);
+    out.commit();
+  }
+  return regressed > 0 || outcome.failed_runs > 0 ? kExitStudyFailed : kExitOk;
 }
 
 // "default 0.995, [0.9, 1]" and the like, for `list estimators`.
@@ -300,11 +337,21 @@ int main(int argc, char** argv) {
   run->add_option("scenario", scenario_path, "scenario file (TOML)")->required();
   run->add_option("-o,--output", out_dir, "output directory (replaced when the run completes)")->required();
 
-  CLI::App* sweep = app.add_subcommand("sweep", "a grid study over payload and grade, runs in parallel");
+  CLI::App* sweep = app.add_subcommand("sweep", "a study over payload, grade and any scenario key, runs in parallel");
   sweep->add_option("study", study_path, "study file (TOML)")->required();
   sweep->add_option("-o,--output", out_dir, "output directory (replaced when the study completes)")->required();
   sweep->add_option("--threads", threads, "worker threads (default and at most: the cores of this machine)")
       ->check(CLI::Range(1, 1024));
+
+  std::string baseline_path, junit_path;
+  bool update_baseline = false;
+  CLI::App* regress = app.add_subcommand("regress", "a study against its stored baseline: what moved, exit 1 on a regression");
+  regress->add_option("study", study_path, "study file (TOML)")->required();
+  regress->add_option("--baseline", baseline_path, "baseline file (JSON), written by --update-baseline")->required();
+  regress->add_option("-o,--output", out_dir, "output directory of the study's files (replaced when it completes)")->required();
+  regress->add_option("--junit", junit_path, "also write the comparison as JUnit XML here");
+  regress->add_flag("--update-baseline", update_baseline, "write the study's summary as the new baseline (keeping its tolerances)");
+  regress->add_option("--threads", threads, "worker threads (default and at most: the cores of this machine)")->check(CLI::Range(1, 1024));
 
   CLI::App* list = app.add_subcommand("list", "list the shipped vehicles or the estimators");
   list->add_option("what", what, "vehicles or estimators")->required()->check(CLI::IsMember({"vehicles", "estimators"}));
@@ -366,6 +413,7 @@ int main(int argc, char** argv) {
   try {
     if (*run) return run_command(scenario_path, out_dir);
     if (*sweep) return sweep_command(study_path, out_dir, threads);
+    if (*regress) return regress_command(study_path, out_dir, threads, baseline_path, junit_path, update_baseline);
     if (*list) return list_command(what);
     if (*decode) return decode_command(log_path, dbc_path, source_address, signals, csv_path);
     if (*generate) return cycle_generate_command(source_path, cycle_duration_s, cycle_seed, csv_path);

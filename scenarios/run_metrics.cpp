@@ -9,24 +9,29 @@
 namespace wb {
 
 const std::vector<MetricField>& metric_fields() {
+  // Tolerances: half a percent of mass, 30 s, two points of a share, 0.05°, 5e-4 of C_r, 0.5 of NEES.
+  using B = Better;
   static const std::vector<MetricField> fields = {
-      {"final_mass_error_pct", &EstimatorMetrics::final_mass_error_pct, "mass error at the end of the run, signed [%]"},
-      {"rms_mass_error_pct", &EstimatorMetrics::rms_mass_error_pct, "RMS mass error over valid scored ticks [%]"},
-      {"mean_abs_mass_error_pct", &EstimatorMetrics::mean_abs_mass_error_pct, "mean absolute mass error over valid scored ticks [%]"},
+      {"final_mass_error_pct", &EstimatorMetrics::final_mass_error_pct, "mass error at the end of the run, signed [%]",
+       B::kSmallerMagnitude, 0.5},
+      {"rms_mass_error_pct", &EstimatorMetrics::rms_mass_error_pct, "RMS mass error over valid scored ticks [%]", B::kSmaller, 0.5},
+      {"mean_abs_mass_error_pct", &EstimatorMetrics::mean_abs_mass_error_pct,
+       "mean absolute mass error over valid scored ticks [%]", B::kSmaller, 0.5},
       {"time_to_5pct_s", &EstimatorMetrics::time_to_5pct_s,
-       "time from which the estimate stays valid within ±5 % to the end [s]; NaN if it never does"},
-      {"share_within_10pct", &EstimatorMetrics::share_within_10pct, "share of scored time valid within ±10 % [0-1]"},
-      {"grade_rms_error_deg", &EstimatorMetrics::grade_rms_error_deg, "RMS grade error over valid scored ticks [deg]"},
-      {"valid_share", &EstimatorMetrics::valid_share, "share of scored time with a valid mass estimate [0-1]"},
+       "time from which the estimate stays valid within ±5 % to the end [s]; NaN if it never does", B::kSmaller, 30.0},
+      {"share_within_10pct", &EstimatorMetrics::share_within_10pct, "share of scored time valid within ±10 % [0-1]", B::kLarger, 0.02},
+      {"grade_rms_error_deg", &EstimatorMetrics::grade_rms_error_deg, "RMS grade error over valid scored ticks [deg]", B::kSmaller, 0.05},
+      {"valid_share", &EstimatorMetrics::valid_share, "share of scored time with a valid mass estimate [0-1]", B::kLarger, 0.02},
       {"rolling_resistance_rms_error", &EstimatorMetrics::rolling_resistance_rms_error,
-       "RMS error of the rolling-resistance coefficient over its valid scored ticks [-]"},
+       "RMS error of the rolling-resistance coefficient over its valid scored ticks [-]", B::kSmaller, 5e-4},
       {"final_rolling_resistance_error", &EstimatorMetrics::final_rolling_resistance_error,
-       "rolling-resistance coefficient error at the end of the run, signed [-]"},
+       "rolling-resistance coefficient error at the end of the run, signed [-]", B::kSmallerMagnitude, 5e-4},
       {"mass_nees", &EstimatorMetrics::mass_nees,
-       "mean normalised estimation error squared of the mass, (m̂ − m)²/σ², over valid scored ticks with a variance [-]; 1 if consistent"},
-      {"grade_nees", &EstimatorMetrics::grade_nees, "mean normalised estimation error squared of the grade [-]"},
+       "mean normalised estimation error squared of the mass, (m̂ − m)²/σ², over valid scored ticks with a variance [-]; 1 if consistent",
+       B::kNearerOne, 0.5},
+      {"grade_nees", &EstimatorMetrics::grade_nees, "mean normalised estimation error squared of the grade [-]", B::kNearerOne, 0.5},
       {"rolling_resistance_nees", &EstimatorMetrics::rolling_resistance_nees,
-       "mean normalised estimation error squared of the rolling-resistance coefficient [-]"},
+       "mean normalised estimation error squared of the rolling-resistance coefficient [-]", B::kNearerOne, 0.5},
   };
   return fields;
 }

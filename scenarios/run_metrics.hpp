@@ -44,11 +44,21 @@ struct EstimatorMetrics {
   std::map<std::string, std::string> nan_reasons;
 };
 
+/// Which way a metric gets better, for regression checks.
+enum class Better {
+  kSmallerMagnitude,  ///< an error with a sign: nearer 0
+  kSmaller,           ///< a time or an RMS: lower
+  kLarger,            ///< a share: higher
+  kNearerOne,         ///< a NEES: nearer 1
+};
+
 /// One metric's name, unit and meaning, for writing tables and docs from one list.
 struct MetricField {
   const char* name;                   ///< column name, with unit suffix
   double EstimatorMetrics::*member;   ///< where it is stored
   const char* doc;                    ///< one line
+  Better better;                      ///< which way is better
+  double tolerance;                   ///< default change a regression check lets pass, in its unit
 };
 
 /// Every metric, in column order.

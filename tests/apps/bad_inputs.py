@@ -502,9 +502,12 @@ CASES = [
     ("cycle generate into a directory", {}, GENERATE[:-1] + ["."], r"output path '\.' is a directory; expected a file name"),
     ("cycle without what to do", {}, ["cycle"], r"A subcommand is required", False),
     # --- the command line
-    ("unknown command", {}, ["fly"], r"unknown command 'fly'; the commands are run, sweep, list, bench, decode"),
+    ("unknown command", {}, ["fly"], r"unknown command 'fly'; the commands are run, sweep, regress, list, bench, decode"),
     ("run without -o", {}, ["run", "scenario.toml"], r"--output is required", False),
     ("run without a scenario", {}, ["run", "-o", "out"], r"scenario is required", False),
+    ("baseline that is not JSON", {"baseline.json": "{\n  \"study\": \"bad\",\n  oops\n}\n"}, ["regress", "study.toml", "--baseline", "baseline.json", "-o", "out"], r"baseline\.json:3:\d+: not JSON"),
+    ("baseline with an unknown metric", {"baseline.json": '{"study": "bad", "tolerances": {"speed": 1}, "cells": {}}'}, ["regress", "study.toml", "--baseline", "baseline.json", "-o", "out"], r"baseline\.json: key 'tolerances\.speed': no such metric"),
+    ("baseline missing", {}, ["regress", "study.toml", "--baseline", "none.json", "-o", "out"], r"none\.json: cannot open the baseline"),
     ("zero threads", {}, ["sweep", "study.toml", "-o", "out", "--threads", "0"], r"--threads: Value 0 not in range", False),
     ("threads not a number", {}, ["sweep", "study.toml", "-o", "out", "--threads", "two"], r"--threads.*two", False),
     ("list of something unknown", {}, ["list", "trucks"], r"what: trucks not in", False),
