@@ -13,6 +13,7 @@ namespace wb {
 namespace {
 
 constexpr double kGapPeriods = 2.5;  // a wheel-speed gap longer than this many periods restarts the chain
+constexpr double kMaxPendingS = 60.0;  // longest a sample waits for a GNSS chord to confirm it [s]
 
 void check(bool ok, const char* key, double value, const char* range) {
   require_input(ok, std::string("rls_f: ") + key + " = " + std::to_string(value) + " is outside " + range);
@@ -154,6 +155,7 @@ RlsF::RlsF(std::string name, const NominalVehicle& vehicle, const SignalSet& sig
       latitude_(signals.find(bus_signal::kGnssLatitude)),
       longitude_(signals.find(bus_signal::kGnssLongitude)),
       accel_(signals.find(bus_signal::kLongitudinalAccel)),
+      heading_on_bus_(latitude_ != SignalSet::kAbsent && longitude_ != SignalSet::kAbsent),
       filter_(options.filter),
       rls_(rls_options(options), Rls::Vector::Zero()) {
   require_input(vehicle.reference_torque_nm > 0.0 || reference_ != SignalSet::kAbsent,
@@ -262,24 +264,30 @@ void RlsF::read_gnss(const SignalSnapshot& signals) {
   const double east_m = (lon - anchor_lon_deg_) * kDegToRad * kEarthRadiusM * std::cos(anchor_lat_deg_ * kDegToRad);
   if (std::hypot(north_m, east_m) < options_.heading_chord_m) return;
   heading_rad_ = std::atan2(east_m, north_m);
-  have_heading_ = true;
   diagnostics_.heading_rad = heading_rad_;
   anchor_lat_deg_ = lat;
   anchor_lon_deg_ = lon;
+  on_heading_chord();
 }
 
-bool RlsF::heading_holds() {
-  if (!have_heading_) return true;  // no GNSS position on the bus (or no chord yet): the rule cannot apply
+void RlsF::on_heading_chord() {
+  // The chord covers every pending sample (they came after the chord's first fix, or after the
+  // stretch began): it confirms them or throws the stretch away.
   if (!have_reference_heading_) {
-    reference_heading_rad_ = heading_rad_;
+    reference_heading_rad_ = heading_rad_;  // the stretch's heading ψ_0
     have_reference_heading_ = true;
-    return true;
+  } else if (std::abs(angle_difference(heading_rad_, reference_heading_rad_)) > options_.max_heading_change_rad) {
+    ++diagnostics_.heading_rejections;
+    empty_container();
+    return;
   }
-  return std::abs(angle_difference(heading_rad_, reference_heading_rad_)) <= options_.max_heading_change_rad;
+  for (const Sample& s : pending_) commit(s);
+  pending_.clear();
 }
 
 void RlsF::empty_container() {
   container_.clear();
+  pending_.clear();
   stretch_active_ = false;
   have_reference_heading_ = false;
 }
@@ -354,11 +362,6 @@ void RlsF::on_wheel_speed(double t_s, double v, const SignalSnapshot& signals) {
     empty_container();
     return;
   }
-  if (!heading_holds()) {
-    ++diagnostics_.heading_rejections;
-    empty_container();
-    return;
-  }
   ++diagnostics_.screened_samples;
 
   // y and h of eq. 3 over m·g (see the header).
@@ -371,12 +374,26 @@ void RlsF::on_wheel_speed(double t_s, double v, const SignalSnapshot& signals) {
   const Sample s{t_s, (tractive_n - aero_n - weight_n_ * sin_a - inertia_n) / weight_n_, std::cos(options_.grade_rad)};
   diagnostics_.instant_coeff = s.y / s.h;
 
+  if (!heading_on_bus_) {
+    commit(s);
+    return;
+  }
+  // With GNSS position on the bus a sample waits for the chord that covers it. One that no chord
+  // confirms within kMaxPendingS (an outage, a crawl) goes in unchecked, as without GNSS.
+  pending_.push_back(s);
+  while (!pending_.empty() && t_s - pending_.front().t_s > kMaxPendingS) {
+    commit(pending_.front());
+    pending_.pop_front();
+  }
+}
+
+void RlsF::commit(const Sample& s) {
   if (stretch_active_) {
     feed(s);
     return;
   }
   container_.push_back(s);
-  if (t_s - container_.front().t_s <= options_.settle_s) return;
+  if (s.t_s - container_.front().t_s <= options_.settle_s) return;
   // The container spans more than t_s: the stretch qualifies, its buffered samples go in first.
   stretch_active_ = true;
   ++diagnostics_.stretches;

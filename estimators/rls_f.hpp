@@ -42,9 +42,13 @@
 ///   2. clutch engaged: the seed's clutch cylinder travel clh_x ≤ 18 mm; the bus carries the clutch
 ///      switch (0 = released) and, on J1939, SPN 560 driveline engaged (1), a forward gear that did
 ///      not change over the interval; |â| ≤ a_th = 0.4 m/s² throughout the container.
-///   3. straight driving |ψ − ψ_0| ≤ γ_th = 5°: ψ_0 the heading when the container started (the
-///      seed's first-to-last rule is not causal). The heading is the bearing of GNSS chords of at
-///      least heading_chord_m; without GNSS position on the bus the rule is not applied.
+///   3. straight driving |ψ − ψ_0| ≤ γ_th = 5°, ψ the bearing of GNSS chords of at least
+///      heading_chord_m, ψ_0 the stretch's first chord. The seed's rule compares the first and the
+///      last moment of a stretch, which is not causal; here each sample waits (pending) for the
+///      chord that covers it, which confirms it into the container or empties both, so a turn's
+///      first metres do not get in before a chord sees it. A sample no chord confirms within 60 s
+///      (a GNSS outage, a crawl) goes in unchecked; without GNSS position on the bus the rule is
+///      not applied.
 ///   Added here (the seed has neither, the extraction §6.2.7 notes their absence): the brake switch
 ///   released, and v ≥ min_speed (a standstill has no rolling resistance to see); and every sample's
 ///   data present (a NaN, or a wheel-speed gap longer than 2.5 speed periods, empties the container
@@ -96,7 +100,7 @@ struct RlsFDiagnostics {
   std::uint64_t screened_samples = 0; ///< samples that passed every screening rule (into the container)
   std::uint64_t updates = 0;          ///< RLS updates made
   std::uint64_t stretches = 0;        ///< containers that reached settle_s (stretches used)
-  std::uint64_t heading_rejections = 0;  ///< samples refused by the heading rule
+  std::uint64_t heading_rejections = 0;  ///< GNSS chords that broke a stretch (heading rule)
   std::uint64_t filter_restarts = 0;  ///< speed fusion filter restarts after missing data
   double accel_mps2 = 0.0;            ///< â of the last sample [m/s²]
   double heading_rad = 0.0;           ///< last GNSS chord bearing, clockwise from north [rad] (NaN: none)
@@ -133,7 +137,8 @@ class RlsF final : public Estimator {
   void read_torque(const SignalSnapshot& signals);
   void read_gnss(const SignalSnapshot& signals);
   void on_wheel_speed(double t_s, double v, const SignalSnapshot& signals);
-  bool heading_holds();
+  void on_heading_chord();
+  void commit(const Sample& s);
   void restart_chain();
   void empty_container();
   void feed(const Sample& s);
@@ -148,6 +153,7 @@ class RlsF final : public Estimator {
   // the signals it reads, by their index in the bus's set (SignalSet::kAbsent: not carried)
   std::size_t speed_, torque_, friction_, reference_, gear_, clutch_, brake_, engaged_;
   std::size_t gnss_speed_, latitude_, longitude_, accel_;
+  bool heading_on_bus_;       // the bus carries GNSS latitude and longitude
   std::uint64_t n_speed_ = 0, n_torque_ = 0, n_reference_ = 0, n_gear_ = 0, n_clutch_ = 0, n_brake_ = 0;
   std::uint64_t n_engaged_ = 0, n_gnss_speed_ = 0, n_latitude_ = 0;
 
@@ -171,14 +177,14 @@ class RlsF final : public Estimator {
   // heading from GNSS chords
   bool have_anchor_ = false;
   double anchor_lat_deg_ = 0.0, anchor_lon_deg_ = 0.0;
-  bool have_heading_ = false;
   double heading_rad_ = 0.0;
   bool have_reference_heading_ = false;
   double reference_heading_rad_ = 0.0;
 
   SpeedFusionFilter filter_;
   Rls rls_;
-  std::deque<Sample> container_;
+  std::deque<Sample> pending_;    // screened samples awaiting the GNSS chord that covers them
+  std::deque<Sample> container_;  // the stretch's samples until it spans settle_s
   bool stretch_active_ = false;
   Estimate estimate_;
   RlsFDiagnostics diagnostics_;

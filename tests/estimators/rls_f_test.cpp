@@ -4,6 +4,7 @@
 // (scenario TOML written here, tracked_31t on cement).
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -112,6 +113,85 @@ RlsF make_rls_f(const SyntheticBus& bus, RlsFOptions options = {}) {
 bool finite(const Estimate& e) {
   const EstimatedQuantity& f = e.rolling_resistance_coeff;
   return std::isfinite(f.value) && f.value >= 0.0;
+}
+
+/// A closed-loop run of the real plant: tracked_31t at 25 km/h (4th gear) on a level, straight
+/// road, by default cement, f = 0.045 ([Jia 2023]: the test site's cement), the accessories and the
+/// tracks' speed term switched off in the truth (what the method does not model: see the docs).
+/// The cycle: standing 2 s, up to 25 km/h by 40 s, held to `duration_s`.
+struct TrackedRunSpec {
+  std::string preset = "ideal";           // sensors.preset
+  double duration_s = 150.0;              // [s]
+  int speed_kmh = 25;                     // the speed held [km/h]
+  std::string catalog = "j1939_truck";    // scenario.catalog
+  std::string road = "grade_pct = 0.0\nsurface = \"cement\"\n";  // the [road] table's lines
+  std::string estimator;                  // more lines of the [[estimator]] table
+};
+
+/// One sample of the estimate, at an estimator update.
+struct TracePoint {
+  double t_s, distance_m, coeff;
+  bool valid;
+};
+
+struct TrackedRun {
+  RunResult result;
+  RlsFDiagnostics diagnostics;
+  double final_coeff = std::nan("");
+  bool valid = false;
+  std::vector<TracePoint> trace;  // one point per wheel-speed frame
+};
+
+TrackedRun run_tracked(const TrackedRunSpec& spec) {
+  test::TempDir dir;
+  dir.write("cycle.csv", "t_s,speed_kmh\n0,0\n2,0\n40," + std::to_string(spec.speed_kmh) + "\n" +
+                             std::to_string(static_cast<int>(spec.duration_s)) + "," + std::to_string(spec.speed_kmh) + "\n");
+  const std::string path = dir.write("scenario.toml", R"([scenario]
+name = "rls_f_tracked"
+vehicle = ")" + test::library_dir() + R"(/vehicles/tracked_31t.toml"
+catalog = ")" + spec.catalog + R"("
+tick_s = 0.01
+seed = 1
+
+[road]
+)" + spec.road + R"(
+[driver]
+cycle = "cycle.csv"
+
+[sensors]
+preset = ")" + spec.preset + R"("
+
+[truth]
+accessory_scale = 0
+rolling_resistance_per_kmh = 0
+
+[metrics]
+score_after_s = 60
+
+[[estimator]]
+type = "rls_f"
+)" + spec.estimator);
+  const ScenarioSpec scenario = load_scenario(path);
+  TrackedRun run;
+  const SignalSet& signals = message_catalog(scenario.vehicle.catalog).signals();
+  const std::size_t speed = signals.find(bus_signal::kWheelSpeed);
+  std::uint64_t frames = 0;
+  double distance_m = 0.0, last_t_s = 0.0;
+  RunSinks sinks;
+  sinks.after_update = [&](std::size_t, const Estimator& estimator, const SignalSnapshot& snapshot) {
+    const auto& f = dynamic_cast<const RlsF&>(estimator);
+    run.diagnostics = f.diagnostics();
+    run.final_coeff = f.estimate().rolling_resistance_coeff.value;
+    run.valid = f.estimate().rolling_resistance_coeff.valid;
+    const SignalValue& v = snapshot.get(speed);
+    if (v.count == frames) return;
+    frames = v.count;
+    if (std::isfinite(v.value)) distance_m += v.value * (v.t_s - last_t_s);  // sensors as they are
+    last_t_s = v.t_s;
+    run.trace.push_back({v.t_s, distance_m, run.final_coeff, run.valid});
+  };
+  run.result = run_closed_loop(scenario, sinks);
+  return run;
 }
 
 }  // namespace
@@ -375,6 +455,152 @@ TEST_CASE("RlsF: a turn seen in the GNSS track empties the container", "[rls_f]"
   CHECK(after_turn - n < 50);  // updates stopped within the turn's first chords
   drive_with_fixes(30.0, 0.0);
   CHECK(est.diagnostics().updates > after_turn);  // straight again: a new stretch
+}
+
+}  // namespace wb
+
+namespace wb {
+
+// The tolerance of the noise-free runs, in 4th gear at 25 km/h: the bus's percent torques are 1 %
+// of T_ref = 2300 N·m per bit, so SPN 513 and SPN 514 are each within ±11.5 N·m and the net torque
+// within ±23 N·m; in steady driving the torque hardly moves, so that rounding is a bias, not
+// noise: Δf ≤ 23 N·m·i_4·η_4/(r·m·g) = 23·6.71·0.75/(0.283·31000·9.80665) = 1.35e-3. Nothing else
+// differs between the plant and the method here (level straight road, no accessories, no speed
+// term, the nominal inertias are the plant's); the filter's lag and the driveline's transients add
+// < 0.05e-3 once the speed is held. (Measured: +0.48e-3 at 25 km/h; −0.77e-3 at 20 km/h, +0.41e-3 at
+// 28 km/h: the sign wanders with the torque's rounding, as a quantisation error does.)
+constexpr double kQuantisationTolerance = 1.4e-3;
+
+TEST_CASE("RlsF: the real plant, noise-free, on cement", "[rls_f]") {
+  const TrackedRun run = run_tracked({});
+  REQUIRE(run.result.ok);
+  const EstimatorMetrics& m = run.result.metrics.at(0);
+  INFO("final error " << m.final_rolling_resistance_error << ", rms " << m.rolling_resistance_rms_error
+       << ", updates " << run.diagnostics.updates << ", stretches " << run.diagnostics.stretches);
+  CHECK(run.valid);
+  CHECK(m.final_rolling_resistance_error == Approx(0.0).margin(kQuantisationTolerance));
+  CHECK(m.rolling_resistance_rms_error < kQuantisationTolerance);
+  CHECK(run.diagnostics.stretches == 1);  // one stretch: from 10 s after the last shift to the end
+}
+
+TEST_CASE("RlsF: the real plant with production sensors, on cement", "[rls_f]") {
+  // The band from the production preset (docs/can_bus.md), 4th gear at 25 km/h, k = i_4·η_4/(r·m·g)
+  // = 5.85e-5 per N·m of net torque:
+  //  - scale errors: SPN 513 reads +3 % of the indicated torque (net 774 + friction 161 N·m at
+  //    1572 rpm), SPN 514 +5 % of the friction; their 1 % biases cancel in the difference:
+  //    +0.03·935 − 0.05·161 = +20 N·m → a bias of +1.17e-3;
+  //  - the torque's drift, a random walk of 0.05 % of T_ref per √s: σ = 1.15 N·m·√200 = 16 N·m at
+  //    the end (the RLS's 5 s memory does not average it) → σ 0.95e-3;
+  //  - white torque noise (1 % per frame, 5 frames per sample, through the RLS's (1 − λ)/(1 + λ)):
+  //    σ 0.06e-3; the wheel speed's σ 0.02 m/s through the filter and the RLS: â's σ 1.3e-3 m/s²
+  //    (simulated with the filter's defaults) → σ 0.14e-3; its +1 % scale and 20 ms latency: nothing
+  //    at a held speed (aero +2 % of 80 N: 5e-6);
+  //  - the torque's rounding as above, ±1.35e-3 at most.
+  // So f̂ − f = +1.17e-3 ± (1.35e-3 + 3·0.96e-3) = +1.17e-3 ± 4.2e-3.
+  TrackedRunSpec spec;
+  spec.preset = "production";
+  spec.duration_s = 200.0;
+  const TrackedRun run = run_tracked(spec);
+  REQUIRE(run.result.ok);
+  const EstimatorMetrics& m = run.result.metrics.at(0);
+  INFO("final error " << m.final_rolling_resistance_error << ", rms " << m.rolling_resistance_rms_error
+       << ", updates " << run.diagnostics.updates << ", stretches " << run.diagnostics.stretches);
+  CHECK(run.valid);
+  CHECK(m.final_rolling_resistance_error == Approx(1.17e-3).margin(4.2e-3));
+  CHECK(m.rolling_resistance_rms_error < 1.17e-3 + 4.2e-3);
+}
+
+TEST_CASE("RlsF: the real plant from cement onto sand and back", "[rls_f]") {
+  // [Jia 2023]'s two surfaces (sand 0.06, cement 0.045) on one straight level road: the RLS's
+  // memory of 50 samples (5 s) follows each; no shift, and the step in resistance (0.015·m·g =
+  // 4.6 kN, a deceleration of 0.12 m/s²) stays inside a_th, so the stretch is not broken.
+  TrackedRunSpec spec;
+  spec.duration_s = 300.0;
+  spec.road = "grade_pct = 0.0\n\n[[road.surfaces]]\nfrom_m = 0\nsurface = \"cement\"\n\n"
+              "[[road.surfaces]]\nfrom_m = 400\nsurface = \"sand\"\n\n"
+              "[[road.surfaces]]\nfrom_m = 1400\nsurface = \"cement\"\n";
+  const TrackedRun run = run_tracked(spec);
+  REQUIRE(run.result.ok);
+  const TracePoint* end_of_sand = nullptr;
+  for (const TracePoint& p : run.trace) {
+    if (p.distance_m < 1395.0) end_of_sand = &p;
+  }
+  REQUIRE(end_of_sand != nullptr);
+  REQUIRE(run.trace.back().distance_m > 1700.0);
+  INFO("at " << end_of_sand->distance_m << " m: " << end_of_sand->coeff << "; at the end " << run.final_coeff);
+  // On sand 4th gear still (1026 N·m at 1572 rpm): the same quantisation bound.
+  CHECK(end_of_sand->valid);
+  CHECK(end_of_sand->coeff == Approx(0.06).margin(kQuantisationTolerance));
+  CHECK(run.final_coeff == Approx(0.045).margin(kQuantisationTolerance));
+  CHECK(run.diagnostics.stretches == 1);
+}
+
+TEST_CASE("RlsF: the heading rule on the real plant's GNSS track", "[rls_f]") {
+  // A 90° turn of 40 m radius at 700 m (its 63 m take 9 s at 25 km/h): the tracks' skid-steering
+  // resistance (docs/models.md) is not rolling resistance, and [Jia 2023]'s 5° rule keeps it out.
+  // Without GNSS the turn's samples get in; with it (ideal sensors) the chords see the turn, and the
+  // samples wait for their chord, so none of the turn's gets in: the error stays the quantisation's.
+  // Measured: the worst error within 30 s of the turn's start 0.0125 without GNSS, 0.00048 with.
+  const auto turn_run = [](const std::string& catalog) {
+    TrackedRunSpec spec;
+    spec.duration_s = 220.0;
+    spec.catalog = catalog;
+    spec.road = "grade_pct = 0.0\nsurface = \"cement\"\n\n[[road.turns]]\nstart_m = 700\nangle_deg = 90\n"
+                "radius_m = 40\ndirection = \"left\"\n";
+    return run_tracked(spec);
+  };
+  // The largest error from the turn's start to 30 s after it (the turn plus the RLS's memory).
+  const auto worst_after_turn = [](const TrackedRun& run) {
+    double worst = 0.0;
+    double t_turn = -1.0;
+    for (const TracePoint& p : run.trace) {
+      if (t_turn < 0.0 && p.distance_m >= 700.0) t_turn = p.t_s;
+      if (t_turn >= 0.0 && p.t_s <= t_turn + 30.0) worst = std::max(worst, std::abs(p.coeff - 0.045));
+    }
+    return worst;
+  };
+  const TrackedRun blind = turn_run("j1939_truck");
+  const TrackedRun seeing = turn_run("j1939_truck_gnss");
+  REQUIRE(blind.result.ok);
+  REQUIRE(seeing.result.ok);
+  INFO("worst error after the turn: without GNSS " << worst_after_turn(blind) << ", with " << worst_after_turn(seeing)
+       << "; heading rejections " << seeing.diagnostics.heading_rejections << ", stretches "
+       << seeing.diagnostics.stretches);
+  CHECK(blind.diagnostics.heading_rejections == 0);
+  CHECK(seeing.diagnostics.heading_rejections > 0);
+  CHECK(seeing.diagnostics.stretches >= 2);  // the turn broke the stretch
+  CHECK(worst_after_turn(seeing) < kQuantisationTolerance);
+  CHECK(worst_after_turn(blind) > 2.0 * kQuantisationTolerance);
+  // Straight again, both end on the cement's f.
+  CHECK(seeing.final_coeff == Approx(0.045).margin(kQuantisationTolerance));
+}
+
+TEST_CASE("RlsF: GNSS heading chords with production sensors", "[rls_f]") {
+  // The seed's DGPS was good to centimetres; the production preset's GNSS has σ = 2 m per axis, so
+  // a 25 m chord's bearing has σ ≈ √2·2/25 = 6.5°, beyond the 5° rule: most stretches break on a
+  // straight road. A 100 m chord (σ 1.6°; two chords differ by σ 2.3°) keeps most of them, at the
+  // price of a turn seen up to 100 m late (the samples wait that long for their chord).
+  // Measured (seed 1): 25 m, 530 updates and 12 broken stretches; 100 m, 1338 and 1.
+  const auto run_with_chord = [](const char* chord_m) {
+    TrackedRunSpec spec;
+    spec.preset = "production";
+    spec.duration_s = 200.0;
+    spec.catalog = "j1939_truck_gnss";
+    spec.estimator = std::string("heading_chord_m = ") + chord_m + "\n";
+    return run_tracked(spec);
+  };
+  const TrackedRun short_chords = run_with_chord("25");
+  const TrackedRun long_chords = run_with_chord("100");
+  REQUIRE(short_chords.result.ok);
+  REQUIRE(long_chords.result.ok);
+  INFO("25 m: " << short_chords.diagnostics.updates << " updates, " << short_chords.diagnostics.heading_rejections
+       << " heading rejections; 100 m: " << long_chords.diagnostics.updates << " updates, "
+       << long_chords.diagnostics.heading_rejections << " heading rejections");
+  CHECK(short_chords.diagnostics.heading_rejections > 0);
+  CHECK(long_chords.diagnostics.heading_rejections < short_chords.diagnostics.heading_rejections);
+  CHECK(long_chords.diagnostics.updates > 2 * short_chords.diagnostics.updates);
+  // The band of the production test above holds with the long chords.
+  CHECK(long_chords.result.metrics.at(0).final_rolling_resistance_error == Approx(1.17e-3).margin(4.2e-3));
 }
 
 }  // namespace wb
