@@ -13,6 +13,8 @@ wb_library(wb_estimators_archive
     rls_mff.cpp
     speed_fusion_filter.cpp
     rls_f.cpp
+    mlp.cpp
+    gabp_torque.cpp
   DEPS wb_core Eigen3::Eigen)
 # The information boundary as a wall, not a convention: core/truth_sample.hpp (and with it every
 # plant and sensor header) refuses to compile in an estimator's source.

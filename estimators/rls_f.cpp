@@ -299,6 +299,7 @@ void RlsF::restart_chain() {
 }
 
 void RlsF::feed(const Sample& s) {
+  if (observer_) observer_(s);
   Rls::Vector h;
   h(0) = s.h;
   const Rls::UpdateResult result = rls_.update(h, s.y);
@@ -371,7 +372,13 @@ void RlsF::on_wheel_speed(double t_s, double v, const SignalSnapshot& signals) {
                                              : torque_nm * ratio / (efficiency * vehicle_.wheel_radius_m);
   const double aero_n = air_coeff_ * (v_prev * v_prev + v_prev * v + v * v) / 3.0;
   const double inertia_n = (options_.mass_kg + vehicle_.reflected_mass_kg(gear)) * a;
-  const Sample s{t_s, (tractive_n - aero_n - weight_n_ * sin_a - inertia_n) / weight_n_, std::cos(options_.grade_rad)};
+  Sample s;
+  s.t_s = t_s;
+  s.gear = gear;
+  s.torque_nm = torque_nm;
+  s.resistance_n = aero_n + weight_n_ * sin_a + inertia_n;
+  s.y = (tractive_n - s.resistance_n) / weight_n_;
+  s.h = std::cos(options_.grade_rad);
   diagnostics_.instant_coeff = s.y / s.h;
 
   if (!heading_on_bus_) {

@@ -61,7 +61,9 @@
 
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <string>
+#include <utility>
 
 #include "core/units.hpp"
 #include "estimators/estimator.hpp"
@@ -107,9 +109,23 @@ struct RlsFDiagnostics {
   double instant_coeff = 0.0;         ///< y/h of the last screened sample: the seed's f of eq. 3 [-]
 };
 
+/// One sample as it goes into the RLS: eq. 3's terms, for an estimator that builds on rls_f's
+/// screening (gabp_torque replaces the torque).
+struct RlsFSample {
+  double t_s = 0.0;           ///< time of the wheel-speed frame that closed the interval [s]
+  int gear = 0;               ///< forward gear engaged [-]
+  double torque_nm = 0.0;     ///< T̄: the bus's net engine torque over the interval [N·m]
+  double resistance_n = 0.0;  ///< ½ρC_dA·v̄² + m·g·sin α + (m + m_rot)·â [N]
+  double y = 0.0;             ///< y/(m·g) [-]
+  double h = 0.0;             ///< cos α [-]
+};
+
 /// Rolling-resistance coefficient by RLS on screened stretches (see file comment).
 class RlsF final : public Estimator {
  public:
+  /// Sees every sample as it goes into the RLS.
+  using SampleObserver = std::function<void(const RlsFSample&)>;
+
   /// An estimator called `name` for `vehicle` (validated) reading a bus that carries `signals`
   /// (InputError without the wheel speed, the percent torque or the gear), with `options` (validated).
   RlsF(std::string name, const NominalVehicle& vehicle, const SignalSet& signals, const RlsFOptions& options);
@@ -124,14 +140,12 @@ class RlsF final : public Estimator {
   const RlsFDiagnostics& diagnostics() const { return diagnostics_; }
   /// The options it was built with (defaults resolved).
   const RlsFOptions& options() const { return options_; }
+  /// Calls `observer` with every sample before it updates the RLS (empty: none).
+  void set_sample_observer(SampleObserver observer) { observer_ = std::move(observer); }
 
  private:
   using Rls = MultiForgettingRls<1>;
-  struct Sample {
-    double t_s;
-    double y;  // y/(m·g) [-]
-    double h;  // cos α [-]
-  };
+  using Sample = RlsFSample;
   static Rls::Options rls_options(const RlsFOptions& options);
   void read_discrete(double t_s, const SignalSnapshot& signals);
   void read_torque(const SignalSnapshot& signals);
@@ -188,6 +202,7 @@ class RlsF final : public Estimator {
   bool stretch_active_ = false;
   Estimate estimate_;
   RlsFDiagnostics diagnostics_;
+  SampleObserver observer_;
 };
 
 }  // namespace wb

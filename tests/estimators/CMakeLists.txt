@@ -7,6 +7,8 @@ add_executable(wb_estimators_tests
   rls_mff_test.cpp
   speed_fusion_filter_test.cpp
   rls_f_test.cpp
+  mlp_test.cpp
+  gabp_torque_test.cpp
   estimator_registry_test.cpp)
 # wb_scenarios maps the shared test truck to its nominal vehicle, as a scenario does.
 target_link_libraries(wb_estimators_tests PRIVATE wb_estimators wb_scenarios Catch2::Catch2WithMain)

@@ -1,0 +1,155 @@
+// gabp_torque: f by RLS on the torque of the GA–BP network ([Jia 2023]; estimators/gabp_torque.hpp),
+// on closed-loop runs of the real tracked plant (scenario TOML written here).
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "can/message_catalog.hpp"
+#include "core/error.hpp"
+#include "estimators/estimator_registry.hpp"
+#include "estimators/gabp_torque.hpp"
+#include "scenarios/closed_loop_runner.hpp"
+#include "scenarios/scenario.hpp"
+#include "scenarios/scenario_loader.hpp"
+#include "tests/support/temp_dir.hpp"
+
+namespace wb {
+namespace {
+
+/// tracked_31t on a level straight cement road (f = 0.045), accessories and the tracks' speed term
+/// off in the truth; the driver holds 25 km/h (4th gear) with throttle pulses of +0.2 m/s² for 3 s
+/// every 10 s (inside a_th = 0.4 m/s²), so the network sees a spread of pedal and engine speed.
+struct GabpRun {
+  RunResult result;
+  GabpTorqueDiagnostics diagnostics;
+  double coeff = std::nan("");
+  bool valid = false;
+};
+
+GabpRun run_gabp(const std::string& preset, const std::string& estimator_lines, const std::string& extra = "") {
+  test::TempDir dir;
+  dir.write("cycle.csv", "t_s,speed_kmh\n0,0\n2,0\n40,25\n300,25\n");
+  const std::string path = dir.write("scenario.toml", R"([scenario]
+name = "gabp_torque_cement"
+vehicle = ")" + test::library_dir() + R"(/vehicles/tracked_31t.toml"
+tick_s = 0.01
+seed = 1
+
+[road]
+grade_pct = 0.0
+surface = "cement"
+
+[driver]
+cycle = "cycle.csv"
+pulse_period_s = 10
+pulse_duration_s = 3
+pulse_accel_mps2 = 0.2
+
+[sensors]
+preset = ")" + preset + R"("
+
+[truth]
+accessory_scale = 0
+rolling_resistance_per_kmh = 0
+
+[metrics]
+score_after_s = 60
+)" + extra + R"(
+[[estimator]]
+type = "gabp_torque"
+)" + estimator_lines);
+  const ScenarioSpec scenario = load_scenario(path);
+  GabpRun run;
+  RunSinks sinks;
+  sinks.after_update = [&](std::size_t, const Estimator& estimator, const SignalSnapshot&) {
+    const auto& g = dynamic_cast<const GabpTorque&>(estimator);
+    run.diagnostics = g.diagnostics();
+    run.coeff = g.estimate().rolling_resistance_coeff.value;
+    run.valid = g.estimate().rolling_resistance_coeff.valid;
+  };
+  run.result = run_closed_loop(scenario, sinks);
+  return run;
+}
+
+// In 4th gear one N·m of engine torque is Δf = i_4·η_4/(r·m·g) = 6.71·0.75/(0.283·31000·9.80665).
+constexpr double kCoeffPerNm = 5.85e-5;
+
+}  // namespace
+
+TEST_CASE("GabpTorque: registry entry and a bus without what it needs", "[gabp_torque]") {
+  const EstimatorInfo* info = find_estimator("gabp_torque");
+  REQUIRE(info != nullptr);
+  const EstimatorParameters d = EstimatorParameters::defaults(info->parameters);
+  // [Jia 2023] §4 and §2.
+  CHECK(d.integer("hidden") == 10);
+  CHECK(d.integer("ga_generations") == 30);
+  CHECK(d.integer("ga_population") == 5);
+  CHECK(d.number("ga_crossover") == 0.7);
+  CHECK(d.number("ga_mutation") == 0.1);
+  CHECK(d.number("lambda") == 0.98);
+  const NominalVehicle vehicle = nominal_vehicle(load_vehicle(test::library_dir() + "/vehicles/tracked_31t.toml"));
+  SignalSet no_pedal;
+  no_pedal.add(bus_signal::kWheelSpeed);
+  no_pedal.add(bus_signal::kActualEngineTorque);
+  no_pedal.add(bus_signal::kCurrentGear);
+  no_pedal.add(bus_signal::kEngineSpeed);
+  CHECK_THROWS_WITH(make_estimator("gabp_torque", "g", d, vehicle, no_pedal), Catch::Contains("accelerator_pedal"));
+  const std::unique_ptr<Estimator> e =
+      make_estimator("gabp_torque", "g", d, vehicle, message_catalog("j1939_truck").signals());
+  CHECK_FALSE(e->estimate().rolling_resistance_coeff.valid);
+  CHECK(std::isnan(e->estimate().mass_kg.value));
+}
+
+TEST_CASE("GabpTorque: trained on its own labels, the real plant, noise-free", "[gabp_torque]") {
+  const GabpRun run = run_gabp("ideal", "");
+  REQUIRE(run.result.ok);
+  const GabpTorqueDiagnostics& d = run.diagnostics;
+  const EstimatorMetrics& m = run.result.metrics.at(0);
+  INFO("training R² " << d.training_r2 << ", RMSE " << d.training_rmse_nm << " N·m, GA error " << d.ga_error
+       << ", BP error " << d.bp_error << ", updates " << d.updates << "; final f error "
+       << m.final_rolling_resistance_error << ", last torque " << d.last_torque_nm << " (bus "
+       << d.last_bus_torque_nm << ")");
+  REQUIRE(d.trained);
+  CHECK(run.valid);
+  CHECK(d.training_r2 > 0.9);  // [Jia 2023] C1: R ≈ 0.91 on their data
+  // The labels are eq. 1 with the nominal f (0.045, the cement's), so f̂ is that f plus the network's
+  // error at the operating point, a bias of at most about its training RMSE: Δf ≤ k·σ_e (4th gear),
+  // doubled for the pulses' share of the training set (the held speed dominates the later updates).
+  CHECK(m.final_rolling_resistance_error == Approx(0.0).margin(2.0 * kCoeffPerNm * d.training_rmse_nm));
+}
+
+TEST_CASE("GabpTorque: the labels' f is what comes back (the seed's circular validation)", "[gabp_torque]") {
+  // The extraction's §6.2.1: the network is trained on torques made from eq. 1 with an assumed f,
+  // and f̂ comes from the same equation, so on the same road f̂ returns the assumed f, not the road's.
+  // Labelled with sand's 0.06 on cement (0.045): f̂ ≈ 0.06.
+  const GabpRun run = run_gabp("ideal", "label_coeff = 0.06\n");
+  REQUIRE(run.result.ok);
+  const GabpTorqueDiagnostics& d = run.diagnostics;
+  INFO("f " << run.coeff << ", training RMSE " << d.training_rmse_nm << " N·m");
+  REQUIRE(run.valid);
+  // On sand's labels the torque is 1026 instead of 774 N·m at the same speed: the network learnt
+  // the larger torque, the same bound as above.
+  CHECK(run.coeff == Approx(0.06).margin(2.0 * kCoeffPerNm * d.training_rmse_nm));
+  CHECK(std::abs(run.coeff - 0.045) > 0.01);
+}
+
+TEST_CASE("GabpTorque: a silent engine ECU and production sensors give no NaN", "[gabp_torque]") {
+  // EEC1 (torque and engine speed) and EEC2 (pedal) stop for 20 s mid-run: no features, no
+  // screened samples, the estimate held.
+  const GabpRun run = run_gabp("production", "", R"(
+[[bus.faults]]
+kind = "silent_node"
+node = "Engine"
+start_s = 200
+end_s = 220
+)");
+  REQUIRE(run.result.ok);
+  INFO("f " << run.coeff << ", updates " << run.diagnostics.updates);
+  CHECK(std::isfinite(run.coeff));
+  CHECK(run.diagnostics.trained);
+  CHECK(run.valid);
+}
+
+}  // namespace wb
