@@ -26,11 +26,13 @@ struct GabpRun {
   GabpTorqueDiagnostics diagnostics;
   double coeff = std::nan("");
   bool valid = false;
+  double screening_coeff = std::nan("");  // rls_f's own f̂ inside, from the bus's torque
 };
 
-GabpRun run_gabp(const std::string& preset, const std::string& estimator_lines, const std::string& extra = "") {
+GabpRun run_gabp(const std::string& preset, const std::string& estimator_lines, const std::string& extra = "",
+                 const std::string& road = "grade_pct = 0.0\nsurface = \"cement\"\n", int duration_s = 300) {
   test::TempDir dir;
-  dir.write("cycle.csv", "t_s,speed_kmh\n0,0\n2,0\n40,25\n300,25\n");
+  dir.write("cycle.csv", "t_s,speed_kmh\n0,0\n2,0\n40,25\n" + std::to_string(duration_s) + ",25\n");
   const std::string path = dir.write("scenario.toml", R"([scenario]
 name = "gabp_torque_cement"
 vehicle = ")" + test::library_dir() + R"(/vehicles/tracked_31t.toml"
@@ -38,9 +40,7 @@ tick_s = 0.01
 seed = 1
 
 [road]
-grade_pct = 0.0
-surface = "cement"
-
+)" + road + R"(
 [driver]
 cycle = "cycle.csv"
 pulse_period_s = 10
@@ -68,6 +68,7 @@ type = "gabp_torque"
     run.diagnostics = g.diagnostics();
     run.coeff = g.estimate().rolling_resistance_coeff.value;
     run.valid = g.estimate().rolling_resistance_coeff.valid;
+    run.screening_coeff = g.screening().estimate().rolling_resistance_coeff.value;
   };
   run.result = run_closed_loop(scenario, sinks);
   return run;
@@ -150,6 +151,26 @@ end_s = 220
   CHECK(std::isfinite(run.coeff));
   CHECK(run.diagnostics.trained);
   CHECK(run.valid);
+}
+
+TEST_CASE("GabpTorque: trained on cement, the network does not see sand", "[gabp_torque]") {
+  // The extraction's harness test 1 (§6.3): train on one road, estimate on another. The first
+  // 1200 m are cement (the training set fills there), then sand (f = 0.06) for 200 s. The torque the
+  // network predicts on sand stays near the cement's (it was never shown that load at a held speed),
+  // so f̂ stays near 0.045, while rls_f inside, on the bus's torque, follows the sand.
+  // Measured (seed 1): f̂ 0.0445, T̂_e 743 N·m against the bus's 1035 N·m; rls_f 0.060.
+  const GabpRun run = run_gabp("ideal", "", "",
+                               "grade_pct = 0.0\n\n[[road.surfaces]]\nfrom_m = 0\nsurface = \"cement\"\n\n"
+                               "[[road.surfaces]]\nfrom_m = 1200\nsurface = \"sand\"\n",
+                               420);
+  REQUIRE(run.result.ok);
+  const GabpTorqueDiagnostics& d = run.diagnostics;
+  INFO("f " << run.coeff << ", rls_f's " << run.screening_coeff << "; torque " << d.last_torque_nm << " N·m, bus "
+       << d.last_bus_torque_nm << " N·m");
+  REQUIRE(d.trained);
+  CHECK(run.screening_coeff == Approx(0.06).margin(1.4e-3));  // rls_f's quantisation bound (rls_f_test.cpp)
+  CHECK(std::abs(run.coeff - 0.06) > 0.01);
+  CHECK(std::abs(d.last_torque_nm - d.last_bus_torque_nm) > 200.0);
 }
 
 }  // namespace wb
