@@ -136,6 +136,24 @@ TEST_CASE("GabpTorque: the labels' f is what comes back (the seed's circular val
   CHECK(std::abs(run.coeff - 0.045) > 0.01);
 }
 
+TEST_CASE("GabpTorque: production sensors", "[gabp_torque]") {
+  // The labels carry the filter's acceleration noise: σ_â ≈ 0.04 m/s² with the production wheel
+  // speed (speed_fusion_filter.hpp) is σ_T = (m + m_rot(4))·σ_â·r/(i_4·η_4) = 34 480·0.04·0.0562 ≈
+  // 78 N·m per label, and the rates n'_e, β' are differences of noisy means: the network's residual
+  // grows (measured: RMSE 133 N·m, R 0.48, against 36 N·m and 0.96 noise-free). Its error at the
+  // operating point is of the order of that residual: the bound of the noise-free test, 2·k·σ_e.
+  // (Measured: f error −5.9e-3 against a bound of 15.6e-3.)
+  const GabpRun run = run_gabp("production", "");
+  REQUIRE(run.result.ok);
+  const GabpTorqueDiagnostics& d = run.diagnostics;
+  const EstimatorMetrics& m = run.result.metrics.at(0);
+  INFO("training R² " << d.training_r2 << ", RMSE " << d.training_rmse_nm << " N·m; final f error "
+       << m.final_rolling_resistance_error << ", last torque " << d.last_torque_nm << " (bus " << d.last_bus_torque_nm << ")");
+  REQUIRE(d.trained);
+  CHECK(run.valid);
+  CHECK(m.final_rolling_resistance_error == Approx(0.0).margin(2.0 * kCoeffPerNm * d.training_rmse_nm));
+}
+
 TEST_CASE("GabpTorque: a silent engine ECU and production sensors give no NaN", "[gabp_torque]") {
   // EEC1 (torque and engine speed) and EEC2 (pedal) stop for 20 s mid-run: no features, no
   // screened samples, the estimate held.
