@@ -191,4 +191,27 @@ TEST_CASE("GabpTorque: trained on cement, the network does not see sand", "[gabp
   CHECK(std::abs(d.last_torque_nm - d.last_bus_torque_nm) > 200.0);
 }
 
+TEST_CASE("GabpTorque: NaN frames, standstill and constant signals give no NaN", "[gabp_torque]") {
+  const NominalVehicle vehicle = nominal_vehicle(load_vehicle(test::library_dir() + "/vehicles/tracked_31t.toml"));
+  const SignalSet& signals = message_catalog("j1939_truck").signals();
+  const auto feed = [&](GabpTorque& g, double value_of_all) {
+    SignalSnapshot s(signals.size());
+    for (int k = 1; k <= 600; ++k) {  // 60 s at 10 Hz, every signal each time
+      for (std::size_t i = 0; i < signals.size(); ++i) {
+        s.set(i, value_of_all, 0.1 * k);
+        g.update(0.1 * k, s);
+      }
+    }
+  };
+  for (const double value : {std::nan(""), 0.0, 1.0}) {
+    INFO("every signal at " << value);
+    GabpTorque g("g", vehicle, signals, GabpTorqueOptions{});
+    feed(g, value);
+    const Estimate e = g.estimate();
+    CHECK(std::isfinite(e.rolling_resistance_coeff.value));
+    CHECK_FALSE(e.rolling_resistance_coeff.valid);  // never trained on such data
+    CHECK_FALSE(g.diagnostics().trained);
+  }
+}
+
 }  // namespace wb
