@@ -68,7 +68,7 @@ std::unique_ptr<Estimator> make_estimator(const std::string& type, const std::st
   EstimatorParameters all = EstimatorParameters::defaults(info->parameters);
   for (const auto& [key, value] : parameters.values()) {
     const auto spec = std::find_if(info->parameters.begin(), info->parameters.end(),
-                                   [&](const ParameterSpec& s) { return s.key == key; });
+                                   [&k = key](const ParameterSpec& s) { return s.key == k; });
     WB_CHECK(spec != info->parameters.end(), "estimator '" + type + "' has no parameter '" + key + "'");
     const std::string why = spec->check(value);
     WB_CHECK(why.empty(), "estimator '" + type + "': " + why);
