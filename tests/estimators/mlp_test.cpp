@@ -75,7 +75,7 @@ TEST_CASE("Mlp: GA then BP fits a smooth map, the same for the same seed", "[mlp
     net.fit_normalisation(d.x, d.y);
     net.initialise_by_ga(d.x, d.y, Mlp::GaOptions{}, seed);
     Mlp::TrainOptions o;
-    o.epochs = 3000;
+    o.epochs = 1500;
     net.train(d.x, d.y, o);
     return net;
   };

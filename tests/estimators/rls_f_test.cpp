@@ -411,6 +411,40 @@ TEST_CASE("RlsF: bad data never gives NaN", "[rls_f]") {
     CHECK(est.estimate().rolling_resistance_coeff.valid);
     CHECK(est.estimate().rolling_resistance_coeff.value == Approx(0.05).margin(1e-6));
   }
+  SECTION("a bus with an accelerometer: its specific force is the filter's input") {
+    // The seed's filter (F33 = 0, u the accelerometer): with u = a exactly, â = a and f is exact;
+    // a NaN accelerometer frame falls back to the random-walk step.
+    SignalSet set;
+    set.add(bus_signal::kWheelSpeed);
+    set.add(bus_signal::kActualEngineTorque);
+    set.add(bus_signal::kCurrentGear);
+    set.add(bus_signal::kLongitudinalAccel);
+    const NominalVehicle vehicle = tracked_nominal();
+    RlsF est("f", vehicle, set, RlsFOptions{});
+    SignalSnapshot s(set.size());
+    const double m = vehicle.unladen_mass_kg;
+    double v = 6.0, t = 0.0;
+    for (int k = 0; k < 400; ++k) {
+      const double a = (k / 40) % 2 == 0 ? 0.2 : -0.2;  // ±0.2 m/s², 4 s each
+      const double v1 = v + a * 0.1;
+      const double aero = 0.5 * vehicle.air_density_kgpm3 * vehicle.drag_area_m2 * (v * v + v * v1 + v1 * v1) / 3.0;
+      const double force = m * kGravity * 0.05 + aero + (m + vehicle.reflected_mass_kg(4)) * a;
+      const double torque = force * vehicle.wheel_radius_m / (vehicle.overall_ratio(4) * vehicle.driveline_efficiency(4));
+      t += 0.1;
+      s.set(1, torque / vehicle.reference_torque_nm, t);
+      est.update(t, s);
+      s.set(2, 4.0, t);
+      est.update(t, s);
+      s.set(3, k == 210 ? std::nan("") : a, t);  // level road: the specific force is a
+      est.update(t, s);
+      s.set(0, v1, t);
+      est.update(t, s);
+      v = v1;
+      REQUIRE(finite(est.estimate()));
+    }
+    CHECK(est.estimate().rolling_resistance_coeff.valid);
+    CHECK(est.estimate().rolling_resistance_coeff.value == Approx(0.05).margin(1e-6));
+  }
   SECTION("a signal never received: no update") {
     SyntheticBus bus;
     RlsF est = make_rls_f(bus);
