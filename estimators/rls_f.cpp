@@ -184,7 +184,7 @@ int RlsF::valid_gear(double value) const {
 }
 
 void RlsF::update(double t_s, const SignalSnapshot& signals) {
-  read_discrete(t_s, signals);
+  read_discrete(signals);
   read_torque(signals);
   read_gnss(signals);
   const SignalValue& speed = signals.get(speed_);
@@ -193,7 +193,7 @@ void RlsF::update(double t_s, const SignalSnapshot& signals) {
   on_wheel_speed(t_s, speed.value, signals);
 }
 
-void RlsF::read_discrete(double /*t_s*/, const SignalSnapshot& signals) {
+void RlsF::read_discrete(const SignalSnapshot& signals) {
   const SignalValue& gear = signals.get(gear_);
   if (gear.count != n_gear_) {
     n_gear_ = gear.count;

@@ -147,7 +147,7 @@ class RlsF final : public Estimator {
   using Rls = MultiForgettingRls<1>;
   using Sample = RlsFSample;
   static Rls::Options rls_options(const RlsFOptions& options);
-  void read_discrete(double t_s, const SignalSnapshot& signals);
+  void read_discrete(const SignalSnapshot& signals);
   void read_torque(const SignalSnapshot& signals);
   void read_gnss(const SignalSnapshot& signals);
   void on_wheel_speed(double t_s, double v, const SignalSnapshot& signals);
