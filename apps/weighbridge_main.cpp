@@ -39,7 +39,7 @@ constexpr int kExitInput = 2;
 constexpr int kExitRuntime = 3;
 constexpr int kExitSignalBase = 128;  // the shell's convention: 130 for SIGINT, 143 for SIGTERM
 
-const std::vector<std::string> kCommands = {"run", "sweep", "regress", "list", "bench", "decode", "replay", "cycle"};
+const std::vector<std::string> kCommands = {"run", "sweep", "rerun", "regress", "list", "bench", "decode", "replay", "cycle"};
 
 // The shipped library: WEIGHBRIDGE_LIBRARY if set, else the source tree's scenarios/library.
 std::string library_dir() {
@@ -62,8 +62,7 @@ void print_nan_reasons(const wb::EstimatorMetrics& m, const std::vector<std::str
   for (const auto& [reason, metrics] : metrics_by_reason) fmt::print("    - {}: {}\n", fmt::join(metrics, ", "), reason);
 }
 
-int run_command(const std::string& scenario_path, const std::string& out_dir) {
-  const wb::ScenarioSpec scenario = wb::load_scenario(scenario_path);
+int run_scenario(const wb::ScenarioSpec& scenario, const std::string& out_dir) {
   wb::ProgressPrinter progress("run " + scenario.name);
   const wb::RunResult r = wb::run_to_directory(scenario, out_dir, [&](double t_s, double duration_s) {
     progress.update(t_s, duration_s, "s simulated");
@@ -112,6 +111,17 @@ int run_command(const std::string& scenario_path, const std::string& out_dir) {
     return kExitRuntime;
   }
   return kExitOk;
+}
+
+int run_command(const std::string& scenario_path, const std::string& out_dir) {
+  return run_scenario(wb::load_scenario(scenario_path), out_dir);
+}
+
+// Run `run` of a swept study again, with every trace: the same scenario and seed as in the study.
+int rerun_command(const std::string& study_dir, long long run, const std::string& out_dir) {
+  const wb::RerunPlan plan = wb::plan_rerun(study_dir, run);
+  fmt::print("run {} of study {} ({})\n", run, plan.study.name, plan.study.source_file);
+  return run_scenario(plan.scenario, out_dir);
 }
 
 // The threads a sweep gets: what was asked, but not more than the machine has cores (more would
@@ -343,6 +353,13 @@ int main(int argc, char** argv) {
   sweep->add_option("--threads", threads, "worker threads (default and at most: the cores of this machine)")
       ->check(CLI::Range(1, 1024));
 
+  std::string study_dir;
+  long long rerun_index = 0;
+  CLI::App* rerun = app.add_subcommand("rerun", "one run of a swept study again, with its full traces (truth, estimates, bus log)");
+  rerun->add_option("study_dir", study_dir, "the study's output directory (its study.json)")->required();
+  rerun->add_option("run", rerun_index, "run index, as in runs.csv")->required();
+  rerun->add_option("-o,--output", out_dir, "output directory (replaced when the run completes)")->required();
+
   std::string baseline_path, junit_path;
   bool update_baseline = false;
   CLI::App* regress = app.add_subcommand("regress", "a study against its stored baseline: what moved, exit 1 on a regression");
@@ -413,6 +430,7 @@ int main(int argc, char** argv) {
   try {
     if (*run) return run_command(scenario_path, out_dir);
     if (*sweep) return sweep_command(study_path, out_dir, threads);
+    if (*rerun) return rerun_command(study_dir, rerun_index, out_dir);
     if (*regress) return regress_command(study_path, out_dir, threads, baseline_path, junit_path, update_baseline);
     if (*list) return list_command(what);
     if (*decode) return decode_command(log_path, dbc_path, source_address, signals, csv_path);

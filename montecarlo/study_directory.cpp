@@ -1,8 +1,16 @@
 #include "montecarlo/study_directory.hpp"
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/random_stream.hpp"
 #include "core/staged_directory.hpp"
+#include "scenarios/scenario_loader.hpp"
 
 namespace wb {
 namespace {
@@ -15,6 +23,45 @@ nlohmann::json factors_json(const StudyResult& result) {
 }
 
 }  // namespace
+
+std::string study_fingerprint(const StudySpec& study) {
+  // The study file and its base scenario as they read now: a rerun of a changed study would not be
+  // the run the study computed.
+  std::string text;
+  for (const std::string& path : {study.source_file, study.base_path}) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream content;
+    content << in.rdbuf();
+    text += content.str();
+  }
+  return fmt::format("{:016x}", derive_stream_seed(0, text));
+}
+
+RerunPlan plan_rerun(const std::string& study_directory, long long run) {
+  const std::string json_path = study_directory + "/study.json";
+  std::ifstream in(json_path);
+  if (!in) throw InputError(SourceLocation{json_path, 0, 0, ""}, "cannot open: is '" + study_directory + "' a study's directory?");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(SourceLocation{json_path, 0, 0, ""}, std::string("not the study.json a sweep writes: ") + e.what());
+  }
+  if (!j.contains("source") || !j["source"].is_string() || !j.contains("fingerprint") || !j["fingerprint"].is_string()) {
+    throw InputError(SourceLocation{json_path, 0, 0, "source"}, "not the study.json a sweep writes (no source and fingerprint)");
+  }
+  RerunPlan r{load_study(j["source"].get<std::string>()), {}};
+  if (study_fingerprint(r.study) != j["fingerprint"].get<std::string>()) {
+    throw InputError(SourceLocation{json_path, 0, 0, "fingerprint"},
+                     "the study file or its base scenario changed since the sweep; its runs can no longer be re-run");
+  }
+  const std::vector<RunPlan> plans = plan_runs(r.study);
+  if (run < 0 || run >= static_cast<long long>(plans.size())) {
+    throw InputError("run " + std::to_string(run) + " is not a run of the study; it has runs 0 to " + std::to_string(plans.size() - 1));
+  }
+  r.scenario = scenario_for(r.study, plans[static_cast<std::size_t>(run)]);
+  return r;
+}
 SweepOutcome sweep_to_directory(const StudySpec& study, int threads, const std::string& directory,
                                 const StudyProgress& progress) {
   StagedDirectory dir(directory, {"runs.csv", "summary.csv", "study.json"});
@@ -30,7 +77,8 @@ SweepOutcome sweep_to_directory(const StudySpec& study, int threads, const std::
   dir.write("summary.csv", [&](std::ostream& out) { write_summary_csv(out, outcome.cells, outcome.factor_keys); });
   dir.write("study.json", [&](std::ostream& out) {
     const nlohmann::json j = {{"study", study.name},
-                              {"source", study.source_file},
+                              {"source", std::filesystem::absolute(study.source_file).lexically_normal().string()},
+                              {"fingerprint", study_fingerprint(study)},
                               {"master_seed", study.master_seed},
                               {"seeds_per_cell", study.seeds_per_cell},
                               {"payload_kg", study.payload_kg},

@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// `weighbridge sweep`: a study with its files: runs.csv, summary.csv, study.json.
+/// `weighbridge sweep`: a study with its files: runs.csv, summary.csv, study.json; and
+/// `weighbridge rerun`: one run of a study again, with its full traces.
 
 #include <string>
 
@@ -19,5 +20,19 @@ struct SweepOutcome {
 /// when they are all written (an interrupted sweep leaves nothing).
 SweepOutcome sweep_to_directory(const StudySpec& study, int threads, const std::string& directory,
                                 const StudyProgress& progress = {});
+
+/// A fingerprint of the study file and its base scenario as they are now (written in study.json).
+std::string study_fingerprint(const StudySpec& study);
+
+/// One run of a swept study, to run again.
+struct RerunPlan {
+  StudySpec study;        ///< the study, read from the source study.json names
+  ScenarioSpec scenario;  ///< run `run`'s scenario, exactly as the sweep ran it
+};
+
+/// Run `run` of the study whose sweep wrote `study_directory`. InputError when the directory holds
+/// no study.json, the study file or its base scenario changed since (the fingerprint), or the run
+/// is not one of the study's.
+RerunPlan plan_rerun(const std::string& study_directory, long long run);
 
 }  // namespace wb

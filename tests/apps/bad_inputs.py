@@ -502,7 +502,7 @@ CASES = [
     ("cycle generate into a directory", {}, GENERATE[:-1] + ["."], r"output path '\.' is a directory; expected a file name"),
     ("cycle without what to do", {}, ["cycle"], r"A subcommand is required", False),
     # --- the command line
-    ("unknown command", {}, ["fly"], r"unknown command 'fly'; the commands are run, sweep, regress, list, bench, decode"),
+    ("unknown command", {}, ["fly"], r"unknown command 'fly'; the commands are run, sweep, rerun, regress, list, bench, decode"),
     ("run without -o", {}, ["run", "scenario.toml"], r"--output is required", False),
     ("run without a scenario", {}, ["run", "-o", "out"], r"scenario is required", False),
     ("baseline that is not JSON", {"baseline.json": "{\n  \"study\": \"bad\",\n  oops\n}\n"}, ["regress", "study.toml", "--baseline", "baseline.json", "-o", "out"], r"baseline\.json:3:\d+: not JSON"),

@@ -86,6 +86,16 @@ grep -q "payload_kg" "$work/out.txt" || fail "sweep prints no table"
 cmp -s "$work/sweep1/runs.csv" "$work/sweep2/runs.csv" || fail "runs.csv differs between 1 and 2 threads"
 cmp -s "$work/sweep1/summary.csv" "$work/sweep2/summary.csv" || fail "summary.csv differs between 1 and 2 threads"
 [ "$(wc -l < "$work/sweep1/runs.csv")" -eq 28 ] || fail "runs.csv should have 27 rows and a header"
+# A run of the study again, with its traces: the metrics it had in the study, to the digit.
+expect_exit 0 "rerun of a study's run" "$wb" rerun "$work/sweep1" 13 -o "$work/rerun13"
+for f in $run_files; do [ -s "$work/rerun13/$f" ] || fail "rerun did not write $f"; done
+study_final=$(awk -F, -v col=final_mass_error_pct 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == col) c = i; next } $1 == 13 { print $c }' "$work/sweep1/runs.csv")
+rerun_final=$(/usr/bin/python3 -c "import json, sys; print('%.6g' % json.load(open(sys.argv[1]))['estimators']['rls_mff']['final_mass_error_pct'])" "$work/rerun13/metrics.json")
+[ -n "$study_final" ] && [ "$study_final" = "$rerun_final" ] || fail "rerun of run 13: final error $rerun_final, the study's $study_final"
+expect_exit 2 "rerun of a run the study does not have" "$wb" rerun "$work/sweep1" 27 -o "$work/rerun27"
+grep -q "run 27 is not a run of the study; it has runs 0 to 26" "$work/err.txt" || fail "rerun 27 does not say why"
+expect_exit 2 "rerun of a directory that is no study's" "$wb" rerun "$work/run" 0 -o "$work/rerun_none"
+grep -q "study.json: cannot open" "$work/err.txt" || fail "rerun without study.json does not say why"
 
 # decode reads a run's own log through its own DBC: one row per EEC1 frame, from the engine (SA 0).
 expect_exit 0 "decode" "$wb" decode "$work/run/bus.log" --dbc "$work/run/bus.dbc" --signals EngineSpeed --source-address 0x00 -o "$work/speed.csv"
