@@ -41,6 +41,7 @@ find_package(Catch2 2 REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(Boost 1.74 REQUIRED)
+find_package(NLopt 2.7 REQUIRED)
 
 include(GNUInstallDirs)
 

@@ -22,11 +22,14 @@
 #include "can/signal_table.hpp"
 #include "core/error.hpp"
 #include "core/interrupt.hpp"
+#include "core/parameter_check.hpp"
+#include "core/staged_directory.hpp"
 #include "core/staged_file.hpp"
 #include "drivers/markov_cycle.hpp"
 #include "estimators/estimator_registry.hpp"
 #include "montecarlo/regression_check.hpp"
 #include "montecarlo/study_directory.hpp"
+#include "montecarlo/tuning.hpp"
 #include "scenarios/replay.hpp"
 #include "scenarios/run_directory.hpp"
 #include "scenarios/scenario_loader.hpp"
@@ -39,7 +42,7 @@ constexpr int kExitInput = 2;
 constexpr int kExitRuntime = 3;
 constexpr int kExitSignalBase = 128;  // the shell's convention: 130 for SIGINT, 143 for SIGTERM
 
-const std::vector<std::string> kCommands = {"run", "sweep", "rerun", "regress", "list", "bench", "decode", "replay", "cycle"};
+const std::vector<std::string> kCommands = {"run", "sweep", "rerun", "regress", "tune", "list", "bench", "decode", "replay", "cycle"};
 
 // The shipped library: WEIGHBRIDGE_LIBRARY if set, else the source tree's scenarios/library.
 std::string library_dir() {
@@ -187,6 +190,68 @@ int regress_command(const std::string& study_path, const std::string& out_dir, i
     out.commit();
   }
   return regressed > 0 || outcome.failed_runs > 0 ? kExitStudyFailed : kExitOk;
+}
+
+// KEY=LOW:HIGH of --param.
+wb::TuningParameter parse_tuning_parameter(const std::string& text) {
+  const std::size_t eq = text.find('='), colon = text.find(':', eq == std::string::npos ? 0 : eq);
+  wb::TuningParameter p;
+  try {
+    if (eq == std::string::npos || colon == std::string::npos) throw std::invalid_argument(text);
+    p.key = text.substr(0, eq);
+    std::size_t used = 0;
+    p.low = std::stod(text.substr(eq + 1, colon - eq - 1), &used);
+    if (used != colon - eq - 1) throw std::invalid_argument(text);
+    p.high = std::stod(text.substr(colon + 1), &used);
+    if (used != text.size() - colon - 1) throw std::invalid_argument(text);
+  } catch (const std::exception&) {
+    throw wb::InputError("--param " + text + ": expected KEY=LOW:HIGH, e.g. lambda_mass=0.99:1");
+  }
+  return p;
+}
+
+// An estimator's parameters searched over a study's runs, simulated once; the trials' trace and the
+// best parameters written to out_dir.
+int tune_command(const std::string& study_path, wb::TuningOptions options, const std::vector<std::string>& params, const std::string& out_dir) {
+  for (const std::string& p : params) options.parameters.push_back(parse_tuning_parameter(p));
+  const wb::StudySpec study = wb::load_study(study_path);
+  wb::check_tuning(study, options);
+  options.threads = usable_threads(options.threads);
+  wb::StagedDirectory dir(out_dir, {"trials.csv", "best.toml"});
+  wb::ProgressPrinter progress("tune " + study.name);
+  const wb::TuningResult r = wb::tune(study, options, [&](int done) {
+    progress.update(static_cast<double>(done), static_cast<double>(options.trials), "trials");
+  });
+  progress.finish();
+  dir.write("trials.csv", [&](std::ostream& out) {
+    out << "trial";
+    for (const wb::TuningParameter& p : options.parameters) out << ',' << p.key;
+    out << ',' << options.statistic << '_' << options.metric << "_badness\n";
+    for (std::size_t i = 0; i < r.trials.size(); ++i) {
+      out << i;
+      for (const double x : r.trials[i].values) out << ',' << wb::format_number(x);
+      out << ',' << wb::format_number(r.trials[i].objective) << '\n';
+    }
+  });
+  const wb::TuningTrial& best = r.trials[r.best];
+  dir.write("best.toml", [&](std::ostream& out) {
+    out << "# weighbridge tune " << study_path << ": " << options.statistic << " of " << options.metric << "'s badness over "
+        << r.runs << " runs, " << wb::format_number(best.objective) << " (the scenario's own values: "
+        << wb::format_number(r.default_objective) << ")\n[[estimator]]\nname = \"" << options.estimator << "\"\n";
+    for (std::size_t k = 0; k < options.parameters.size(); ++k) out << options.parameters[k].key << " = " << wb::format_number(best.values[k]) << '\n';
+  });
+  dir.commit();
+  std::vector<std::string> values, defaults;
+  for (std::size_t k = 0; k < options.parameters.size(); ++k) {
+    values.push_back(options.parameters[k].key + " = " + wb::format_number(best.values[k]));
+    defaults.push_back(wb::format_number(r.default_values[k]));
+  }
+  fmt::print("best of {} trials: {}: {} {} badness {:.4g} (the scenario's own values {}: {:.4g})\n", r.trials.size(), fmt::join(values, ", "),
+             options.statistic, options.metric, best.objective, fmt::join(defaults, ", "), r.default_objective);
+  const double resimulate_s = r.simulate_s * static_cast<double>(r.trials.size() + 1);
+  fmt::print("{} runs simulated once in {:.1f} s; {} trials on their recordings in {:.1f} s ({:.1f} % of re-simulating, {:.0f} s) -> {}\n",
+             r.runs, r.simulate_s, r.trials.size() + 1, r.trials_s, 100.0 * r.trials_s / resimulate_s, resimulate_s, out_dir);
+  return kExitOk;
 }
 
 // "default 0.995, [0.9, 1]" and the like, for `list estimators`.
@@ -370,6 +435,19 @@ int main(int argc, char** argv) {
   regress->add_flag("--update-baseline", update_baseline, "write the study's summary as the new baseline (keeping its tolerances)");
   regress->add_option("--threads", threads, "worker threads (default and at most: the cores of this machine)")->check(CLI::Range(1, 1024));
 
+  wb::TuningOptions tuning;
+  tuning.threads = threads;
+  std::vector<std::string> tuning_params;
+  CLI::App* tune = app.add_subcommand("tune", "an estimator's parameters searched for the best metric over a study (simulated once)");
+  tune->add_option("study", study_path, "study file (TOML)")->required();
+  tune->add_option("--estimator", tuning.estimator, "the base scenario's [[estimator]] name")->required();
+  tune->add_option("--param", tuning_params, "KEY=LOW:HIGH, a number parameter and its box (repeat for more)")->required();
+  tune->add_option("--objective", tuning.metric, "the metric to make best, e.g. final_mass_error_pct")->required();
+  tune->add_option("--statistic", tuning.statistic, "over the runs: mean, p50 or p95 (default)");
+  tune->add_option("--trials", tuning.trials, "objective evaluations (default 200)")->check(CLI::Range(4, 100000));
+  tune->add_option("-o,--output", out_dir, "output directory: trials.csv and best.toml (replaced when it completes)")->required();
+  tune->add_option("--threads", tuning.threads, "runs scored in parallel (default and at most: the cores)")->check(CLI::Range(1, 1024));
+
   CLI::App* list = app.add_subcommand("list", "list the shipped vehicles or the estimators");
   list->add_option("what", what, "vehicles or estimators")->required()->check(CLI::IsMember({"vehicles", "estimators"}));
 
@@ -430,6 +508,7 @@ int main(int argc, char** argv) {
   try {
     if (*run) return run_command(scenario_path, out_dir);
     if (*sweep) return sweep_command(study_path, out_dir, threads);
+    if (*tune) return tune_command(study_path, tuning, tuning_params, out_dir);
     if (*rerun) return rerun_command(study_dir, rerun_index, out_dir);
     if (*regress) return regress_command(study_path, out_dir, threads, baseline_path, junit_path, update_baseline);
     if (*list) return list_command(what);

@@ -139,6 +139,7 @@ RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
       for (; done < frames.size() && frames[done].t_s <= t_end; ++done) {
         const CanFrame& f = frames[done];
         if (sinks.bus_log) sinks.bus_log->write(f);
+        if (sinks.recording) sinks.recording->frames.push_back(f);
         bank.on_frame(f, sinks.after_update);
       }
       result.frames += done;
@@ -148,6 +149,10 @@ RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
       const bool trace = (k + 1) % trace_every == 0;
       if (trace && sinks.truth_csv) write_truth_row(*sinks.truth_csv, after, target_mps);
       bank.on_tick(t_end, after, trace ? sinks.estimates_csv : nullptr);
+      if (sinks.recording) {
+        sinks.recording->ticks.push_back({after.t_s, sinks.recording->frames.size(), after.mass_kg, after.grade_rad,
+                                          after.rolling_resistance_coeff});
+      }
       before = after;
       result.simulated_s = t_end;
       if (sinks.progress && ((k + 1) % progress_every == 0 || k + 1 == ticks)) sinks.progress(t_end, scenario.duration_s);
@@ -167,6 +172,10 @@ RunResult run_closed_loop(const ScenarioSpec& scenario, const RunSinks& sinks) {
   result.driving.start_grade_pct = grade_rad_to_pct(road.grade_rad(0.0));
   result.metrics = bank.metrics();
   for (EstimatorMetrics& m : result.metrics) add_driving_context(m, result.driving);
+  if (sinks.recording) {
+    sinks.recording->driving = result.driving;
+    sinks.recording->ok = result.ok;
+  }
   return result;
 }
 

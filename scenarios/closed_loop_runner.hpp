@@ -24,6 +24,7 @@
 #include "plant/plant.hpp"
 #include "scenarios/estimator_bank.hpp"
 #include "scenarios/run_metrics.hpp"
+#include "scenarios/run_recording.hpp"
 #include "scenarios/scenario.hpp"
 
 namespace wb {
@@ -37,6 +38,7 @@ struct RunSinks {
   std::ostream* estimates_csv = nullptr;  ///< estimates.csv
   CandumpWriter* bus_log = nullptr;       ///< bus.log
   EstimatorObserver after_update;         ///< sees estimator internals, e.g. for tests (may be empty)
+  RunRecording* recording = nullptr;      ///< keeps the frames and the scored truth, to score again (a tuner's cache)
   RunProgress progress;                   ///< for a progress display (may be empty)
   double progress_period_s = 10.0;        ///< simulated time between progress calls [s]
 };

@@ -74,7 +74,7 @@ RunResult run_to_directory(const ScenarioSpec& scenario, const std::string& dire
   std::ofstream estimates = dir.open("estimates.csv");
   std::ofstream log = dir.open("bus.log");
   CandumpWriter bus_log(log);
-  RunSinks sinks{&truth, &estimates, &bus_log, {}, progress};
+  RunSinks sinks{&truth, &estimates, &bus_log, {}, nullptr, progress};
   const RunResult result = run_closed_loop(scenario, sinks);
   dir.close(truth, "truth.csv");
   dir.close(estimates, "estimates.csv");
