@@ -15,6 +15,10 @@ wb_library(wb_estimators_archive
     rls_f.cpp
     mlp.cpp
     gabp_torque.cpp
+    kinematic_grade_regression.cpp
+    kinematic_mass_parameters.cpp
+    mass_rls.cpp
+    mass_gradient_descent.cpp
   DEPS wb_core Eigen3::Eigen)
 # The information boundary as a wall, not a convention: core/truth_sample.hpp (and with it every
 # plant and sensor header) refuses to compile in an estimator's source.
