@@ -1,5 +1,6 @@
 #include "estimators/mass_rls.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -25,7 +26,7 @@ void MassRlsOptions::validate() const {
   check(std::isfinite(initial_mass_kg) && initial_mass_kg > 0.0, "initial_mass_kg", initial_mass_kg, "(0, inf)");
   check(std::isfinite(p0) && p0 > 0.0, "p0", p0, "(0, inf)");
   check(std::isfinite(p_min) && p_min >= 0.0 && p_min <= p0, "p_min", p_min, "[0, p0]");
-  check(std::isfinite(p_max) && (p_max == 0.0 || p_max >= p0), "p_max", p_max, "0 (none) or [p0, inf)");
+  check(std::isfinite(p_max) && (p_max == 0.0 || p_max >= p_min), "p_max", p_max, "0 (none) or [p_min, inf)");
   regression.validate();
 }
 
@@ -35,7 +36,7 @@ MassRls::Rls::Options MassRls::rls_options(const NominalVehicle& vehicle, const 
   const double c2 = KinematicGradeRegression::torque_form_scale(vehicle);
   Rls::Options r;
   r.lambda(0) = o.lambda;
-  r.p0(0) = o.p0 * c2;
+  r.p0(0) = (o.p_max > 0.0 ? std::min(o.p0, o.p_max) : o.p0) * c2;  // a bound below P(0) starts P at it
   r.p_min(0) = o.p_min * c2;
   r.p_max(0) = o.p_max > 0.0 ? o.p_max * c2 : std::numeric_limits<double>::infinity();
   r.validate();
@@ -107,7 +108,7 @@ std::vector<ParameterSpec> parameters(double lambda) {
                             "P(0) in the thesis's torque form [s⁴/m⁴] (eq. 3.11: 1000), × (r_w/(G·η))² inside"),
       ParameterSpec::number("p_min_s4_per_m4", 0.0, 0.0, 1.0e12, "lower bound of P, torque form [s⁴/m⁴]; 0: none (at most p0)"),
       ParameterSpec::number("p_max_s4_per_m4", 0.0, 0.0, 1.0e12,
-                            "upper bound of P against wind-up, torque form [s⁴/m⁴]; 0: none, as the thesis (else at least p0)"),
+                            "upper bound of P against wind-up, torque form [s⁴/m⁴]; 0: none, as the thesis (below p0: P starts at it)"),
       ParameterSpec::integer("min_updates", 50, 0, 1000000, "accepted updates before the mass is valid [-]"),
   };
   for (ParameterSpec& s : kinematic_regression_parameters()) specs.push_back(std::move(s));

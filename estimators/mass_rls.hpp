@@ -27,6 +27,9 @@
 /// unphysical masses ([Shuttle 2024] §5: +8000 … −6000 kg, claim C6; the extraction's §3.4 H2).
 /// p_max (and p_min) clamp P; each update is a convex step m̂ ← (1 − α)·m̂ + α·y/φ with
 /// α = P·φ²/(1 + P·φ²), so with P ≤ p_max a sample moves m̂ by at most p_max·|φ·(y − φ·m̂)|.
+/// A rule for the bound: p_max = (1 − λ)/φ_min², P no wider than a steady regressor φ_min keeps
+/// it (φ_min = 0.2 m/s², λ = 0.995: 0.125 s⁴/m², 95 in the torque form); a bound below P(0) starts
+/// P at the bound.
 ///
 /// Validity: valid after min_updates accepted updates while m̂ lies in the plausible band
 /// [0.5·unladen, 2·max] of the nominal vehicle; outside it the value is still reported (what the
@@ -49,7 +52,7 @@ struct MassRlsOptions {
   double initial_mass_kg = 2000.0; ///< m̂(0) [kg] ([Shuttle 2024] §4, Fig. 4.3)
   double p0 = 1000.0;              ///< P(0), torque form [s⁴/m⁴] (eq. 3.11: "P(0) = 1000")
   double p_min = 0.0;              ///< lower bound of P, torque form [s⁴/m⁴]; 0: none
-  double p_max = 0.0;              ///< upper bound of P (anti-windup), torque form [s⁴/m⁴]; 0: none (the thesis)
+  double p_max = 0.0;              ///< upper bound of P (anti-windup), torque form [s⁴/m⁴]; 0: none (the thesis); below p0 P starts at it
   std::uint32_t min_updates = 50;  ///< accepted updates before the mass is valid (5 s at 10 Hz) [-]
   KinematicGradeRegression::Options regression;  ///< filters, gate, rolling-resistance model
   /// Throws InputError naming the first invalid option.
