@@ -9,10 +9,13 @@ add_executable(wb_estimators_tests
   rls_f_test.cpp
   mlp_test.cpp
   gabp_torque_test.cpp
-  estimator_registry_test.cpp)
+  estimator_registry_test.cpp
+  rls_test.cpp
+  rls_ff_test.cpp
+  gd_test.cpp)
 # wb_scenarios maps the shared test truck to its nominal vehicle, as a scenario does.
 target_link_libraries(wb_estimators_tests PRIVATE wb_estimators wb_scenarios Catch2::Catch2WithMain)
-# The rls_f tests write scenarios that name the shipped tracked vehicle.
+# The rls_f tests write scenarios that name the shipped tracked vehicle; rls, rls_ff and gd's the shuttle.
 target_compile_definitions(wb_estimators_tests PRIVATE WB_SOURCE_LIBRARY_DIR="${PROJECT_SOURCE_DIR}/scenarios/library")
 catch_discover_tests(wb_estimators_tests)
 
