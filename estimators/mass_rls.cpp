@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "core/error.hpp"
-#include "core/units.hpp"
 #include "estimators/estimator_registry.hpp"
 #include "estimators/kinematic_mass_parameters.hpp"
 
@@ -16,7 +15,7 @@ namespace wb {
 namespace {
 
 void check(bool ok, const char* key, double value, const char* range) {
-  require_input(ok, std::string("rls: ") + key + " = " + std::to_string(value) + " is outside " + range);
+  require_input(ok, std::string("rls, rls_ff: ") + key + " = " + std::to_string(value) + " is outside " + range);
 }
 
 }  // namespace
