@@ -59,9 +59,14 @@ void MassRls::update(double t_s, const SignalSnapshot& signals) {
     const KinematicSample& s = regression_.sample();
     estimate_.grade_rad.value = s.grade_rad;
     if (s.accept) {
+      const Rls::Vector before = rls_.theta();
       const Rls::UpdateResult result = rls_.update(Rls::Vector::Constant(s.regressor_mps2), s.output_n);
       if (!std::isnan(result.error)) {  // NaN: rejected (cannot happen: the model feeds finite values)
         ++diagnostics_.accepted_updates;
+        if (!rls_.theta().allFinite()) {  // a step past the double range (absurd data): restart from before it
+          rls_.reset(before);
+          ++diagnostics_.overflows;
+        }
         if (result.p_clamped != 0) ++diagnostics_.p_clamps;
         if (result.p_lost) ++diagnostics_.p_losses;
         diagnostics_.last_update_t_s = s.t_s;

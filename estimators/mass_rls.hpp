@@ -34,7 +34,9 @@
 /// Validity: valid after min_updates accepted updates while m̂ lies in the plausible band
 /// [0.5·unladen, 2·max] of the nominal vehicle; outside it the value is still reported (what the
 /// thesis's estimator computes) but not valid. No projection: the thesis has none. P is the
-/// covariance only up to the unknown equation-error variance: no variance is reported.
+/// covariance only up to the unknown equation-error variance: no variance is reported. An update that
+/// would take m̂ past the double range (absurd but finite data) restarts from the m̂ before it with
+/// P(0), counted in `overflows`, so the estimate stays finite.
 
 #include <cstdint>
 #include <string>
@@ -65,6 +67,7 @@ struct MassRlsDiagnostics {
   std::uint64_t accepted_updates = 0;  ///< samples that passed the gate and updated m̂
   std::uint64_t p_clamps = 0;          ///< updates that clamped P to [p_min, p_max]
   std::uint64_t p_losses = 0;          ///< updates that found P not positive (repaired)
+  std::uint64_t overflows = 0;         ///< updates whose m̂ left the double range: restarted from m̂ before it, P(0)
   double last_update_t_s = -1.0;       ///< time of the last accepted update [s]
   double regressor_mps2 = 0.0;         ///< φ of the last accepted update [m/s²]
   double output_n = 0.0;               ///< y of the last accepted update [N]

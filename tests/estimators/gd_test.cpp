@@ -125,6 +125,10 @@ TEST_CASE("gd: standstill, constant signals, NaN frames never give NaN; the gate
   });
   CHECK(est.diagnostics().accepted_updates > 0);
   CHECK(finite());
+  bus.run(est, 50.0, 60.0, [&](double t) {  // absurd but finite values
+    return test::ShuttleSignals{v, std::fmod(t, 1.0) < 0.5 ? 1e300 : -1e300, 0.0, std::fmod(t, 0.3) < 0.1 ? 1e-300 : 1e300};
+  });
+  CHECK(finite());
   // Δt·γ·φ² < 2 is the plain law's stability bound (mass_gradient_descent.hpp); with the largest
   // gain the registry accepts (1e6 s³/m⁴: γ·Δt = 131 s⁴/m²) it holds only for |φ| < 0.12 m/s², so
   // a ±1 m/s² excitation makes it diverge geometrically: the estimate is held finite, the

@@ -224,6 +224,11 @@ TEST_CASE("rls: standstill, constant signals, NaN frames and a silent accelerome
   // zero torque and zero specific force at speed: φ = f_r·g only, y = −F_aero: finite
   bus.run(est, 70.0, 90.0, [&](double) { return test::ShuttleSignals{v, 0.0, 0.0, 0.0}; });
   CHECK(finite());
+  // absurd but finite values (no shipped field can carry them; a replay's map might): finite
+  bus.run(est, 90.0, 100.0, [&](double t) {
+    return test::ShuttleSignals{v, std::fmod(t, 1.0) < 0.5 ? 1e300 : -1e300, 0.0, std::fmod(t, 0.3) < 0.1 ? 1e-300 : 1e300};
+  });
+  CHECK(finite());
 }
 
 TEST_CASE("rls: the thesis's gate: no update at or below 40 km/h or with the brake on", "[rls]") {
