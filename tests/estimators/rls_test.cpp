@@ -231,7 +231,7 @@ TEST_CASE("rls: standstill, constant signals, NaN frames and a silent accelerome
   CHECK(finite());
 }
 
-TEST_CASE("rls: the thesis's gate: no update at or below 40 km/h or with the brake on", "[rls]") {
+TEST_CASE("rls: the thesis's gate: no update below 40 km/h or with the brake on", "[rls]") {
   // [Shuttle 2024] §3.6: updates while the speed exceeds 40 km/h and the brake pedal is not applied.
   MassRls est("rls", shuttle(), shuttle_bus(), MassRlsOptions{});
   test::SyntheticShuttleBus bus;
