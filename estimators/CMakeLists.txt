@@ -15,6 +15,9 @@ wb_library(wb_estimators_archive
     rls_f.cpp
     mlp.cpp
     gabp_torque.cpp
+    resampler.cpp
+    trimmed_mean.cpp
+    line_fit.cpp
   DEPS wb_core Eigen3::Eigen)
 # The information boundary as a wall, not a convention: core/truth_sample.hpp (and with it every
 # plant and sensor header) refuses to compile in an estimator's source.

@@ -9,7 +9,10 @@ add_executable(wb_estimators_tests
   rls_f_test.cpp
   mlp_test.cpp
   gabp_torque_test.cpp
-  estimator_registry_test.cpp)
+  estimator_registry_test.cpp
+  resampler_test.cpp
+  trimmed_mean_test.cpp
+  line_fit_test.cpp)
 # wb_scenarios maps the shared test truck to its nominal vehicle, as a scenario does.
 target_link_libraries(wb_estimators_tests PRIVATE wb_estimators wb_scenarios Catch2::Catch2WithMain)
 # The rls_f tests write scenarios that name the shipped tracked vehicle.
