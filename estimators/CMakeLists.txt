@@ -18,6 +18,9 @@ wb_library(wb_estimators_archive
     resampler.cpp
     trimmed_mean.cpp
     line_fit.cpp
+    wheel_torque_line.cpp
+    ritzen_shift.cpp
+    ritzen_accel.cpp
   DEPS wb_core Eigen3::Eigen)
 # The information boundary as a wall, not a convention: core/truth_sample.hpp (and with it every
 # plant and sensor header) refuses to compile in an estimator's source.

@@ -12,10 +12,12 @@ add_executable(wb_estimators_tests
   estimator_registry_test.cpp
   resampler_test.cpp
   trimmed_mean_test.cpp
-  line_fit_test.cpp)
+  line_fit_test.cpp
+  ritzen_shift_test.cpp
+  ritzen_accel_test.cpp)
 # wb_scenarios maps the shared test truck to its nominal vehicle, as a scenario does.
 target_link_libraries(wb_estimators_tests PRIVATE wb_estimators wb_scenarios Catch2::Catch2WithMain)
-# The rls_f tests write scenarios that name the shipped tracked vehicle.
+# The rls_f and Ritzén tests write scenarios that name the shipped vehicles and cycles.
 target_compile_definitions(wb_estimators_tests PRIVATE WB_SOURCE_LIBRARY_DIR="${PROJECT_SOURCE_DIR}/scenarios/library")
 catch_discover_tests(wb_estimators_tests)
 
