@@ -233,11 +233,12 @@ TEST_CASE("ritzen_accel: production sensors, error within the band of their nois
 
 TEST_CASE("ritzen_accel: measure (prints the figures of the docs)", "[.measure]") {
   for (const char* sensors : {"preset = \"ideal\"", "preset = \"production\""}) {
-    for (const char* cutoff : {"filter_cutoff_hz = 3", "filter_cutoff_hz = 1", "filter_cutoff_hz = 0.5", "filter_cutoff_hz = 0.3"}) {
+    for (const char* cutoff : {"filter_cutoff_hz = 3", "filter_cutoff_hz = 1", "filter_cutoff_hz = 0.5", "filter_cutoff_hz = 0.3",
+                               "filter_cutoff_hz = 1\n# accessories on"}) {
       for (const char* cycle : {"cycles/cbd_bus.csv", "cycles/udds_hdv_heavy_duty.csv"}) {
         wb::test::RitzenScenario s;
         s.sensors = sensors;
-        s.truth = "accessory_scale = 0";
+        s.truth = std::string(cutoff).find("accessories on") != std::string::npos ? "" : "accessory_scale = 0";
         s.cycle = cycle;
         const AccelRun r = run_accel(s, cutoff);
         WARN(cycle << " " << sensors << " " << cutoff << ": fits " << r.diagnostics.fits << "/" << r.diagnostics.segments

@@ -32,6 +32,7 @@ struct RitzenScenario {
   std::string sensors = "preset = \"ideal\"";           ///< the [sensors] lines
   std::string estimator = "type = \"ritzen_shift\"";    ///< the [[estimator]] lines
   long seed = 1;
+  std::string extra;                                    ///< more tables, e.g. [[payload_events]]
 };
 
 /// The scenario file's text.
@@ -45,6 +46,7 @@ inline std::string scenario_text(const RitzenScenario& s) {
   o << "\n[driver]\ncycle = \"" << lib(s.cycle) << "\"\n";
   o << "\n[sensors]\n" << s.sensors << "\n";
   o << "\n[[estimator]]\n" << s.estimator << "\n";
+  o << "\n" << s.extra << "\n";
   return o.str();
 }
 

@@ -57,6 +57,12 @@ TEST_CASE("ritzen_shift: registration, defaults and invalid options", "[ritzen_s
   o = synthetic_options();
   o.max_window_b_s = 0.1;  // below min_window_b_s
   CHECK_THROWS_AS(RitzenShift("s", truck, bus, o), wb::InputError);
+  // a bus without the gear: refused by the registry, naming it
+  wb::SignalSet no_gear;
+  no_gear.add(wb::bus_signal::kFrontAxleSpeed);
+  no_gear.add(wb::bus_signal::kActualEngineTorque);
+  CHECK_THROWS_WITH(wb::make_estimator("ritzen_shift", "s", wb::EstimatorParameters{}, truck, no_gear),
+                    Catch::Contains("current_gear"));
   const RitzenShift fresh("s", truck, bus, synthetic_options());
   CHECK_FALSE(fresh.estimate().mass_kg.valid);
   CHECK(std::isnan(fresh.estimate().mass_kg.value));
@@ -252,7 +258,8 @@ TEST_CASE("ritzen_shift: measure (prints the figures of the docs)", "[.measure]"
     double payload;
     std::string truth;
   };
-  for (const Case& c : {Case{"vehicles/truck_4x2_19t.toml", 11000.0, "accessory_scale = 0"},
+  for (const Case& c : {Case{"vehicles/truck_4x2_19t.toml", 11000.0, ""},
+                        Case{"vehicles/truck_4x2_19t.toml", 11000.0, "accessory_scale = 0"},
                         Case{"vehicles/tractor_6x2_trailer.toml", 12000.0, "accessory_scale = 0"},
                         Case{"vehicles/tractor_6x2_trailer.toml", 12000.0, "accessory_scale = 0\ncoupling_play_mm = 0"},
                         Case{solo, 19500.0, "accessory_scale = 0"}}) {
@@ -292,6 +299,22 @@ TEST_CASE("ritzen_shift: noise-free on the truck's full driveline recovers the m
   double grade = 0.0;
   for (const wb::ShiftEvent& e : r.events) grade += e.grade_rad / static_cast<double>(r.events.size());
   CHECK(grade == Approx(std::atan(0.01)).margin(0.003));
+}
+
+TEST_CASE("ritzen_shift: a step in mass at a stop is followed within a window of events", "[ritzen_shift]") {
+  // 5.5 t unloaded at the CBD cycle's 7th stop (18.5 t → 13 t; the thesis's gravel truck, §5.5):
+  // the sliding window is full of new events after 15 more, so at the end (7 launches later, about
+  // 20 events) the estimate is the new mass, within the noise-free tolerance of 2 %.
+  wb::test::RitzenScenario s;
+  s.truth = "accessory_scale = 0";
+  s.extra = "[[payload_events]]\nstop = 7\nmass_change_kg = -5500";
+  wb::Estimate last;
+  wb::test::run_ritzen<RitzenShift>(s, [&](const RitzenShift& e) {
+    last = e.estimate();
+    check_sane(last);
+  });
+  REQUIRE(last.mass_kg.valid);
+  CHECK(last.mass_kg.value == Approx(13000.0).epsilon(0.02));
 }
 
 TEST_CASE("ritzen_shift: production sensors, error within the band of their noise", "[ritzen_shift]") {
