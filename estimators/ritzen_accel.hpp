@@ -25,7 +25,8 @@
 ///
 /// Mass: the trimmed mean of the last window_events fits, valid once min_events fits are in it.
 /// Grade: the last fit's, valid for grade_hold_s after it while the mass is valid.
-/// Limit (the thesis's, C4-6): a grade or wind that changes within a segment biases the fit.
+/// Limit (the thesis's C4-6): a grade or wind that changes within a segment biases the fit (−18 %
+/// on a road of 1 % ± 2 % over 300 m, tests/estimators/ritzen_accel_test.cpp).
 
 #include <cstdint>
 #include <string>
@@ -88,8 +89,11 @@ class RitzenAccel final : public Estimator {
   /// An estimator called `name` for `vehicle`, reading a bus that carries `signals`.
   RitzenAccel(std::string name, const NominalVehicle& vehicle, const SignalSet& signals, const RitzenAccelOptions& options);
 
+  /// Reads the bus at t_s: the line points that became complete, and the segments they close.
   void update(double t_s, const SignalSnapshot& signals) override;
+  /// Current mass (the trimmed mean) and grade (the last one's).
   Estimate estimate() const override { return estimate_; }
+  /// Instance name.
   const std::string& name() const override { return name_; }
   /// Counters and the last fit.
   const RitzenAccelDiagnostics& diagnostics() const { return diagnostics_; }

@@ -93,8 +93,11 @@ class RitzenShift final : public Estimator {
   /// An estimator called `name` for `vehicle`, reading a bus that carries `signals`.
   RitzenShift(std::string name, const NominalVehicle& vehicle, const SignalSet& signals, const RitzenShiftOptions& options);
 
+  /// Reads the bus at t_s: the line points that became complete, and the shift events they close.
   void update(double t_s, const SignalSnapshot& signals) override;
+  /// Current mass (the trimmed mean) and grade (the last one's).
   Estimate estimate() const override { return estimate_; }
+  /// Instance name.
   const std::string& name() const override { return name_; }
   /// Counters and the last event.
   const RitzenShiftDiagnostics& diagnostics() const { return diagnostics_; }

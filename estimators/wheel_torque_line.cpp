@@ -58,7 +58,7 @@ std::vector<ParameterSpec> WheelTorqueLine::Options::parameter_specs(const Optio
                             "two samples of a signal farther apart than this are a hole in the data [s]"),
       ParameterSpec::number("filter_cutoff_hz", d.filter_cutoff_hz, 0.05, 50.0,
                             "cut-off of the 2nd-order Butterworth on acceleration and torque [Hz], below 0.5/sample_period_s"),
-      ParameterSpec::number("min_speed_kmh", d.min_speed_mps * 3.6, 0.0, 200.0, "no point is used below this speed [km/h]"),
+      ParameterSpec::number("min_speed_kmh", d.min_speed_mps / kKmhToMps, 0.0, 200.0, "no point is used below this speed [km/h]"),
       ParameterSpec::number("settle_s", d.settle_s, 0.0, 60.0, "no point is used this long after the filters (re)start [s]"),
       ParameterSpec::integer("speed_source", static_cast<long long>(d.speed_source), 0, 2,
                              "speed differentiated: 0 front axle (EBC2, the thesis's ABS wheels), 1 output shaft (ETC1), "

@@ -249,3 +249,38 @@ TEST_CASE("ritzen_accel: measure (prints the figures of the docs)", "[.measure]"
     }
   }
 }
+
+TEST_CASE("ritzen_accel: a grade that changes within a segment biases it; the shift method is not hurt",
+          "[ritzen_accel]") {
+  // The thesis's C4-6 ("this does not work in a real situation when the slope and headwind changes
+  // during the collection of data", §4.1), which is why it estimates at gear shifts: the truck on
+  // the heavy-duty UDDS, ideal sensors, no accessories, on a road whose grade is 1 % ± 2 % with a
+  // wavelength of 300 m (an acceleration through the gears covers 100–300 m), against the same at
+  // a constant 1 %. Within a segment the intercept l moves with the grade, and the grade moves with
+  // the acceleration (uphill slows the truck), so least squares puts part of it into the slope.
+  // ritzen_shift's two points are 0.3–1 s apart: the grade hardly changes between them.
+  const auto final_error = [](const char* type, const char* road) {
+    wb::test::RitzenScenario s;
+    s.cycle = "cycles/udds_hdv_heavy_duty.csv";
+    s.truth = "accessory_scale = 0";
+    s.road = road;
+    s.estimator = std::string("type = \"") + type + "\"";
+    wb::Estimate last;
+    const wb::RunResult r = wb::test::run_ritzen<wb::Estimator>(s, [&](const wb::Estimator& e) {
+      last = e.estimate();
+      check_sane(last);
+    });
+    REQUIRE(last.mass_kg.valid);
+    return last.mass_kg.value / r.true_mass_kg - 1.0;
+  };
+  const char* flat = "grade_pct = 1";
+  const char* rolling = "profile = \"sinusoid\"\nmean_grade_pct = 1\namplitude_pct = 2\nwavelength_m = 300\nlength_m = 20000";
+  const double accel_flat = final_error("ritzen_accel", flat);
+  const double accel_rolling = final_error("ritzen_accel", rolling);
+  const double shift_rolling = final_error("ritzen_shift", rolling);
+  INFO("ritzen_accel: constant grade " << 100.0 * accel_flat << " %, rolling " << 100.0 * accel_rolling
+                                      << " %; ritzen_shift rolling " << 100.0 * shift_rolling << " %");
+  CHECK(std::abs(accel_flat) < 0.02);
+  CHECK(std::abs(accel_rolling) > 0.08);
+  CHECK(std::abs(shift_rolling) < 0.02);
+}

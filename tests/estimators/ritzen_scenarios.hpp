@@ -27,6 +27,7 @@ struct RitzenScenario {
   std::string cycle = "cycles/cbd_bus.csv";             ///< a library path
   double payload_kg = 11000.0;
   double grade_pct = 1.0;
+  std::string road;                                     ///< the [road] lines instead of grade_pct
   double duration_s = 0.0;                              ///< 0: the cycle's
   std::string truth;                                    ///< extra [truth] lines
   std::string sensors = "preset = \"ideal\"";           ///< the [sensors] lines
@@ -42,7 +43,12 @@ inline std::string scenario_text(const RitzenScenario& s) {
   o << "[scenario]\nname = \"ritzen_test\"\nvehicle = \"" << lib(s.vehicle) << "\"\ntick_s = 0.01\nseed = " << s.seed << "\n";
   if (s.duration_s > 0.0) o << "duration_s = " << s.duration_s << "\n";
   o << "\n[truth]\npayload_kg = " << s.payload_kg << "\n" << s.truth << "\n";
-  o << "\n[road]\ngrade_pct = " << s.grade_pct << "\n";
+  o << "\n[road]\n";
+  if (s.road.empty()) {
+    o << "grade_pct = " << s.grade_pct << "\n";
+  } else {
+    o << s.road << "\n";
+  }
   o << "\n[driver]\ncycle = \"" << lib(s.cycle) << "\"\n";
   o << "\n[sensors]\n" << s.sensors << "\n";
   o << "\n[[estimator]]\n" << s.estimator << "\n";

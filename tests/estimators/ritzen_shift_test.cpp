@@ -403,3 +403,21 @@ TEST_CASE("ritzen_shift: worse with a trailer than without (the thesis's ±20 % 
   CHECK(std::abs(no_play.final_error()) < 0.02);
   CHECK(std::abs(solo.final_error()) < 0.02);
 }
+
+TEST_CASE("ritzen_shift: measure the speed sources (prints the figures of the docs)", "[.measure]") {
+  // the thesis's C4-4: front wheels (ABS) against the transmission's output shaft
+  for (const char* vehicle : {"vehicles/truck_4x2_19t.toml", "vehicles/tractor_6x2_trailer.toml"}) {
+    for (const char* source : {"speed_source = 0", "speed_source = 1", "speed_source = 2"}) {
+      wb::test::RitzenScenario s;
+      s.vehicle = vehicle;
+      s.payload_kg = std::string(vehicle).find("tractor") != std::string::npos ? 12000.0 : 11000.0;
+      s.sensors = "preset = \"production\"";
+      s.truth = "accessory_scale = 0";
+      s.estimator = std::string("type = \"ritzen_shift\"\n") + source;
+      const ShiftRun r = run_shift(s);
+      WARN(vehicle << " production " << source << ": events " << r.diagnostics.events << " final "
+                   << 100.0 * r.final_error() << " % spread " << 100.0 * r.event_spread() << " %");
+    }
+  }
+}
+
