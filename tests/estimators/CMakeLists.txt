@@ -13,6 +13,7 @@ add_executable(wb_estimators_tests
   resampler_test.cpp
   trimmed_mean_test.cpp
   line_fit_test.cpp
+  wheel_torque_line_test.cpp
   ritzen_shift_test.cpp
   ritzen_accel_test.cpp)
 # wb_scenarios maps the shared test truck to its nominal vehicle, as a scenario does.
