@@ -81,11 +81,34 @@ inline std::string solo_tractor(const TempDir& dir) {
   return dir.write("tractor_solo.toml", text);
 }
 
-/// One closed-loop run; `observe` sees the estimator (cast to E) after each of its updates.
+/// The text of the shipped scenario `name` (scenarios/library/NAME.toml) with its relative paths
+/// made absolute, so that it can be edited and written anywhere.
+inline std::string shipped_text(const std::string& name) {
+  std::ifstream in(library_dir() + "/" + name + ".toml");
+  REQUIRE(in.good());
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  std::string text = buffer.str();
+  for (const char* key : {"vehicle = \"", "cycle = \""}) {
+    const std::size_t at = text.find(key);
+    if (at != std::string::npos) text.insert(at + std::string(key).size(), library_dir() + "/");
+  }
+  return text;
+}
+
+/// `text` with its first `from` replaced by `to` (which must be there).
+inline std::string edited(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  return text.replace(at, from.size(), to);
+}
+
+/// One closed-loop run of the scenario file `text`; `observe` sees the estimator (cast to E) after
+/// each of its updates.
 template <class E>
-RunResult run_ritzen(const RitzenScenario& s, const std::function<void(const E&)>& observe) {
+RunResult run_ritzen_text(const std::string& text, const std::function<void(const E&)>& observe) {
   const TempDir dir;
-  const ScenarioSpec scenario = load_scenario(dir.write("scenario.toml", scenario_text(s)));
+  const ScenarioSpec scenario = load_scenario(dir.write("scenario.toml", text));
   RunSinks sinks;
   sinks.after_update = [&](std::size_t, const Estimator& estimator, const SignalSnapshot&) {
     observe(dynamic_cast<const E&>(estimator));
@@ -93,6 +116,12 @@ RunResult run_ritzen(const RitzenScenario& s, const std::function<void(const E&)
   RunResult result = run_closed_loop(scenario, sinks);
   REQUIRE(result.ok);
   return result;
+}
+
+/// One closed-loop run of `s`; `observe` sees the estimator (cast to E) after each of its updates.
+template <class E>
+RunResult run_ritzen(const RitzenScenario& s, const std::function<void(const E&)>& observe) {
+  return run_ritzen_text<E>(scenario_text(s), observe);
 }
 
 // ---- a synthetic bus: the estimator's own model, exactly (truck_signal_simulator.hpp) ----

@@ -228,10 +228,10 @@ struct ShiftRun {
   }
 };
 
-ShiftRun run_shift(const wb::test::RitzenScenario& s) {
+ShiftRun run_shift_text(const std::string& text) {
   ShiftRun run;
   std::uint64_t seen = 0;
-  const wb::RunResult result = wb::test::run_ritzen<RitzenShift>(s, [&](const RitzenShift& e) {
+  const wb::RunResult result = wb::test::run_ritzen_text<RitzenShift>(text, [&](const RitzenShift& e) {
     run.estimate = e.estimate();
     check_sane(run.estimate);
     if (e.diagnostics().events == seen) return;
@@ -246,6 +246,17 @@ ShiftRun run_shift(const wb::test::RitzenScenario& s) {
                  << 100.0 * run.final_error() << " %, event spread " << 100.0 * run.event_spread() << " %");
   CHECK(run.diagnostics.events >= 15);
   return run;
+}
+
+ShiftRun run_shift(const wb::test::RitzenScenario& s) { return run_shift_text(wb::test::scenario_text(s)); }
+
+/// A shipped scenario with ritzen_shift for its estimator, the accessories off (they bias the mass
+/// by T_acc/M_c, C4-9) and `truth` and `sensors` lines added.
+std::string shipped_shift(const std::string& name, const std::string& truth, const std::string& sensors) {
+  std::string text = wb::test::shipped_text(name);
+  text = wb::test::edited(text, "type = \"rls_mff\"", "type = \"ritzen_shift\"");
+  text = wb::test::edited(text, "[truth]\n", "[truth]\naccessory_scale = 0\n" + truth + "\n");
+  return text + "\n[sensors]\n" + sensors + "\n";
 }
 
 }  // namespace
@@ -318,8 +329,8 @@ TEST_CASE("ritzen_shift: a step in mass at a stop is followed within a window of
 }
 
 TEST_CASE("ritzen_shift: production sensors, error within the band of their noise", "[ritzen_shift]") {
-  // The reference truck (truck_udds_hdv's truck and load: rated payload, here on the CBD cycle for
-  // its 14 launches and a 1 % grade) with the `production` preset, accessories off, six seeds.
+  // The reference scenario truck_udds_hdv.toml (the rated truck, heavy-duty UDDS, 2 % grade) with
+  // ritzen_shift, the `production` preset and the accessories off, six seeds.
   // What production adds (can/sensors.cpp):
   //  - bias: SPN 513 +3 % scale, SPN 514 +5 %: M_c reads 1.03·M_c − 0.02·M_f (M_f ≈ 0.08·T_ref:
   //    −0.3 %); the speed +1 % scale: Δx and so k = Δy/Δx −1 %. Net +1.7 %; the torque biases (1 %
@@ -336,11 +347,9 @@ TEST_CASE("ritzen_shift: production sensors, error within the band of their nois
   const double t_ref = 700.0, bias = 1.03 * (1.0 - 0.003) / 1.01 - 1.0;
   double sum = 0.0, var_sum = 0.0;
   for (int seed = 1; seed <= kSeeds; ++seed) {
-    wb::test::RitzenScenario s;
-    s.truth = "accessory_scale = 0";
-    s.sensors = "preset = \"production\"";
-    s.seed = seed;
-    const ShiftRun r = run_shift(s);
+    const std::string text = wb::test::edited(shipped_shift("truck_udds_hdv", "", "preset = \"production\""), "seed = 1",
+                                              "seed = " + std::to_string(seed));
+    const ShiftRun r = run_shift_text(text);
     REQUIRE(r.estimate.mass_kg.valid);
     REQUIRE(r.events.size() >= 15);
     double var_m = 0.0, t_mean = 0.0, torque_mean = 0.0;
@@ -369,26 +378,23 @@ TEST_CASE("ritzen_shift: production sensors, error within the band of their nois
 }
 
 TEST_CASE("ritzen_shift: worse with a trailer than without (the thesis's ±20 % against ±10 %)", "[ritzen_shift]") {
-  // The fair comparison: the same tractor (tractor_6x2_trailer.toml) with its semi-trailer and
-  // without it (test::solo_tractor: the trailer's tables cut out, its brakes added to the
-  // tractor's), at the same total mass of 28 t (payload 12 t on the trailer, 19.5 t on the solo
-  // tractor), the same CBD cycle, grade, shift schedule, estimator options, ideal sensors and no
-  // accessories: what differs is the fifth-wheel coupling (4 mm of play, 10 MN/m) and the
-  // trailer's wheels. As a control the combination runs once more with the play taken out.
-  // [Ritzén 1998] puts the trailer's loss on "the vehicle shuffle caused by the play between the
-  // truck and the trailer", and its single estimates' σ rose 3.5× (Figs. 6.4/6.5, C4-3).
+  // The fair comparison: the shipped tractor_udds_hdv.toml (the tractor-trailer at 40 t through the
+  // heavy-duty UDDS on 1 %) against the same tractor without its semi-trailer (test::solo_tractor:
+  // the trailer's tables cut out, its brakes added to the tractor's) at the same 40 t (payload
+  // 31.5 t on the tractor instead of 24 t on the trailer): the same driveline and shift schedule,
+  // cycle, grade, estimator options; ideal sensors and no accessories, so that what differs is the
+  // fifth-wheel coupling (4 mm of play, 10 MN/m) and the trailer's wheels. As a control the
+  // combination runs once more with the play taken out. [Ritzén 1998] puts the trailer's loss on
+  // "the vehicle shuffle caused by the play between the truck and the trailer", and its single
+  // estimates' σ rose 3.5× (Figs. 6.4/6.5, C4-3).
   const wb::test::TempDir dir;
-  wb::test::RitzenScenario s;
-  s.vehicle = "vehicles/tractor_6x2_trailer.toml";
-  s.payload_kg = 12000.0;
-  s.truth = "accessory_scale = 0";
-  const ShiftRun trailer = run_shift(s);
-  s.truth = "accessory_scale = 0\ncoupling_play_mm = 0";
-  const ShiftRun no_play = run_shift(s);
-  s.vehicle = wb::test::solo_tractor(dir);
-  s.payload_kg = 19500.0;
-  s.truth = "accessory_scale = 0";
-  const ShiftRun solo = run_shift(s);
+  const std::string ideal = "preset = \"ideal\"";
+  const ShiftRun trailer = run_shift_text(shipped_shift("tractor_udds_hdv", "", ideal));
+  const ShiftRun no_play = run_shift_text(shipped_shift("tractor_udds_hdv", "coupling_play_mm = 0", ideal));
+  std::string solo_text = shipped_shift("tractor_udds_hdv", "", ideal);
+  solo_text = wb::test::edited(solo_text, wb::test::library_dir() + "/vehicles/tractor_6x2_trailer.toml", wb::test::solo_tractor(dir));
+  solo_text = wb::test::edited(solo_text, "payload_kg = 24000", "payload_kg = 31500");
+  const ShiftRun solo = run_shift_text(solo_text);
   REQUIRE(trailer.true_mass_kg == Approx(solo.true_mass_kg));
   INFO("final: trailer " << 100.0 * trailer.final_error() << " %, without play " << 100.0 * no_play.final_error()
                          << " %, solo " << 100.0 * solo.final_error() << " %; single events' spread: trailer "
@@ -420,4 +426,5 @@ TEST_CASE("ritzen_shift: measure the speed sources (prints the figures of the do
     }
   }
 }
+
 
