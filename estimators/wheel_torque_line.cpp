@@ -121,18 +121,21 @@ void WheelTorqueLine::update(double t_s, const SignalSnapshot& signals) {
   if (speed_.samples.size() == 0) return;
   const double h = options_.sample_period_s;
   const double horizon = t_s - options_.resample_lag_s;
-  if (!started_ || horizon - next_t_s_ > kMaxCatchUpS) {
-    // Start (or restart after a long silence) on the grid instant after the oldest speed sample kept.
-    next_t_s_ = std::ceil(std::max(speed_.samples.newest_t_s() - options_.max_gap_s, 0.0) / h) * h;
+  const auto grid_t = [h](std::int64_t k) { return static_cast<double>(k) * h; };  // no drift over a long run
+  if (!started_ || horizon - grid_t(next_k_) > kMaxCatchUpS) {
+    // Start (or restart after a long silence) max_gap_s before the newest speed sample, so that the
+    // interval it closes is used.
+    next_k_ = static_cast<std::int64_t>(std::ceil(std::max(speed_.samples.newest_t_s() - options_.max_gap_s, 0.0) / h));
     if (started_) restart();
     started_ = true;
   }
-  while (next_t_s_ <= horizon) {
+  while (grid_t(next_k_) <= horizon) {
+    const double t_k = grid_t(next_k_);
     // Wait for the frames after t_k (a late or dropped one) until the gap is a hole anyway.
-    const bool complete = speed_.samples.newest_t_s() >= next_t_s_ && torque_.samples.newest_t_s() >= next_t_s_;
-    if (!complete && t_s - next_t_s_ < options_.max_gap_s + options_.resample_lag_s) break;
-    process(next_t_s_);
-    next_t_s_ += h;
+    const bool complete = speed_.samples.newest_t_s() >= t_k && torque_.samples.newest_t_s() >= t_k;
+    if (!complete && t_s - t_k < options_.max_gap_s + options_.resample_lag_s) break;
+    process(t_k);
+    ++next_k_;
   }
 }
 

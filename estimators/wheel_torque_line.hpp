@@ -126,7 +126,7 @@ class WheelTorqueLine {
   std::uint64_t n_reference_ = 0;
   LowPassFilter x_filter_, y_filter_;
   std::vector<LinePoint> points_;
-  double next_t_s_ = 0.0;     // next grid instant
+  std::int64_t next_k_ = 0;   // index of the next grid instant, t = k·h
   bool started_ = false;
   double v1_ = 0.0, v2_ = 0.0;  // v_{k−1}, v_{k−2}
   int speeds_ = 0;            // consecutive valid grid speeds (up to 2)

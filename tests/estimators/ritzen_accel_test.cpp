@@ -162,7 +162,7 @@ TEST_CASE("ritzen_accel: noise-free on the truck's full driveline recovers the m
   // heavy-duty UDDS: the CBD cycle's 14 launches give one fit each, one short of the window.
   // Quantisation moves a fit over hundreds of points by far less than ritzen_shift's two windows
   // (≤ 0.1 %); what is left is the rigid line model against the compliant driveline and the
-  // torque lag seen through the 1 Hz filter (not derived; −0.2 … −1.0 % on the CBD and UDDS
+  // torque lag seen through the 1 Hz filter (not derived; −1.0 % on the CBD and the UDDS
   // cycles, docs). Tolerance 2 %, as ritzen_shift's.
   wb::test::RitzenScenario s;
   s.cycle = "cycles/udds_hdv_heavy_duty.csv";

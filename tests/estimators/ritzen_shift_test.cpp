@@ -298,7 +298,7 @@ TEST_CASE("ritzen_shift: noise-free on the truck's full driveline recovers the m
   //    uniform, ≤ 0.35 % in the trimmed mean of 13); the speed's 1/256 km/h ≤ 0.4 % per event;
   //  - what the rigid line model leaves out: the shafts' compliance ringing into window B and the
   //    engine's torque lag; not derived here; on the solo tractor and this truck it measures
-  //    −0.3 … −0.7 % (docs).
+  //    −0.2 … −0.7 % (docs).
   // The tolerance 2 % is the quantisation's 0.75 % plus 1.25 % for the compliance.
   wb::test::RitzenScenario s;
   s.truth = "accessory_scale = 0";
