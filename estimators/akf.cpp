@@ -217,6 +217,7 @@ void Akf::tick(double t_s) {
   const double r = radius_m_;
   const double i0 = vehicle_.final_drive_ratio;
   const double v = r * shaft_.value / i0;
+  diagnostics_.speed_mps = v;
 
   // drive force at the wheels (eq. 4.11 corrected, 4.13), the air drag (4.15) and the inertia of the
   // rotating parts (reflected to the wheel with the estimated radius)

@@ -142,6 +142,7 @@ struct AkfDiagnostics {
   double lossless_drive_force_n = 0.0;  ///< M_in·i_v·i_0/r̂_w of the last tick, before η [N]
   double efficiency_applied = 1.0;    ///< the factor η (or 1/η, or 1) applied to it [-]
   double accel_mps2 = 0.0;            ///< a of the last tick [m/s²]
+  double speed_mps = 0.0;             ///< v = r̂_w·ω_p/i_0 of the last tick [m/s]
   double force_n = 0.0;               ///< F_tot of the last tick [N]
   double last_slope_accel_mps2 = 0.0; ///< a_g of the last corrected segment [m/s²]
 };

@@ -82,8 +82,10 @@ struct ForceErrorResponse {
     filtered_n = started ? (1.0 - alpha) * filtered_n + alpha * force_error_n : force_error_n;
     started = true;
   }
-  void on_hit(double gain, double regressor, bool in_mean) {
-    delta_kg = (1.0 - gain * regressor) * delta_kg + gain * filtered_n;
+  void on_hit(double gain, double regressor, bool in_mean) { step(1.0 - gain * regressor, gain * filtered_n, in_mean); }
+  /// Δθ_k = ρ·Δθ_{k−1} + increment.
+  void step(double rho, double increment_kg, bool in_mean) {
+    delta_kg = rho * delta_kg + increment_kg;
     if (in_mean) sum_kg += delta_kg;
   }
 };
@@ -500,6 +502,153 @@ TEST_CASE("akf: without the driveline efficiency it is biased high, as the thesi
     WARN("akf lossless bias, tractor " << mass << " kg: " << 100.0 * (lossless / mass - 1.0) << " % (with η "
          << 100.0 * (with_eta / mass - 1.0) << " %), difference " << lossless - with_eta << " kg, predicted " << predicted);
   }
+}
+
+/// What the production sensors do to akf, hit by hit, for the noise test: the linear weights c_j of
+/// each hit's force in the output (Δm̂ = Σ c_j·ΔF_f,j, from the filter's gains), and the mean shift
+/// of the deterministic errors propagated as in ForceErrorResponse.
+struct ProductionRecord {
+  AkfDiagnostics diagnostics;
+  Estimate estimate;
+  std::uint64_t seen_ticks = 0, seen_hits = 0, mean_hits = 0;
+  ForceErrorResponse torque_scale;  // SPN 513 reads 3 % high and SPN 514 5 % high (and +1 % each: no net)
+  ForceErrorResponse radius;        // r̂_w learns the speed signal's +1 % scale
+  ForceErrorResponse eiv;           // the speed noise in the regressor and, through m_rot, in the force
+  std::vector<double> gain, rho, t_s, newtons_per_nm;  // per hit: K, 1 − K·(a + g·C_r), time, i·η/r̂
+  std::vector<bool> in_mean;
+  double mean_shift_kg(const ForceErrorResponse& r) const { return r.sum_kg / static_cast<double>(mean_hits); }
+  /// c_j of each hit: Δθ_mean = (1/N)·Σ_{k ∈ mean} Δθ_k, Δθ_k = ρ_k·Δθ_{k−1} + K_k·ΔF_k.
+  std::vector<double> weights() const {
+    const std::size_t n = gain.size();
+    std::vector<double> c(n);
+    double g = 0.0;  // G_j = [j ∈ mean] + ρ_{j+1}·G_{j+1}
+    for (std::size_t j = n; j-- > 0;) {
+      g = (in_mean[j] ? 1.0 : 0.0) + (j + 1 < n ? rho[j + 1] * g : 0.0);
+      c[j] = gain[j] * g / static_cast<double>(mean_hits);
+    }
+    return c;
+  }
+};
+
+TEST_CASE("akf with the production sensors: the error within the band their errors predict", "[akf][closed_loop]") {
+  // The noise-free 40 t tractor run of the recovery test, once with `ideal` and once with
+  // `production` sensors (can/sensors.cpp): d = m̂_production/m̂_ideal − 1 removes what both share.
+  // The production preset's errors and what each does, propagated through the production run's own
+  // filter gains (c_j: the weight of hit j's force in the output):
+  // 1. torque: SPN 513 = 1.03·(T_net + T_f) + 0.01·T_ref, SPN 514 = 1.05·T_f + 0.01·T_ref, so the
+  //    net torque reads 1.03·T_net − 0.02·T_f: ΔF = (0.03·T_net − 0.02·T_f)·i·η/r̂ on every tick,
+  //    through the low-pass (T_f from the engine's map at the bus's engine speed);
+  // 2. the wheel speed's +1 % scale: the radius filter learns r̂ = 1.01·r (ε = r̂/r − 1). Then
+  //    a reads (1 + ε)·a, F_drive (1 − ε)·F, m_rot (1 − 2ε), F_air (1 + 2ε): to first order the
+  //    regression F_tot = θ·a sees ΔF = −ε·(2·m·a + m·g·C_r + 3·F_air) at each hit;
+  // 3. the output shaft's noise (σ 1 rpm at 100 Hz, two frames a tick: σ_v = 0.0134 m/s) in the
+  //    regressor, errors in variables: a = LP[Δv/h] carries noise n of variance
+  //    σ_n² = σ_v²/h²·2α²/(2 − α) = 1.15e-3 (m/s²)², which the force side carries too, through
+  //    m_rot. The innovation is (m − θ̂)·a − (m + m_rot)·n and the gain K = P·(a + n)/R, so on
+  //    average each hit adds −P·(m + m_rot)·σ_n²/R to θ̂ (the gain's own noise times the
+  //    innovation's), propagated as the rest; in cruise (a ≈ 0) that keeps pulling while nothing
+  //    pulls back, which is why the least-squares form −σ_n²·Σ(1 + m_rot/m)/Σa² (−1.2 %)
+  //    understates it;
+  // 4. random: SPN 513's noise σ_T = 1 % of T_ref per EEC1 frame (one a tick), white, through the
+  //    low-pass (DC gain 1): var = Σ c_j²·(σ_T·i_j·η_j/r̂)²; and its drift, a random walk of
+  //    q = 0.05 %/√s of T_ref: var = q²·T_ref²·Σ_k (t_k − t_{k−1})·(Σ_{j ≥ k} c_j·i_j·η_j/r̂)².
+  // Latencies (torque 20 ms, shaft 10 ms) and the rest are second order; the model's own
+  // approximations (first order in the errors, the least-squares form of 3) allowed for as in the
+  // recovery test: 0.3 %. Band: |d − Σ shifts| ≤ 4σ + 0.3 %.
+  const test::TempDir dir;
+  TractorRun run;
+  run.estimators = "[[estimator]]\ntype = \"akf\"\nname = \"akf_eta\"\nuse_driveline_efficiency = 1\nburn_in_s = 60\n";
+  double mass = 0.0;
+  const double ideal = run_akf(tractor_scenario(dir, run), &mass)[0].estimate.mass_kg.value;
+
+  run.sensors = "production";
+  const ScenarioSpec scenario = tractor_scenario(dir, run);
+  const NominalVehicle nominal = nominal_vehicle(scenario.vehicle);
+  const SignalSet& bus = message_catalog(scenario.vehicle.catalog).signals();
+  const std::size_t engine_speed = bus.find(bus_signal::kEngineSpeed);
+  const std::unique_ptr<PrimeMover> engine = make_prime_mover(scenario.vehicle.params.driveline.prime_mover);
+  const SensorModel& torque_model = scenario.sensors.model(SensorQuantity::kActualEngineTorque);
+  const SensorModel& friction_model = scenario.sensors.model(SensorQuantity::kNominalFrictionTorque);
+  const SensorModel& shaft_model = scenario.sensors.model(SensorQuantity::kOutputShaftSpeed);
+  REQUIRE(torque_model.scale_error == 0.03);  // the preset this derivation is about
+  REQUIRE(friction_model.scale_error == 0.05);
+  REQUIRE(torque_model.bias == friction_model.bias);
+  REQUIRE(scenario.sensors.model(SensorQuantity::kWheelSpeed).scale_error == 0.01);
+  const double h = 0.02, alpha = AkfOptions{}.lowpass_alpha;
+  const double sigma_v = shaft_model.sigma / std::sqrt(2.0) * nominal.wheel_radius_m / nominal.final_drive_ratio;
+  const double var_n = sigma_v * sigma_v / (h * h) * 2.0 * alpha * alpha / (2.0 - alpha);
+  ProductionRecord rec;
+  RunSinks sinks;
+  sinks.after_update = [&](std::size_t, const Estimator& estimator, const SignalSnapshot& snapshot) {
+    const auto& akf = dynamic_cast<const Akf&>(estimator);
+    const AkfDiagnostics& d = akf.diagnostics();
+    const AkfOptions& o = akf.options();
+    const double per_nm = d.engaged ? nominal.overall_ratio(d.gear) / d.wheel_radius_m * d.efficiency_applied : 0.0;
+    if (d.ticks != rec.seen_ticks) {
+      rec.seen_ticks = d.ticks;
+      const double friction_nm = engine->internal_loss_torque_nm(snapshot.value(engine_speed), 0.0);
+      const double measured_nm = d.lossless_drive_force_n * d.wheel_radius_m / (d.gear > 0 ? nominal.overall_ratio(d.gear) : 1.0);
+      const double true_net_nm = (measured_nm + (friction_model.scale_error - torque_model.scale_error) * friction_nm) /
+                                 (1.0 + torque_model.scale_error);
+      const double error_nm = torque_model.scale_error * true_net_nm +
+                              (torque_model.scale_error - friction_model.scale_error) * friction_nm;
+      rec.torque_scale.on_tick(o.lowpass_alpha, d.engaged ? error_nm * per_nm : 0.0);
+    }
+    if (d.hits != rec.seen_hits) {
+      rec.seen_hits = d.hits;
+      const bool in_mean = static_cast<double>(d.hits) > std::round(o.burn_in_s / o.sample_period_s);
+      if (in_mean) ++rec.mean_hits;
+      const double a = d.accel_mps2;
+      const double gain = d.filter_variance_kg2 * a / o.measurement_noise_n2;
+      const double regressor = a + kGravity * nominal.rolling_resistance_coeff;
+      rec.torque_scale.on_hit(gain, regressor, in_mean);
+      const double eps = d.wheel_radius_m / nominal.wheel_radius_m - 1.0;
+      const double air = 0.5 * nominal.air_density_kgpm3 * nominal.drag_area_m2 * d.speed_mps * d.speed_mps;
+      rec.radius.filtered_n = -eps * (2.0 * mass * a + mass * kGravity * nominal.rolling_resistance_coeff + 3.0 * air);
+      rec.radius.on_hit(gain, regressor, in_mean);
+      rec.gain.push_back(gain);
+      rec.rho.push_back(1.0 - gain * regressor);
+      rec.t_s.push_back(snapshot.get(engine_speed).t_s);
+      rec.newtons_per_nm.push_back(per_nm);
+      rec.in_mean.push_back(in_mean);
+      const double ratio = nominal.overall_ratio(d.gear);
+      const double m_rot = ((nominal.prime_mover_inertia_kgm2 + nominal.gearbox_inertia_kgm2) * ratio * ratio +
+                            nominal.wheel_inertia_kgm2) / (d.wheel_radius_m * d.wheel_radius_m);
+      rec.eiv.step(1.0 - gain * regressor, -d.filter_variance_kg2 * (mass + m_rot) * var_n / o.measurement_noise_n2, in_mean);
+    }
+    rec.diagnostics = d;
+    rec.estimate = akf.estimate();
+  };
+  REQUIRE(run_closed_loop(scenario, sinks).ok);
+
+  const double shift_torque = rec.mean_shift_kg(rec.torque_scale) / mass;
+  const double shift_radius = rec.mean_shift_kg(rec.radius) / mass;
+  const double shift_eiv = rec.mean_shift_kg(rec.eiv) / mass;
+  const std::vector<double> c = rec.weights();
+  const double t_ref = nominal.reference_torque_nm;
+  double var_noise = 0.0, var_drift = 0.0, tail = 0.0;
+  for (std::size_t j = c.size(); j-- > 0;) {
+    const double u = c[j] * rec.newtons_per_nm[j];
+    var_noise += u * u * std::pow(torque_model.sigma * t_ref, 2);
+    tail += u;
+    const double dt = j > 0 ? rec.t_s[j] - rec.t_s[j - 1] : rec.t_s[j];
+    var_drift += dt * tail * tail;
+  }
+  var_drift *= std::pow(torque_model.drift_per_sqrt_s * t_ref, 2);
+  const double sigma = std::sqrt(var_noise + var_drift) / mass;
+  const double predicted = shift_torque + shift_radius + shift_eiv;
+  const double d = rec.estimate.mass_kg.value / ideal - 1.0;
+  INFO("ideal " << ideal << " kg, production " << rec.estimate.mass_kg.value << " kg: d = " << 100.0 * d << " %");
+  INFO("predicted: torque " << 100.0 * shift_torque << " %, radius " << 100.0 * shift_radius << " % (r̂ = "
+       << rec.diagnostics.wheel_radius_m << " m), errors in variables " << 100.0 * shift_eiv << " %: "
+       << 100.0 * predicted << " %; σ " << 100.0 * sigma << " % (noise " << 100.0 * std::sqrt(var_noise) / mass
+       << " %, drift " << 100.0 * std::sqrt(var_drift) / mass << " %)");
+  CHECK(rec.estimate.mass_kg.valid);
+  CHECK(rec.diagnostics.wheel_radius_m == Approx(1.01 * nominal.wheel_radius_m).epsilon(1e-3));
+  CHECK(std::abs(d - predicted) <= 4.0 * sigma + 0.003);
+  CHECK(sigma < 0.02);  // the band means something
+  WARN("akf production 40 t: d = " << 100.0 * d << " %, predicted " << 100.0 * predicted << " % ± " << 100.0 * sigma
+       << " % (torque " << 100.0 * shift_torque << ", radius " << 100.0 * shift_radius << ", eiv " << 100.0 * shift_eiv << ")");
 }
 
 }  // namespace wb
