@@ -14,6 +14,7 @@ wb_library(wb_estimators_archive
     kalman_filter.cpp
     gear_ratio_quantiser.cpp
     akf.cpp
+    ekf.cpp
   DEPS wb_core Eigen3::Eigen)
 # The information boundary as a wall, not a convention: core/truth_sample.hpp (and with it every
 # plant and sensor header) refuses to compile in an estimator's source.

@@ -8,7 +8,8 @@ add_executable(wb_estimators_tests
   estimator_registry_test.cpp
   kalman_filter_test.cpp
   gear_ratio_quantiser_test.cpp
-  akf_test.cpp)
+  akf_test.cpp
+  ekf_test.cpp)
 # wb_scenarios maps the shared test truck to its nominal vehicle, as a scenario does.
 target_link_libraries(wb_estimators_tests PRIVATE wb_estimators wb_scenarios Catch2::Catch2WithMain)
 target_compile_definitions(wb_estimators_tests PRIVATE WB_SOURCE_LIBRARY_DIR="${PROJECT_SOURCE_DIR}/scenarios/library")

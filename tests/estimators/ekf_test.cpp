@@ -1,0 +1,222 @@
+// ekf, the joint extended Kalman filter on speed, mass, grade and C_r: its contract against the
+// synthetic truck (robustness, gates), and the mass from the real plant through sensors, bus and
+// decoder on the 4x2 truck (truck_4x2_19t), noise-free and with the production sensors.
+
+#include "estimators/ekf.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "core/error.hpp"
+#include "core/units.hpp"
+#include "estimators/estimator_registry.hpp"
+#include "scenarios/closed_loop_runner.hpp"
+#include "scenarios/scenario_loader.hpp"
+#include "tests/estimators/truck_signal_simulator.hpp"
+#include "tests/support/temp_dir.hpp"
+
+namespace wb {
+namespace {
+
+using test::TruckScript;
+using test::TruckSignalSimulator;
+
+/// 4th gear on a 1 % grade, T_net = T0 + A·sin(2π·0.25 Hz·t): about 15 m/s ± 0.3 m/s².
+TruckScript excitation_script(const NominalVehicle& truck, double mass_kg) {
+  TruckScript s;
+  s.mass_kg = mass_kg;
+  s.grade_rad = std::atan(0.01);
+  s.initial_speed_mps = 15.0;
+  const double per_nm = truck.overall_ratio(4) * truck.driveline_efficiency(4) / truck.wheel_radius_m;
+  const double resist = mass_kg * kGravity * (truck.rolling_resistance_coeff * std::cos(s.grade_rad) + std::sin(s.grade_rad)) +
+                        0.5 * truck.air_density_kgpm3 * truck.drag_area_m2 * 15.0 * 15.0;
+  const double t0 = resist / per_nm;
+  const double amplitude = 0.3 * (mass_kg + truck.reflected_mass_kg(4)) / per_nm;
+  s.net_torque_nm = [=](double t) { return t0 + amplitude * std::sin(2.0 * kPi * 0.25 * t); };
+  return s;
+}
+
+void run(Ekf& est, TruckSignalSimulator& sim, SignalSnapshot& bus, double from_s, double to_s) {
+  for (auto k = static_cast<std::int64_t>(std::lround(from_s * 1000.0)) + 10;
+       k <= static_cast<std::int64_t>(std::lround(to_s * 1000.0)); k += 10) {
+    sim.advance_to(k, bus);
+    est.update(static_cast<double>(k) * 1e-3, bus);
+  }
+}
+
+bool sane(const EstimatedQuantity& q) {
+  return std::isfinite(q.value) && std::isfinite(q.variance) && q.variance > 0.0;
+}
+
+/// The truck through the heavy-duty UDDS on 2 %, rigid, no accessories: truck_udds_hdv_textbook
+/// with the estimators and sensors given.
+ScenarioSpec truck_scenario(const test::TempDir& dir, double payload_kg, const std::string& sensors) {
+  std::ostringstream s;
+  s << "[scenario]\nname = \"ekf_truck\"\nvehicle = \"" << test::library_dir() << "/vehicles/truck_4x2_19t.toml\"\n"
+    << "tick_s = 0.01\nseed = 1\ndriveline = \"rigid\"\n[truth]\npayload_kg = " << payload_kg << "\naccessory_scale = 0.0\n"
+    << "[road]\ngrade_pct = 2.0\n[driver]\ncycle = \"" << test::library_dir() << "/cycles/udds_hdv_heavy_duty.csv\"\n"
+    << "[sensors]\npreset = \"" << sensors << "\"\n[[estimator]]\ntype = \"ekf\"\n[metrics]\nscore_after_s = 300\n";
+  return load_scenario(dir.write("scenario.toml", s.str()));
+}
+
+}  // namespace
+
+TEST_CASE("ekf: construction, defaults and invalid options", "[ekf]") {
+  const NominalVehicle truck = test::truck_4x2_19t();
+  Ekf est("ekf", truck, TruckSignalSimulator::signals(), EkfOptions{});
+  CHECK(est.name() == "ekf");
+  CHECK(est.estimate().mass_kg.value == Approx(13250.0));  // midway between 7.5 t and 19 t, never the truth
+  CHECK(est.estimate().mass_kg.variance == Approx(5750.0 * 5750.0));
+  CHECK(est.estimate().rolling_resistance_coeff.value == truck.rolling_resistance_coeff);
+  CHECK(est.estimate().grade_rad.value == 0.0);
+  CHECK_FALSE(est.estimate().mass_kg.valid);
+  CHECK_FALSE(est.estimate().grade_rad.valid);
+  CHECK_FALSE(est.estimate().rolling_resistance_coeff.valid);
+  const auto make = [&](auto edit) {
+    EkfOptions o;
+    edit(o);
+    return Ekf("x", truck, TruckSignalSimulator::signals(), o);
+  };
+  CHECK_THROWS_AS(make([](EkfOptions& o) { o.speed_sigma_mps = 0.0; }), InputError);
+  CHECK_THROWS_AS(make([](EkfOptions& o) { o.initial_mass_kg = std::nan(""); }), InputError);
+  CHECK_THROWS_AS(make([](EkfOptions& o) { o.grade_process_noise_rad2pm = -1.0; }), InputError);
+  // the production preset's noise is the default, by the sensor keys' names
+  const EstimatorInfo* info = find_estimator("ekf");
+  REQUIRE(info != nullptr);
+  const EstimatorParameters defaults = EstimatorParameters::defaults(info->parameters);
+  CHECK(defaults.number("wheel_speed_sigma_kmh") == Approx(0.072));
+  CHECK(defaults.number("actual_torque_sigma_pct") == Approx(1.0));
+}
+
+TEST_CASE("ekf: a bus without a signal it needs is refused, naming the signal", "[ekf]") {
+  const NominalVehicle truck = test::truck_4x2_19t();
+  const EstimatorInfo* info = find_estimator("ekf");
+  REQUIRE(info != nullptr);
+  const EstimatorParameters defaults = EstimatorParameters::defaults(info->parameters);
+  const SignalSet& full = TruckSignalSimulator::signals();
+  for (const SignalName needed : {bus_signal::kWheelSpeed, bus_signal::kActualEngineTorque, bus_signal::kBrakeSwitch,
+                                  bus_signal::kCurrentGear}) {
+    INFO(needed.name);
+    SignalSet bus;
+    for (std::size_t i = 0; i < full.size(); ++i) {
+      if (full.name(i) != needed.name) bus.add(SignalName{full.name(i), full.unit(i)});
+    }
+    CHECK_THROWS_WITH(Ekf("x", truck, bus, EkfOptions{}), Catch::Contains(std::string(needed.name)));
+    CHECK_THROWS_AS(make_estimator("ekf", "x", defaults, truck, bus), InputError);
+  }
+}
+
+TEST_CASE("ekf: on the synthetic truck it finds mass and grade; NaN, standstill and gates leave it finite", "[ekf]") {
+  // The synthetic truck is the filter's own equation (tests/estimators/truck_signal_simulator.hpp)
+  // with the bus's quantisation only: the mass within 1 % and the grade within 0.1° after 300 s of
+  // persistent excitation (rls_mff holds 0.5 % and 0.05° on it; the EKF's grade random walk
+  // trades some of that for tracking).
+  const NominalVehicle truck = test::truck_4x2_19t();
+  constexpr double kMass = 17000.0;
+  TruckScript script = excitation_script(truck, kMass);
+  // faults: 2 s of NaN torque at 200 s, 3 s of braking (no torque) at 250 s
+  script.nan_frame = [](std::string_view signal, double t) { return signal == "actual_engine_torque" && t >= 200.0 && t < 202.0; };
+  const auto torque = script.net_torque_nm;
+  script.net_torque_nm = [torque](double t) { return t >= 250.0 && t < 253.0 ? 0.0 : torque(t); };
+  script.brake_force_n = [](double t) { return t >= 250.0 && t < 253.0 ? 3000.0 : 0.0; };
+  TruckSignalSimulator sim(truck, script, test::BusNoise{});
+  SignalSnapshot bus = TruckSignalSimulator::snapshot();
+  Ekf est("ekf", truck, TruckSignalSimulator::signals(), EkfOptions{});
+  run(est, sim, bus, 0.0, 199.0);
+  const std::uint64_t restarts = est.diagnostics().restarts;
+  run(est, sim, bus, 199.0, 400.0);
+  const Estimate e = est.estimate();
+  INFO("mass " << e.mass_kg.value << " kg ± " << std::sqrt(e.mass_kg.variance) << ", grade " << e.grade_rad.value
+               << " rad, C_r " << e.rolling_resistance_coeff.value);
+  CHECK(e.mass_kg.value == Approx(kMass).epsilon(0.01));
+  CHECK(std::abs(e.grade_rad.value + e.rolling_resistance_coeff.value - std::atan(0.01) - truck.rolling_resistance_coeff) <
+        0.1 * kDegToRad);  // C_r and θ together: the one force they make (on a constant grade)
+  CHECK(e.mass_kg.valid);
+  CHECK(sane(e.mass_kg));
+  CHECK(sane(e.grade_rad));
+  CHECK(sane(e.rolling_resistance_coeff));
+  CHECK(est.diagnostics().restarts >= restarts + 2);  // after the NaN torque and after the brake
+  CHECK(est.diagnostics().gated_frames > 40);
+  CHECK(est.diagnostics().p_losses == 0);
+  CHECK(est.diagnostics().refused_updates == 0);
+}
+
+TEST_CASE("ekf: standstill and constant signals give nothing to learn and nothing not finite", "[ekf]") {
+  const NominalVehicle truck = test::truck_4x2_19t();
+  SECTION("standstill, braked") {
+    TruckScript s;
+    s.initial_speed_mps = 0.0;
+    s.hold_at_standstill = true;
+    s.net_torque_nm = [](double) { return 0.0; };
+    s.brake_force_n = [](double) { return 5000.0; };
+    TruckSignalSimulator sim(truck, s, test::BusNoise{});
+    SignalSnapshot bus = TruckSignalSimulator::snapshot();
+    Ekf est("ekf", truck, TruckSignalSimulator::signals(), EkfOptions{});
+    run(est, sim, bus, 0.0, 60.0);
+    CHECK(est.diagnostics().updates == 0);
+    CHECK(sane(est.estimate().mass_kg));
+    CHECK_FALSE(est.estimate().mass_kg.valid);
+  }
+  SECTION("a constant cruise: the mass stays unknown") {
+    TruckScript s = excitation_script(truck, 15000.0);
+    const double t0 = s.net_torque_nm(0.0);
+    s.net_torque_nm = [t0](double) { return t0; };
+    TruckSignalSimulator sim(truck, s, test::BusNoise{});
+    SignalSnapshot bus = TruckSignalSimulator::snapshot();
+    Ekf est("ekf", truck, TruckSignalSimulator::signals(), EkfOptions{});
+    run(est, sim, bus, 0.0, 120.0);
+    CHECK(est.diagnostics().updates > 1000);
+    CHECK(sane(est.estimate().mass_kg));
+    CHECK_FALSE(est.estimate().mass_kg.valid);  // σ_m stays large: no acceleration, no mass
+  }
+}
+
+TEST_CASE("ekf on the truck, noise-free: the mass and grade from the real plant, bus and decoder", "[ekf][closed_loop]") {
+  // truck_udds_hdv_textbook's plant (rigid driveline, no accessories: the filter's equation) with
+  // ideal sensors, laden (18.5 t) and empty (7.5 t), 2 %. What is left: the percent torques' 1 %
+  // steps of 700 N·m (the friction's, held at 4 Hz, the dominant one on akf's tractor) and the Euler
+  // step between torque frames. The tolerance is rls_mff's on the same plant, which sees the same
+  // quantisation: final mass within 0.5 %, grade RMS within 0.05° after 300 s. Measured: −0.17 %
+  // and +0.21 %, 0.023° and 0.033°. C_r and the grade are one force on a constant grade: C_r stays
+  // at its prior, with its prior's variance, and is not valid.
+  const test::TempDir dir;
+  for (const double payload : {11000.0, 0.0}) {
+    const RunResult r = run_closed_loop(truck_scenario(dir, payload, "ideal"));
+    REQUIRE(r.ok);
+    const EstimatorMetrics& m = r.metrics[0];
+    INFO("true mass " << r.true_mass_kg << " kg: final error " << m.final_mass_error_pct << " %, grade RMS "
+                      << m.grade_rms_error_deg << " deg, mass NEES " << m.mass_nees);
+    CHECK(std::abs(m.final_mass_error_pct) < 0.5);
+    CHECK(m.grade_rms_error_deg < 0.05);
+    CHECK(m.mass_nees < 1.0);  // its variance is no smaller than its error
+    WARN("ekf noise-free truck " << r.true_mass_kg << " kg: final mass error " << m.final_mass_error_pct
+         << " %, grade RMS " << m.grade_rms_error_deg << " deg, mass NEES " << m.mass_nees);
+  }
+}
+
+TEST_CASE("ekf with the production sensors: the error the sensors' scale errors predict", "[ekf][closed_loop]") {
+  // The laden run again with `production` sensors, against the ideal run: d = m̂_p/m̂_i − 1.
+  // The preset's deterministic errors: SPN 513 3 % high on the indicated torque, SPN 514 5 % high
+  // (their +1 % biases cancel in the net torque): the drive force about 1.03× (less 0.02·T_f,
+  // T_f/T_net ≈ 0.15 here: −0.3 %); the wheel speed 1 % high, so the filter's v and v̇ are 1 % high
+  // against true forces: m̂ ≈ m·1.03/1.01, d ≈ +1.98 % − 0.3 %. Random: the torque's 1 % noise is in
+  // Q; its drift (0.05 %/√s) is a force offset the fast grade state absorbs, and the 20 ms latency
+  // of speed and torque is common to both. Band: d within [+1.0, +2.5] % (the prediction
+  // +1.7 … +2.0 % and ±0.5 % for the drift's part the grade cannot take and the latency).
+  const test::TempDir dir;
+  const RunResult ideal = run_closed_loop(truck_scenario(dir, 11000.0, "ideal"));
+  const RunResult production = run_closed_loop(truck_scenario(dir, 11000.0, "production"));
+  REQUIRE(ideal.ok);
+  REQUIRE(production.ok);
+  const double d = (1.0 + production.metrics[0].final_mass_error_pct / 100.0) /
+                       (1.0 + ideal.metrics[0].final_mass_error_pct / 100.0) - 1.0;
+  INFO("d = " << 100.0 * d << " %");
+  CHECK(d > 0.010);
+  CHECK(d < 0.025);
+  WARN("ekf production truck: d = " << 100.0 * d << " % (ideal " << ideal.metrics[0].final_mass_error_pct
+       << " %, production " << production.metrics[0].final_mass_error_pct << " %)");
+}
+
+}  // namespace wb
