@@ -62,9 +62,9 @@
 /// brake switch released; v ≥ min_speed; clutch slip |ω_e − i_v·ω_p|/ω_e ≤ max_clutch_slip; wheel
 /// slip (mean rear relative speed)/front axle speed ≤ max_wheel_slip when the bus carries them; every
 /// signal fresh (output shaft and torque within 0.1 s, the rest within 0.5 s; NaN never enters a
-/// filter, the filters restart). After a brake, slip or missing data the conditions must hold
-/// settle_s before a tick counts (the low-pass filters hold what they saw), after a shift not: the
-/// filtered pair stayed consistent.
+/// filter, the filters restart). After a brake, slip, launch (the driveline open below min_speed)
+/// or missing data the conditions must hold settle_s before a tick counts (the low-pass filters
+/// hold what they saw), after a shift not: the filtered pair stayed consistent.
 ///
 /// Validity: valid once min_valid_s of valid ticks (after the burn-in) are in the mean, and while
 /// √P ≤ max_std_fraction·θ̂ (the filter has been excited: constant signals leave P at P(0) + k·Q).

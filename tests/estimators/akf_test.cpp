@@ -98,12 +98,14 @@ struct AkfRecord {
   std::uint64_t mean_hits = 0;
   ForceErrorResponse excess;    // F_lossless − F_η: what leaving η out adds
   ForceErrorResponse friction;  // the friction signal's error (1 % steps, 4 Hz) against the engine's map
+  ForceErrorResponse slope;     // the slope force m·g·sin α the filter leaves out (F_slope = 0, §6.2)
   /// The output's shift by `r` [kg].
   double shift_kg(const ForceErrorResponse& r) const { return mean_hits > 0 ? r.sum_kg / static_cast<double>(mean_hits) : 0.0; }
 };
 
 /// Runs `scenario` and records every akf in it (by scenario order).
-std::vector<AkfRecord> run_akf(const ScenarioSpec& scenario, double* true_mass_kg = nullptr) {
+/// `slope_force_n`: the true m·g·sin α, for AkfRecord::slope.
+std::vector<AkfRecord> run_akf(const ScenarioSpec& scenario, double* true_mass_kg = nullptr, double slope_force_n = 0.0) {
   std::vector<AkfRecord> records(scenario.estimators.size());
   const NominalVehicle nominal = nominal_vehicle(scenario.vehicle);
   const SignalSet& bus = message_catalog(scenario.vehicle.catalog).signals();
@@ -127,6 +129,7 @@ std::vector<AkfRecord> run_akf(const ScenarioSpec& scenario, double* true_mass_k
         friction_error_n = -(said_nm - true_nm) * nominal.overall_ratio(d.gear) / d.wheel_radius_m * d.efficiency_applied;
       }
       rec.friction.on_tick(o.lowpass_alpha, friction_error_n);
+      rec.slope.on_tick(o.lowpass_alpha, slope_force_n);
     }
     if (d.hits != rec.seen_hits) {
       rec.seen_hits = d.hits;
@@ -137,6 +140,7 @@ std::vector<AkfRecord> run_akf(const ScenarioSpec& scenario, double* true_mass_k
       const double regressor = a + kGravity * nominal.rolling_resistance_coeff;
       rec.excess.on_hit(gain, regressor, in_mean);
       rec.friction.on_hit(gain, regressor, in_mean);
+      rec.slope.on_hit(gain, regressor, in_mean);
     }
     rec.diagnostics = d;
     rec.estimate = akf.estimate();
@@ -502,6 +506,39 @@ TEST_CASE("akf: without the driveline efficiency it is biased high, as the thesi
     WARN("akf lossless bias, tractor " << mass << " kg: " << 100.0 * (lossless / mass - 1.0) << " % (with η "
          << 100.0 * (with_eta / mass - 1.0) << " %), difference " << lossless - with_eta << " kg, predicted " << predicted);
   }
+}
+
+TEST_CASE("akf on a grade: the slope is the largest disturbance, and eq. 6.1 takes part of it out", "[akf][closed_loop]") {
+  // The thesis leaves F_slope out of the filter (§6.2) and corrects the mean afterwards (§6.3,
+  // eq. 6.1); "the biggest source of disturbance is the road slope" (the extraction's C10). On the
+  // 40 t tractor's textbook run on 2 %: without the compensation the slope force m·g·sin α is a
+  // constant force error, propagated exactly through the filter's gains (ForceErrorResponse) on
+  // top of the level's friction-signal error (the noise-free test's prediction; tolerance 0.5 %:
+  // that test's 0.3 % and the grade's change of the drive). With it (c = 2.5 s²/m, the
+  // default) the error must be smaller, and still large: one c fits one mean acceleration, and
+  // only the segments a shift closes within slope_max_gap_s are corrected (C3: better than 5 % is
+  // not reachable without the slope).
+  const test::TempDir dir;
+  TractorRun run;
+  run.grade_pct = 2.0;
+  run.estimators = "[[estimator]]\ntype = \"akf\"\nname = \"plain\"\nuse_driveline_efficiency = 1\nburn_in_s = 60\nslope_constant_s2pm = 0\n"
+                   "[[estimator]]\ntype = \"akf\"\nname = \"compensated\"\nuse_driveline_efficiency = 1\nburn_in_s = 60\n";
+  const double mass = 40000.0;
+  const double slope_n = mass * kGravity * std::sin(std::atan(0.02));
+  double true_mass = 0.0;
+  const std::vector<AkfRecord> rec = run_akf(tractor_scenario(dir, run), &true_mass, slope_n);
+  REQUIRE(true_mass == mass);
+  const double plain = rec[0].estimate.mass_kg.value / mass - 1.0;
+  const double compensated = rec[1].estimate.mass_kg.value / mass - 1.0;
+  const double predicted = (rec[0].shift_kg(rec[0].slope) + rec[0].shift_kg(rec[0].friction)) / mass;
+  INFO("uncompensated " << 100.0 * plain << " % (predicted " << 100.0 * predicted << " %), compensated " << 100.0 * compensated
+                        << " % (" << rec[1].diagnostics.slope_corrections << " segments corrected)");
+  CHECK(std::abs(plain - predicted) < 0.005);
+  CHECK(std::abs(compensated) < 0.8 * std::abs(plain));
+  CHECK(compensated > 0.05);  // far from the slope oracle
+  CHECK(rec[1].diagnostics.slope_corrections > 10);
+  WARN("akf on 2 %, tractor 40 t: uncompensated " << 100.0 * plain << " % (predicted " << 100.0 * predicted
+       << " %), compensated " << 100.0 * compensated << " %");
 }
 
 /// What the production sensors do to akf, hit by hit, for the noise test: the linear weights c_j of

@@ -220,3 +220,42 @@ TEST_CASE("ekf with the production sensors: the error the sensors' scale errors 
 }
 
 }  // namespace wb
+
+namespace wb {
+
+TEST_CASE("akf and ekf through a step in mass: finite and valid", "[ekf][akf][closed_loop]") {
+  // The truck's full driveline on the heavy-duty UDDS with +2500 kg at stop 2 and −1200 kg at stop 4
+  // (the payload-events test's), default sensors. Neither estimator may go NaN, inf or invalid for
+  // good. Neither is asked to follow the step: akf's running mean never forgets (the thesis's
+  // output), and ekf's mass random walk (1 kg/√s by default) is set for a constant mass; both are
+  // documented limits.
+  const test::TempDir dir;
+  std::ostringstream s;
+  s << "[scenario]\nname = \"step\"\nvehicle = \"" << test::library_dir() << "/vehicles/truck_4x2_19t.toml\"\nseed = 3\n"
+    << "[truth]\npayload_kg = 5000\n[[payload_events]]\nstop = 2\nmass_change_kg = 2500\n"
+    << "[[payload_events]]\nstop = 4\nmass_change_kg = -1200\n[road]\ngrade_pct = 1.0\n"
+    << "[driver]\ncycle = \"" << test::library_dir() << "/cycles/udds_hdv_heavy_duty.csv\"\n"
+    << "[[estimator]]\ntype = \"akf\"\n[[estimator]]\ntype = \"ekf\"\n";
+  const ScenarioSpec scenario = load_scenario(dir.write("step.toml", s.str()));
+  Estimate last_akf, last_ekf;
+  bool finite = true;
+  RunSinks sinks;
+  sinks.after_update = [&](std::size_t i, const Estimator& e, const SignalSnapshot&) {
+    const Estimate x = e.estimate();
+    for (const EstimatedQuantity* q : {&x.mass_kg, &x.grade_rad, &x.rolling_resistance_coeff}) {
+      finite = finite && !std::isinf(q->value) && !std::isinf(q->variance) && (std::isfinite(q->value) || !q->valid);
+    }
+    (i == 0 ? last_akf : last_ekf) = x;
+  };
+  const RunResult r = run_closed_loop(scenario, sinks);
+  REQUIRE(r.ok);
+  REQUIRE(r.payload_event_times_s.size() == 2);
+  CHECK(std::isfinite(r.payload_event_times_s[1]));
+  CHECK(finite);
+  CHECK(last_akf.mass_kg.valid);
+  CHECK(last_ekf.mass_kg.valid);
+  CHECK(last_akf.mass_kg.value > 0.0);
+  CHECK(last_ekf.mass_kg.value > 0.0);
+}
+
+}  // namespace wb
