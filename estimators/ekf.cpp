@@ -155,7 +155,7 @@ void Ekf::predict_to(double t_s) {
     ++diagnostics_.predictions;
     predicted_to_s_ += dt;
   }
-  predicted_to_s_ = t_s;
+  predicted_to_s_ = std::max(predicted_to_s_, t_s);  // never back in time (a frame stamped before the last)
 }
 
 bool Ekf::gate_open(double t_s) const {
