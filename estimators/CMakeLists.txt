@@ -25,6 +25,10 @@ wb_library(wb_estimators_archive
     wheel_torque_line.cpp
     ritzen_shift.cpp
     ritzen_accel.cpp
+    kalman_filter.cpp
+    gear_ratio_quantiser.cpp
+    akf.cpp
+    ekf.cpp
   DEPS wb_core Eigen3::Eigen)
 # The information boundary as a wall, not a convention: core/truth_sample.hpp (and with it every
 # plant and sensor header) refuses to compile in an estimator's source.

@@ -18,10 +18,14 @@ add_executable(wb_estimators_tests
   line_fit_test.cpp
   wheel_torque_line_test.cpp
   ritzen_shift_test.cpp
-  ritzen_accel_test.cpp)
+  ritzen_accel_test.cpp
+  kalman_filter_test.cpp
+  gear_ratio_quantiser_test.cpp
+  akf_test.cpp
+  ekf_test.cpp)
 # wb_scenarios maps the shared test truck to its nominal vehicle, as a scenario does.
 target_link_libraries(wb_estimators_tests PRIVATE wb_estimators wb_scenarios Catch2::Catch2WithMain)
-# The rls_f, rls, rls_ff, gd and Ritzén tests write scenarios that name the shipped vehicles and cycles.
+# The rls_f, rls, rls_ff, gd, Ritzén, akf and ekf tests write scenarios that name the shipped vehicles and cycles.
 target_compile_definitions(wb_estimators_tests PRIVATE WB_SOURCE_LIBRARY_DIR="${PROJECT_SOURCE_DIR}/scenarios/library")
 catch_discover_tests(wb_estimators_tests)
 
