@@ -11,6 +11,8 @@ wb_library(wb_estimators_archive
     estimator_parameters.cpp
     estimator_registry.cpp
     rls_mff.cpp
+    z_score_selection.cpp
+    telematics_zscore.cpp
   DEPS wb_core Eigen3::Eigen)
 # The information boundary as a wall, not a convention: core/truth_sample.hpp (and with it every
 # plant and sensor header) refuses to compile in an estimator's source.

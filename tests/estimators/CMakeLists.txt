@@ -5,9 +5,11 @@ add_executable(wb_estimators_tests
   update_gate_test.cpp
   longitudinal_regression_test.cpp
   rls_mff_test.cpp
+  telematics_zscore_test.cpp
   estimator_registry_test.cpp)
 # wb_scenarios maps the shared test truck to its nominal vehicle, as a scenario does.
 target_link_libraries(wb_estimators_tests PRIVATE wb_estimators wb_scenarios Catch2::Catch2WithMain)
+target_compile_definitions(wb_estimators_tests PRIVATE WB_SOURCE_LIBRARY_DIR="${PROJECT_SOURCE_DIR}/scenarios/library")
 catch_discover_tests(wb_estimators_tests)
 
 # The information boundary (docs/conventions.md): estimator sources include nothing of the truth
