@@ -166,6 +166,11 @@ void TelematicsZscore::update(double t_s, const SignalSnapshot& signals) {
   diagnostics_.last_verdict = verdict;
   if (verdict == RowVerdict::kSample && trip_.add(mass_kg)) {
     diagnostics_.last_sample_mass_kg = mass_kg;
+    ++sums_.samples;
+    sums_.engine_speed_rpm += row.engine_radps / kRpmToRadPerS;
+    sums_.wheel_speed_kmh += row.speed_mps / kKmhToMps;
+    sums_.torque_pct += row.torque / kPercent;
+    sums_.grade_pct += diagnostics_.last_grade / kPercent;
     refresh_estimate();
   }
 }
@@ -204,6 +209,7 @@ void TelematicsZscore::follow_trip(const Row& row) {
   if (standstill_since_s_ < 0.0) standstill_since_s_ = row.t_s;
   if (row.t_s - standstill_since_s_ >= options_.trip_break_s && trip_.size() > 0) {
     trip_.clear();  // a new trip, perhaps another load: hold the old mass, no longer valid
+    sums_ = TripFeatures{};
     ++diagnostics_.trips;
     diagnostics_.trip_samples = 0;
     estimate_.mass_kg.valid = false;
@@ -257,6 +263,18 @@ RowVerdict TelematicsZscore::judge(const Row& row, double& mass_kg) {
   if (!(denominator > 0.0) || !std::isfinite(m) || !(m > 0.0)) return RowVerdict::kInversion;
   mass_kg = m;
   return RowVerdict::kSample;
+}
+
+TripFeatures TelematicsZscore::trip_features() const {
+  TripFeatures f = sums_;
+  f.gvw_kg = vehicle_.max_mass_kg;
+  if (f.samples == 0) return f;
+  const auto n = static_cast<double>(f.samples);
+  f.engine_speed_rpm /= n;
+  f.wheel_speed_kmh /= n;
+  f.torque_pct /= n;
+  f.grade_pct /= n;
+  return f;
 }
 
 void TelematicsZscore::refresh_estimate() {

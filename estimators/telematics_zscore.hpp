@@ -108,6 +108,17 @@ struct TelematicsZscoreDiagnostics {
   std::uint64_t count(RowVerdict v) const { return verdicts[static_cast<std::size_t>(v)]; }
 };
 
+/// The trip means of the five inputs of [RTME 2023]'s MLP (§2.4.2) over the trip's samples (the rows
+/// that passed every filter and were kept): what the `mlp` estimator predicts from.
+struct TripFeatures {
+  std::size_t samples = 0;         ///< samples averaged
+  double engine_speed_rpm = 0.0;   ///< mean E [rpm]
+  double wheel_speed_kmh = 0.0;    ///< mean W [km/h]
+  double torque_pct = 0.0;         ///< mean actual engine % torque Q [%]
+  double gvw_kg = 0.0;             ///< the vehicle model M, as its gross vehicle weight rating [kg] (VIN character 4)
+  double grade_pct = 0.0;          ///< mean altitude grade D [%]
+};
+
 /// [RTME 2023]'s gated 1 Hz force balance with per-trip z-score selection (see file comment).
 class TelematicsZscore final : public Estimator {
  public:
@@ -126,6 +137,8 @@ class TelematicsZscore final : public Estimator {
   const TelematicsZscoreDiagnostics& diagnostics() const { return diagnostics_; }
   /// The current trip's sample masses.
   const ZScoreSelection& trip() const { return trip_; }
+  /// The current trip's mean inputs for the MLP.
+  TripFeatures trip_features() const;
 
  private:
   /// One logged row (values in SI as decoded).
@@ -159,6 +172,7 @@ class TelematicsZscore final : public Estimator {
   std::size_t stored_ = 0;
   double standstill_since_s_ = -1.0;
   ZScoreSelection trip_;
+  TripFeatures sums_;  // sums over the trip's samples (means in trip_features())
   Estimate estimate_;
   TelematicsZscoreDiagnostics diagnostics_;
 };
