@@ -25,6 +25,7 @@
 #include "core/staged_file.hpp"
 #include "drivers/markov_cycle.hpp"
 #include "estimators/estimator_registry.hpp"
+#include "montecarlo/mlp_training.hpp"
 #include "montecarlo/study_directory.hpp"
 #include "scenarios/replay.hpp"
 #include "scenarios/run_directory.hpp"
@@ -38,7 +39,7 @@ constexpr int kExitInput = 2;
 constexpr int kExitRuntime = 3;
 constexpr int kExitSignalBase = 128;  // the shell's convention: 130 for SIGINT, 143 for SIGTERM
 
-const std::vector<std::string> kCommands = {"run", "sweep", "list", "bench", "decode", "replay", "cycle"};
+const std::vector<std::string> kCommands = {"run", "sweep", "train", "list", "bench", "decode", "replay", "cycle"};
 
 // The shipped library: WEIGHBRIDGE_LIBRARY if set, else the source tree's scenarios/library.
 std::string library_dir() {
@@ -137,6 +138,38 @@ int sweep_command(const std::string& study_path, const std::string& out_dir, int
   fmt::print("{} runs on {} threads in {:.1f} s -> {}/runs.csv, {}/summary.csv\n", runs, threads, wall, out_dir, out_dir);
   if (outcome.failed_runs > 0) {
     fmt::print(stderr, "weighbridge: {} runs failed (see {}/study.json)\n", outcome.failed_runs, out_dir);
+    return kExitStudyFailed;
+  }
+  return kExitOk;
+}
+
+// Trains the mlp estimator's network on a study's runs and writes its weights file (whole or not at all).
+int train_command(const std::string& study_path, const std::string& out_path, int requested_threads,
+                  const wb::MlpTraining& training) {
+  training.validate();
+  const wb::StudySpec study = wb::load_study(study_path);
+  const int threads = usable_threads(requested_threads);
+  const std::size_t runs = wb::plan_runs(study).size();
+  wb::StagedFile out(out_path);  // refuses a directory or an unwritable folder before any run
+  const auto start = std::chrono::steady_clock::now();
+  wb::ProgressPrinter progress("train " + study.name);
+  const wb::MlpTrainingData data = wb::collect_mlp_training_data(study, threads, [&](std::size_t done, std::size_t failed) {
+    progress.update(static_cast<double>(done), static_cast<double>(runs), "runs", failed);
+  });
+  progress.finish();
+  const double simulated = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const wb::MlpTrainingOutcome outcome = wb::train_mass_mlp(data, training);
+  const double trained = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - simulated;
+  outcome.mlp.write(out.stream());
+  out.commit();
+  fmt::print("{} runs on {} threads in {:.1f} s: {} rows, {} discarded (fewer than 5 filtered 1 Hz rows), {} failed\n", runs,
+             threads, simulated, data.inputs.rows(), data.discarded, data.failed);
+  fmt::print("trained on {} rows in {:.2f} s ({} hidden units, {} epochs): RMSE {:.0f} kg\n", outcome.train_rows, trained,
+             training.hidden, training.epochs, outcome.train_rmse_kg);
+  fmt::print("held out {} rows: RMSE {:.0f} kg, mean |error| {:.2f} %, within ±10 % {:.1f} % -> {}\n", outcome.test_rows,
+             outcome.test_rmse_kg, outcome.test_mean_abs_pct, 100.0 * outcome.test_within_10pct, out_path);
+  if (data.failed > 0) {
+    fmt::print(stderr, "weighbridge: {} runs failed and were left out\n", data.failed);
     return kExitStudyFailed;
   }
   return kExitOk;
@@ -306,6 +339,19 @@ int main(int argc, char** argv) {
   sweep->add_option("--threads", threads, "worker threads (default and at most: the cores of this machine)")
       ->check(CLI::Range(1, 1024));
 
+  std::string weights_path;
+  wb::MlpTraining training;
+  CLI::App* train = app.add_subcommand("train", "train the mlp estimator on a study's runs (80/20 split) and write its weights");
+  train->add_option("study", study_path, "study file (TOML); its scenario on a bus with GNSS (catalog j1939_truck_gnss)")->required();
+  train->add_option("-o,--output", weights_path, "weights file (text; replaced when it is written whole)")->required();
+  train->add_option("--threads", threads, "worker threads (default and at most: the cores of this machine)")
+      ->check(CLI::Range(1, 1024));
+  train->add_option("--hidden", training.hidden, "hidden units (default 64)")->check(CLI::Range(1, 100000));
+  train->add_option("--epochs", training.epochs, "passes over the training rows (default 200)")->check(CLI::Range(1, 1000000));
+  train->add_option("--batch-size", training.batch_size, "rows per Adam step (default 64)")->check(CLI::Range(1, 1000000));
+  train->add_option("--learning-rate", training.learning_rate, "Adam step size (default 0.001)")->check(CLI::Range(1e-9, 10.0));
+  train->add_option("--seed", training.seed, "seed of the weights, the shuffles and the split (default 1)");
+
   CLI::App* list = app.add_subcommand("list", "list the shipped vehicles or the estimators");
   list->add_option("what", what, "vehicles or estimators")->required()->check(CLI::IsMember({"vehicles", "estimators"}));
 
@@ -366,6 +412,7 @@ int main(int argc, char** argv) {
   try {
     if (*run) return run_command(scenario_path, out_dir);
     if (*sweep) return sweep_command(study_path, out_dir, threads);
+    if (*train) return train_command(study_path, weights_path, threads, training);
     if (*list) return list_command(what);
     if (*decode) return decode_command(log_path, dbc_path, source_address, signals, csv_path);
     if (*generate) return cycle_generate_command(source_path, cycle_duration_s, cycle_seed, csv_path);

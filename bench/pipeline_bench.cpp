@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <map>
 #include <memory>
+#include <random>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -18,6 +19,7 @@
 #include "can/can_decoder.hpp"
 #include "core/error.hpp"
 #include "estimators/estimator_registry.hpp"
+#include "estimators/mlp_mass.hpp"
 #include "plant/longitudinal_plant.hpp"
 #include "plant/make_plant.hpp"
 #include "scenarios/closed_loop_runner.hpp"
@@ -196,7 +198,7 @@ void BM_EstimatorUpdate(benchmark::State& state, const std::string& type, const 
 // One update benchmark per registered estimator, on the first reference drive whose bus and vehicle
 // it runs on with its default parameters (an estimator that needs a file, e.g. weights, has none).
 void register_estimator_benchmarks() {
-  const std::vector<std::string> drives = {"truck_highway_30min", "shuttle_ocbc", "tracked_cbd_cement"};
+  const std::vector<std::string> drives = {"truck_highway_30min", "shuttle_ocbc", "tracked_cbd_cement", "truck_regional_gnss"};
   for (const wb::EstimatorInfo& info : wb::estimator_catalog()) {
     for (const std::string& drive : drives) {
       const wb::ScenarioSpec s = wb::load_scenario(std::string(WB_SOURCE_LIBRARY_DIR) + "/" + drive + ".toml");
@@ -212,6 +214,26 @@ void register_estimator_benchmarks() {
     }
   }
 }
+
+// The mlp estimator's training ([RTME 2023] §2.4: 10 000 trips, 80/20) on 10 000 synthetic rows of
+// its five inputs (engine speed, wheel speed, % torque, GVW, grade in their ranges, the mass a
+// smooth function of them) with the default MlpTraining (64 hidden units, 200 epochs, batches of
+// 64). The target: under 10 s.
+void BM_MlpTrain(benchmark::State& state) {
+  constexpr int kRows = 10000;
+  std::mt19937_64 rng(1);
+  const auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  Eigen::MatrixXd x(kRows, 5);
+  Eigen::VectorXd y(kRows);
+  for (int i = 0; i < kRows; ++i) {
+    x.row(i) << 1200.0 + 800.0 * u(), 40.0 + 35.0 * u(), 40.0 + 50.0 * u(), 19000.0, 1.5 * u();
+    y(i) = std::log(7500.0 + 100.0 * (x(i, 2) - 40.0) * (1.0 + 0.3 * x(i, 4)) + 20.0 * (x(i, 1) - 40.0));
+  }
+  const wb::Mlp::Names names{wb::mlp_mass_input_names(), wb::kMlpMassTarget};
+  for (auto _ : state) benchmark::DoNotOptimize(wb::Mlp::train(x, y, wb::MlpTraining{}, names));
+  state.counters["rows"] = kRows;
+}
+BENCHMARK(BM_MlpTrain)->Unit(benchmark::kSecond)->Iterations(1);
 
 // A whole run without trace files (scenario path relative to the repository); the counter is the
 // real-time factor. The rigid 30-minute drive is the foundation's model, the others each vehicle's

@@ -262,10 +262,15 @@ Mlp Mlp::read(std::istream& in, const std::string& file) {
   m.output_mean_ = r.numbers("output_mean", 1, "one number").front();
   m.output_std_ = r.numbers("output_std", 1, "one number > 0").front();
   if (!(m.output_std_ > 0.0)) r.fail("output_std", "expected one number > 0");
-  m.w1_.resize(h, static_cast<Eigen::Index>(n));
+  // W1 grows row by row as the file gives them: a file claiming a huge layer runs out of rows
+  // before it can make us allocate for it
+  std::vector<double> w1;
   for (int i = 0; i < h; ++i) {
-    m.w1_.row(i) = vec(r.numbers("w1", n, per_input + ", row " + std::to_string(i + 1) + " of " + std::to_string(h))).transpose();
+    const std::vector<double> row = r.numbers("w1", n, per_input + ", row " + std::to_string(i + 1) + " of " + std::to_string(h));
+    w1.insert(w1.end(), row.begin(), row.end());
   }
+  m.w1_ = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      w1.data(), h, static_cast<Eigen::Index>(n));
   m.b1_ = vec(r.numbers("b1", static_cast<std::size_t>(h), per_unit));
   m.w2_ = vec(r.numbers("w2", static_cast<std::size_t>(h), per_unit));
   m.b2_ = r.numbers("b2", 1, "one number").front();

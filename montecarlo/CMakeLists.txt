@@ -1,4 +1,4 @@
-wb_library(wb_montecarlo SOURCES factor_sampling.cpp study.cpp study_tables.cpp study_directory.cpp
+wb_library(wb_montecarlo SOURCES factor_sampling.cpp study.cpp study_tables.cpp study_directory.cpp mlp_training.cpp
            DEPS wb_scenarios TBB::tbb fmt::fmt nlohmann_json::nlohmann_json)
 # Boost (headers only): the Sobol sequence and the normal quantile of the sampled factors.
 target_link_libraries(wb_montecarlo PRIVATE Boost::headers)

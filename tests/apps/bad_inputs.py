@@ -138,6 +138,19 @@ def grade_files(text):
     return {**replay_files(), "grade.csv": text}
 DECODE = ["decode", "bus.log", "--dbc", "bus.dbc"]
 SWEEP = ["sweep", "study.toml", "-o", "out"]
+# The mlp estimator on the truck with its GNSS receiver, reading w.txt (a valid file of 5 inputs and
+# 2 hidden units: line 9 is the first row of w1).
+MLP_WEIGHTS = ("weighbridge_mlp 1\ninputs engine_speed_rpm wheel_speed_kmh torque_pct gvw_kg grade_pct\n"
+               "target log_mass_kg\nhidden 2\ninput_mean 0 0 0 0 0\ninput_std 1 1 1 1 1\noutput_mean 9.8\n"
+               "output_std 1\nw1 0 0 0 0 0\nw1 0 0 0 0 0\nb1 0 0\nw2 0 0\nb2 0\n")
+
+
+def mlp(weights=MLP_WEIGHTS, key='weights_file = "w.txt"\n'):
+    text = sub(SCENARIO, r"^\[scenario\]", '[scenario]\ncatalog = "j1939_truck_gnss"') + '\n[[estimator]]\ntype = "mlp"\n' + key
+    return {"scenario.toml": text, **({"w.txt": weights} if weights is not None else {})}
+
+
+TRAIN = ["train", "study.toml", "-o", "w.txt"]
 S, V, C, T = r"scenario\.toml:\d+:\d+: ", r"vehicle\.toml:\d+:\d+: ", r"cycle\.csv:\d+:\d+: ", r"study\.toml:\d+:\d+: "
 
 # (name, files changed from BASE, command, expected message). one_line=False for command-line
@@ -162,9 +175,25 @@ CASES = [
     ("fractional seed", scenario(r"^seed = 1", "seed = 1.5"), RUN, S + r"key 'scenario\.seed': expected an integer"),
     ("vehicle twice", add_to_scenario('[vehicle]\nname = "x"\n'), RUN, S + r"key 'scenario': give the vehicle either as"),
     ("no estimator", scenario(r'^\[\[estimator\]\]\ntype = "rls_mff"\n', ""), RUN, S + r"no \[\[estimator\]\] given"),
-    ("unknown estimator", scenario(r'^type = "rls_mff"', 'type = "magic"'), RUN, S + r"key 'estimator\[0\]\.type': unknown estimator type 'magic'; known types: rls_mff"),
+    ("unknown estimator", scenario(r'^type = "rls_mff"', 'type = "magic"'), RUN, S + r"key 'estimator\[0\]\.type': unknown estimator type 'magic'; known types: mlp, rls_mff, telematics_zscore"),
     ("estimator option out of range", scenario(r'^type = "rls_mff"', 'type = "rls_mff"\nlambda_mass = 1.5'), RUN, S + r"key 'estimator\[0\]\.lambda_mass': 1\.5 is outside \[0\.9, 1\]"),
     ("unknown estimator option", scenario(r'^type = "rls_mff"', 'type = "rls_mff"\nlambda = 0.99'), RUN, S + r"key 'estimator\[0\]\.lambda': unknown key"),
+    ("mlp without a weights file", mlp(None, ""), RUN, S + r"key 'estimator\[1\]': mlp: weights_file is required"),
+    ("mlp weights file missing", mlp(None), RUN, S + r"key 'estimator\[1\]': cannot open the weights file '.*w\.txt'"),
+    ("mlp weights row too short", mlp(MLP_WEIGHTS.replace("w1 0 0 0 0 0\nw1", "w1 0 0 0 0\nw1")), RUN,
+     S + r"key 'estimator\[1\]': .*w\.txt:9: key 'w1': expected 5 numbers \(one per input\), row 1 of 2, found 4 values"),
+    ("mlp weights not a number", mlp(MLP_WEIGHTS.replace("b1 0 0", "b1 0 zero")), RUN,
+     S + r".*w\.txt:11: key 'b1': 'zero' is not a finite number; expected 2 numbers \(one per hidden unit\)"),
+    ("mlp weights cut short", mlp(MLP_WEIGHTS.replace("w2 0 0\nb2 0\n", "")), RUN,
+     S + r".*w\.txt:12: key 'w2': expected 'w2' \(2 numbers \(one per hidden unit\)\), found the end of the file"),
+    ("mlp weights as JSON", mlp('{"w1": [[0, 0]]}\n'), RUN, S + r".*w\.txt:1: key 'weighbridge_mlp': expected 'weighbridge_mlp'"),
+    ("mlp weights for other inputs", mlp(MLP_WEIGHTS.replace("grade_pct", "grade")), RUN,
+     S + r".*w\.txt: key 'inputs': the mlp estimator needs the inputs 'engine_speed_rpm wheel_speed_kmh torque_pct gvw_kg grade_pct', found '.* grade'"),
+    ("mlp on a bus without GNSS", {"scenario.toml": SCENARIO + '\n[[estimator]]\ntype = "mlp"\nweights_file = "w.txt"\n', "w.txt": MLP_WEIGHTS}, RUN,
+     S + r".*mlp needs the signal gnss_altitude \[m\], which this bus does not carry"),
+    ("train on a bus without GNSS", {}, TRAIN, r"study\.toml: the study's scenario: telematics_zscore needs the signal gnss_altitude"),
+    ("train with zero epochs", {}, TRAIN + ["--epochs", "0"], r"--epochs: Value 0 not in range", False),
+    ("train of a missing study", {}, ["train", "none.toml", "-o", "w.txt"], r"cannot open 'none\.toml'"),
     ("estimator name twice", add_to_scenario('[[estimator]]\ntype = "rls_mff"\n'), RUN, S + r"key 'estimator\[1\]\.name': estimator name 'rls_mff' is used twice"),
     ("estimator name with a comma", scenario(r'^type = "rls_mff"', 'type = "rls_mff"\nname = "a,b"'), RUN, S + r"key 'estimator\[0\]\.name': 'a,b' may hold only letters"),
     ("fractional update count", scenario(r'^type = "rls_mff"', 'type = "rls_mff"\nmin_excited_updates = 10.5'), RUN, S + r"key 'estimator\[0\]\.min_excited_updates': expected an integer in \[0, 1000000\], found a number"),
@@ -439,7 +468,7 @@ CASES = [
      REPLAY, r"map\.toml:\d+:\d+: .*inputs\.current_gear\.source_address"),
     ("replay without a torque", replay_files(r'\[inputs\.actual_engine_torque\]\nmessage = "DRIVE"\nsignal = "Torque"\nunit = "%"\n', ''),
      REPLAY, r"rls_mff needs the signal actual_engine_torque \[1\] or motor_torque \[N\*m\], which this bus does not carry"),
-    ("replay of an unknown estimator", replay_files(), REPLAY[:-3] + ["kalman", "-o", "out"], r"unknown estimator 'kalman'; known: rls_mff"),
+    ("replay of an unknown estimator", replay_files(), REPLAY[:-3] + ["kalman", "-o", "out"], r"unknown estimator 'kalman'; known: mlp, rls_mff, telematics_zscore"),
     ("replay at a tick of 0", replay_files(), REPLAY + ["--tick-s", "0"], r"--tick-s = 0 is outside"),
     ("replay of a missing log", replay_files(), ["replay", "none.log"] + REPLAY[2:], r"none\.log: cannot open the log for reading"),
     ("replay of a missing vehicle", replay_files(), [a if a != "vehicle.toml" else "none.toml" for a in REPLAY],
@@ -502,7 +531,7 @@ CASES = [
     ("cycle generate into a directory", {}, GENERATE[:-1] + ["."], r"output path '\.' is a directory; expected a file name"),
     ("cycle without what to do", {}, ["cycle"], r"A subcommand is required", False),
     # --- the command line
-    ("unknown command", {}, ["fly"], r"unknown command 'fly'; the commands are run, sweep, list, bench, decode"),
+    ("unknown command", {}, ["fly"], r"unknown command 'fly'; the commands are run, sweep, train, list, bench, decode"),
     ("run without -o", {}, ["run", "scenario.toml"], r"--output is required", False),
     ("run without a scenario", {}, ["run", "-o", "out"], r"scenario is required", False),
     ("zero threads", {}, ["sweep", "study.toml", "-o", "out", "--threads", "0"], r"--threads: Value 0 not in range", False),
