@@ -66,7 +66,10 @@ std::unique_ptr<Estimator> make_estimator(const std::string& type, const std::st
   const EstimatorInfo* info = find_estimator(type);
   WB_CHECK(info != nullptr, "unknown estimator type '" + type + "'");
   EstimatorParameters all = EstimatorParameters::defaults(info->parameters);
-  for (const auto& [key, value] : parameters.values()) {
+  for (const auto& entry : parameters.values()) {
+    // not a structured binding: C++17 does not let a lambda capture one (clang refuses it)
+    const std::string& key = entry.first;
+    const ParameterValue& value = entry.second;
     const auto spec = std::find_if(info->parameters.begin(), info->parameters.end(),
                                    [&](const ParameterSpec& s) { return s.key == key; });
     WB_CHECK(spec != info->parameters.end(), "estimator '" + type + "' has no parameter '" + key + "'");
