@@ -13,7 +13,7 @@ wb_library(wb_estimators_archive
     rls_mff.cpp
     z_score_selection.cpp
     telematics_zscore.cpp
-    mlp.cpp
+    relu_mlp.cpp
     mlp_mass.cpp
   DEPS wb_core Eigen3::Eigen)
 # The information boundary as a wall, not a convention: core/truth_sample.hpp (and with it every

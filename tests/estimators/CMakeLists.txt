@@ -6,7 +6,7 @@ add_executable(wb_estimators_tests
   longitudinal_regression_test.cpp
   rls_mff_test.cpp
   telematics_zscore_test.cpp
-  mlp_test.cpp
+  mlp_mass_test.cpp
   estimator_registry_test.cpp)
 # wb_scenarios maps the shared test truck to its nominal vehicle, as a scenario does.
 target_link_libraries(wb_estimators_tests PRIVATE wb_estimators wb_scenarios Catch2::Catch2WithMain)

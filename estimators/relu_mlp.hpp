@@ -5,7 +5,7 @@
 /// hidden ReLU layer (100 or 1024 units: the paper says both), a linear output, z-score scaling
 /// (scikit-learn's StandardScaler) and a logarithmic loss; its optimiser is not given: Adam here.
 ///
-/// @system Mlp
+/// @system ReluMlp
 ///   input    x ∈ ℝⁿ (any units; standardised inside)
 ///   output   y ∈ ℝ
 ///   parameters  μ_x, σ_x ∈ ℝⁿ, W1 ∈ ℝ^{h×n}, b1 ∈ ℝʰ, w2 ∈ ℝʰ, b2, μ_y, σ_y
@@ -40,8 +40,8 @@
 
 namespace wb {
 
-/// How an Mlp is trained.
-struct MlpTraining {
+/// How an ReluMlp is trained.
+struct ReluMlpTraining {
   int hidden = 64;              ///< hidden units (the paper: 100 or 1024)
   int epochs = 200;             ///< passes over the data (the paper: 10)
   int batch_size = 64;          ///< samples per Adam step (the paper: 2000)
@@ -52,7 +52,7 @@ struct MlpTraining {
 };
 
 /// One-hidden-layer ReLU regressor (see file comment).
-class Mlp {
+class ReluMlp {
  public:
   /// What a weights file names besides the weights.
   struct Names {
@@ -62,12 +62,12 @@ class Mlp {
 
   /// Trains on `x` (one sample a row, n columns) and `y` (one target a sample); InputError for
   /// fewer than two samples, a NaN in the data, or invalid options.
-  static Mlp train(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const MlpTraining& training, Names names);
+  static ReluMlp train(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const ReluMlpTraining& training, Names names);
   /// Reads a weights file's text from `in`; `file` names it in messages. Throws InputError with
   /// file, line, key and the shape expected for anything missing, malformed or out of domain.
-  static Mlp read(std::istream& in, const std::string& file);
+  static ReluMlp read(std::istream& in, const std::string& file);
   /// Reads the weights file at `path` (InputError if it cannot be opened, or as read()).
-  static Mlp read_file(const std::string& path);
+  static ReluMlp read_file(const std::string& path);
   /// Writes the weights file's text.
   void write(std::ostream& out) const;
 

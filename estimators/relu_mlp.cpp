@@ -1,4 +1,4 @@
-#include "estimators/mlp.hpp"
+#include "estimators/relu_mlp.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -111,7 +111,7 @@ void write_row(std::ostream& out, const char* key, const Eigen::Ref<const Eigen:
 
 }  // namespace
 
-void MlpTraining::validate() const {
+void ReluMlpTraining::validate() const {
   require_input(hidden >= 1 && hidden <= kMaxHidden, "mlp training: hidden = " + std::to_string(hidden) + " is outside [1, 100000]");
   require_input(epochs >= 1, "mlp training: epochs = " + std::to_string(epochs) + " must be >= 1");
   require_input(batch_size >= 1, "mlp training: batch_size = " + std::to_string(batch_size) + " must be >= 1");
@@ -119,7 +119,7 @@ void MlpTraining::validate() const {
                 "mlp training: learning_rate = " + std::to_string(learning_rate) + " must be > 0");
 }
 
-Mlp Mlp::train(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const MlpTraining& t, Names names) {
+ReluMlp ReluMlp::train(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const ReluMlpTraining& t, Names names) {
   t.validate();
   const Eigen::Index n = x.rows(), d = x.cols(), h = t.hidden;
   require_input(n >= 2 && y.size() == n, "mlp training: needs at least two samples, one target each");
@@ -127,7 +127,7 @@ Mlp Mlp::train(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const MlpTrai
   require_input(x.allFinite() && y.allFinite(), "mlp training: the data holds a NaN or an infinity");
   require_input(names.inputs.size() == static_cast<std::size_t>(d), "mlp training: one name per input");
 
-  Mlp m;
+  ReluMlp m;
   m.names_ = std::move(names);
   m.input_mean_ = x.colwise().mean().transpose();
   m.input_std_.resize(d);
@@ -216,21 +216,21 @@ Mlp Mlp::train(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const MlpTrai
   return m;
 }
 
-double Mlp::predict(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+double ReluMlp::predict(const Eigen::Ref<const Eigen::VectorXd>& x) const {
   const Eigen::VectorXd z = (x - input_mean_).cwiseQuotient(input_std_);
   const Eigen::VectorXd hid = (w1_ * z + b1_).cwiseMax(0.0);
   return output_mean_ + output_std_ * (w2_.dot(hid) + b2_);
 }
 
-Eigen::VectorXd Mlp::predict_rows(const Eigen::MatrixXd& x) const {
+Eigen::VectorXd ReluMlp::predict_rows(const Eigen::MatrixXd& x) const {
   Eigen::VectorXd y(x.rows());
   for (Eigen::Index i = 0; i < x.rows(); ++i) y(i) = predict(x.row(i).transpose());
   return y;
 }
 
-void Mlp::write(std::ostream& out) const {
+void ReluMlp::write(std::ostream& out) const {
   out << std::setprecision(17);
-  out << "# a one-hidden-layer ReLU regressor (estimators/mlp.hpp describes the format)\n";
+  out << "# a one-hidden-layer ReLU regressor (estimators/relu_mlp.hpp describes the format)\n";
   out << kMagic << " 1\ninputs";
   for (const std::string& s : names_.inputs) out << ' ' << s;
   out << "\ntarget " << names_.target << "\nhidden " << hidden() << '\n';
@@ -243,10 +243,10 @@ void Mlp::write(std::ostream& out) const {
   out << "b2 " << b2_ << '\n';
 }
 
-Mlp Mlp::read(std::istream& in, const std::string& file) {
+ReluMlp ReluMlp::read(std::istream& in, const std::string& file) {
   RecordReader r(in, file);
   if (r.integer(kMagic, 1, 1) != 1) r.fail(kMagic, "unknown version");
-  Mlp m;
+  ReluMlp m;
   m.names_.inputs = r.next("inputs", "the input names, one or more");
   const auto n = m.names_.inputs.size();
   if (n < 1 || n > static_cast<std::size_t>(kMaxInputs)) r.fail("inputs", "expected 1 to 1000 input names");
@@ -283,7 +283,7 @@ Mlp Mlp::read(std::istream& in, const std::string& file) {
   return m;
 }
 
-Mlp Mlp::read_file(const std::string& path) {
+ReluMlp ReluMlp::read_file(const std::string& path) {
   std::ifstream in(path);
   require_input(in.good(), "cannot open the weights file '" + path + "'");
   return read(in, path);
