@@ -26,6 +26,7 @@
 #include "drivers/markov_cycle.hpp"
 #include "estimators/estimator_registry.hpp"
 #include "montecarlo/mlp_training.hpp"
+#include "montecarlo/regression_check.hpp"
 #include "montecarlo/study_directory.hpp"
 #include "scenarios/replay.hpp"
 #include "scenarios/run_directory.hpp"
@@ -39,7 +40,7 @@ constexpr int kExitInput = 2;
 constexpr int kExitRuntime = 3;
 constexpr int kExitSignalBase = 128;  // the shell's convention: 130 for SIGINT, 143 for SIGTERM
 
-const std::vector<std::string> kCommands = {"run", "sweep", "train", "list", "bench", "decode", "replay", "cycle"};
+const std::vector<std::string> kCommands = {"run", "sweep", "rerun", "regress", "train", "list", "bench", "decode", "replay", "cycle"};
 
 // The shipped library: WEIGHBRIDGE_LIBRARY if set, else the source tree's scenarios/library.
 std::string library_dir() {
@@ -62,8 +63,7 @@ void print_nan_reasons(const wb::EstimatorMetrics& m, const std::vector<std::str
   for (const auto& [reason, metrics] : metrics_by_reason) fmt::print("    - {}: {}\n", fmt::join(metrics, ", "), reason);
 }
 
-int run_command(const std::string& scenario_path, const std::string& out_dir) {
-  const wb::ScenarioSpec scenario = wb::load_scenario(scenario_path);
+int run_scenario(const wb::ScenarioSpec& scenario, const std::string& out_dir) {
   wb::ProgressPrinter progress("run " + scenario.name);
   const wb::RunResult r = wb::run_to_directory(scenario, out_dir, [&](double t_s, double duration_s) {
     progress.update(t_s, duration_s, "s simulated");
@@ -114,6 +114,17 @@ int run_command(const std::string& scenario_path, const std::string& out_dir) {
   return kExitOk;
 }
 
+int run_command(const std::string& scenario_path, const std::string& out_dir) {
+  return run_scenario(wb::load_scenario(scenario_path), out_dir);
+}
+
+// Run `run` of a swept study again, with every trace: the same scenario and seed as in the study.
+int rerun_command(const std::string& study_dir, long long run, const std::string& out_dir) {
+  const wb::RerunPlan plan = wb::plan_rerun(study_dir, run);
+  fmt::print("run {} of study {} ({})\n", run, plan.study.name, plan.study.source_file);
+  return run_scenario(plan.scenario, out_dir);
+}
+
 // The threads a sweep gets: what was asked, but not more than the machine has cores (more would
 // only share them, and oneTBB warns); says so when it cuts.
 int usable_threads(int requested) {
@@ -123,8 +134,8 @@ int usable_threads(int requested) {
   return cores;
 }
 
-int sweep_command(const std::string& study_path, const std::string& out_dir, int requested_threads) {
-  const wb::StudySpec study = wb::load_study(study_path);
+// A study with its files in out_dir and its table on the terminal.
+wb::SweepOutcome sweep_study(const wb::StudySpec& study, const std::string& out_dir, int requested_threads) {
   const int threads = usable_threads(requested_threads);
   const std::size_t runs = wb::plan_runs(study).size();
   const auto start = std::chrono::steady_clock::now();
@@ -136,11 +147,47 @@ int sweep_command(const std::string& study_path, const std::string& out_dir, int
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   fmt::print("{}", wb::format_summary_table(study.name, outcome.cells, outcome.factor_keys));
   fmt::print("{} runs on {} threads in {:.1f} s -> {}/runs.csv, {}/summary.csv\n", runs, threads, wall, out_dir, out_dir);
-  if (outcome.failed_runs > 0) {
-    fmt::print(stderr, "weighbridge: {} runs failed (see {}/study.json)\n", outcome.failed_runs, out_dir);
-    return kExitStudyFailed;
+  if (outcome.failed_runs > 0) fmt::print(stderr, "weighbridge: {} runs failed (see {}/study.json)\n", outcome.failed_runs, out_dir);
+  return outcome;
+}
+
+int sweep_command(const std::string& study_path, const std::string& out_dir, int requested_threads) {
+  const wb::SweepOutcome outcome = sweep_study(wb::load_study(study_path), out_dir, requested_threads);
+  return outcome.failed_runs > 0 ? kExitStudyFailed : kExitOk;
+}
+
+// A study against its baseline: what moved, exit 1 on a regression; or, with update, a new baseline
+// (keeping the tolerances of the old one).
+int regress_command(const std::string& study_path, const std::string& out_dir, int requested_threads, const std::string& baseline_path,
+                    const std::string& junit_path, bool update) {
+  const wb::StudySpec study = wb::load_study(study_path);
+  const bool have_baseline = std::filesystem::exists(baseline_path);
+  const wb::Baseline baseline = have_baseline || !update ? wb::read_baseline(baseline_path) : wb::Baseline{};
+  const wb::SweepOutcome outcome = sweep_study(study, out_dir, requested_threads);
+  const wb::Baseline now = wb::make_baseline(study.name, outcome.cells, outcome.factor_keys, baseline.tolerances);
+  if (update) {
+    wb::StagedFile out(baseline_path);
+    wb::write_baseline(out.stream(), now);
+    out.commit();
+    fmt::print("baseline of {} cells -> {}\n", now.cells.size(), baseline_path);
+    return outcome.failed_runs > 0 ? kExitStudyFailed : kExitOk;
   }
-  return kExitOk;
+  const std::vector<wb::StatisticChange> changes = wb::compare_to_baseline(baseline, now);
+  std::size_t regressed = 0, improved = 0;
+  for (const wb::StatisticChange& c : changes) {
+    if (c.verdict == wb::StatisticChange::Verdict::kSame) continue;
+    const bool worse = c.verdict == wb::StatisticChange::Verdict::kRegressed;
+    (worse ? regressed : improved) += 1;
+    fmt::print("{} {} [{}]: {}\n", worse ? "REGRESSED" : "improved ", c.statistic, c.cell, c.why);
+  }
+  fmt::print("regress {} against {}: {} statistics, {} regressed, {} improved\n", study.name, baseline_path, changes.size(), regressed,
+             improved);
+  if (!junit_path.empty()) {
+    wb::StagedFile out(junit_path);
+    wb::write_junit(out.stream(), study.name, changes);
+    out.commit();
+  }
+  return regressed > 0 || outcome.failed_runs > 0 ? kExitStudyFailed : kExitOk;
 }
 
 // Trains the mlp estimator's network on a study's runs and writes its weights file (whole or not at all).
@@ -333,11 +380,28 @@ int main(int argc, char** argv) {
   run->add_option("scenario", scenario_path, "scenario file (TOML)")->required();
   run->add_option("-o,--output", out_dir, "output directory (replaced when the run completes)")->required();
 
-  CLI::App* sweep = app.add_subcommand("sweep", "a grid study over payload and grade, runs in parallel");
+  CLI::App* sweep = app.add_subcommand("sweep", "a study over payload, grade and any scenario key, runs in parallel");
   sweep->add_option("study", study_path, "study file (TOML)")->required();
   sweep->add_option("-o,--output", out_dir, "output directory (replaced when the study completes)")->required();
   sweep->add_option("--threads", threads, "worker threads (default and at most: the cores of this machine)")
       ->check(CLI::Range(1, 1024));
+
+  std::string study_dir;
+  long long rerun_index = 0;
+  CLI::App* rerun = app.add_subcommand("rerun", "one run of a swept study again, with its full traces (truth, estimates, bus log)");
+  rerun->add_option("study_dir", study_dir, "the study's output directory (its study.json)")->required();
+  rerun->add_option("run", rerun_index, "run index, as in runs.csv")->required();
+  rerun->add_option("-o,--output", out_dir, "output directory (replaced when the run completes)")->required();
+
+  std::string baseline_path, junit_path;
+  bool update_baseline = false;
+  CLI::App* regress = app.add_subcommand("regress", "a study against its stored baseline: what moved, exit 1 on a regression");
+  regress->add_option("study", study_path, "study file (TOML)")->required();
+  regress->add_option("--baseline", baseline_path, "baseline file (JSON), written by --update-baseline")->required();
+  regress->add_option("-o,--output", out_dir, "output directory of the study's files (replaced when it completes)")->required();
+  regress->add_option("--junit", junit_path, "also write the comparison as JUnit XML here");
+  regress->add_flag("--update-baseline", update_baseline, "write the study's summary as the new baseline (keeping its tolerances)");
+  regress->add_option("--threads", threads, "worker threads (default and at most: the cores of this machine)")->check(CLI::Range(1, 1024));
 
   std::string weights_path;
   wb::ReluMlpTraining training;
@@ -412,6 +476,8 @@ int main(int argc, char** argv) {
   try {
     if (*run) return run_command(scenario_path, out_dir);
     if (*sweep) return sweep_command(study_path, out_dir, threads);
+    if (*rerun) return rerun_command(study_dir, rerun_index, out_dir);
+    if (*regress) return regress_command(study_path, out_dir, threads, baseline_path, junit_path, update_baseline);
     if (*train) return train_command(study_path, weights_path, threads, training);
     if (*list) return list_command(what);
     if (*decode) return decode_command(log_path, dbc_path, source_address, signals, csv_path);

@@ -11,6 +11,10 @@ wb_library(wb_estimators_archive
     estimator_parameters.cpp
     estimator_registry.cpp
     rls_mff.cpp
+    speed_fusion_filter.cpp
+    rls_f.cpp
+    mlp.cpp
+    gabp_torque.cpp
     z_score_selection.cpp
     telematics_zscore.cpp
     relu_mlp.cpp
