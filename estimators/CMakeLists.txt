@@ -15,6 +15,16 @@ wb_library(wb_estimators_archive
     rls_f.cpp
     mlp.cpp
     gabp_torque.cpp
+    kinematic_grade_regression.cpp
+    kinematic_mass_parameters.cpp
+    mass_rls.cpp
+    mass_gradient_descent.cpp
+    resampler.cpp
+    trimmed_mean.cpp
+    line_fit.cpp
+    wheel_torque_line.cpp
+    ritzen_shift.cpp
+    ritzen_accel.cpp
     z_score_selection.cpp
     telematics_zscore.cpp
     relu_mlp.cpp
