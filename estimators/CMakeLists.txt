@@ -25,6 +25,10 @@ wb_library(wb_estimators_archive
     wheel_torque_line.cpp
     ritzen_shift.cpp
     ritzen_accel.cpp
+    kalman_filter.cpp
+    gear_ratio_quantiser.cpp
+    akf.cpp
+    ekf.cpp
     z_score_selection.cpp
     telematics_zscore.cpp
     relu_mlp.cpp
