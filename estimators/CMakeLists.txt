@@ -29,6 +29,10 @@ wb_library(wb_estimators_archive
     gear_ratio_quantiser.cpp
     akf.cpp
     ekf.cpp
+    z_score_selection.cpp
+    telematics_zscore.cpp
+    relu_mlp.cpp
+    mlp_mass.cpp
   DEPS wb_core Eigen3::Eigen)
 # The information boundary as a wall, not a convention: core/truth_sample.hpp (and with it every
 # plant and sensor header) refuses to compile in an estimator's source.
