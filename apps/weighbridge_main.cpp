@@ -211,6 +211,14 @@ wb::TuningParameter parse_tuning_parameter(const std::string& text) {
   return p;
 }
 
+// The type of the base scenario's [[estimator]] `name` (check_tuning has found it).
+std::string estimator_type(const wb::StudySpec& study, const std::string& name) {
+  for (const wb::EstimatorSpec& e : study.base.estimators) {
+    if (e.name == name) return e.type;
+  }
+  return "";
+}
+
 // An estimator's parameters searched over a study's runs, simulated once; the trials' trace and the
 // best parameters written to out_dir.
 int tune_command(const std::string& study_path, wb::TuningOptions options, const std::vector<std::string>& params, const std::string& out_dir) {
@@ -238,7 +246,8 @@ int tune_command(const std::string& study_path, wb::TuningOptions options, const
   dir.write("best.toml", [&](std::ostream& out) {
     out << "# weighbridge tune " << study_path << ": " << options.statistic << " of " << options.metric << "'s badness over "
         << r.runs << " runs, " << wb::format_number(best.objective) << " (the scenario's own values: "
-        << wb::format_number(r.default_objective) << ")\n[[estimator]]\nname = \"" << options.estimator << "\"\n";
+        << wb::format_number(r.default_objective) << ")\n[[estimator]]\ntype = \"" << estimator_type(study, options.estimator)
+        << "\"\nname = \"" << options.estimator << "\"\n";
     for (std::size_t k = 0; k < options.parameters.size(); ++k) out << options.parameters[k].key << " = " << wb::format_number(best.values[k]) << '\n';
   });
   dir.commit();

@@ -11,6 +11,7 @@
 
 #include "can/can_decoder.hpp"
 #include "can/j1939_codec.hpp"
+#include "core/csv_field.hpp"
 #include "core/error.hpp"
 #include "core/interrupt.hpp"
 #include "core/text_excerpt.hpp"
@@ -25,14 +26,6 @@ constexpr std::size_t kMaxNearNames = 5;
 std::uint64_t id_key(std::uint32_t id, bool extended) { return id | (extended ? kExtendedKey : 0); }
 
 std::string qualified_name(const MessageSpec& m, const SignalSpec& s) { return m.name + "." + s.name; }
-
-// A CSV field, quoted when it holds a comma, a quote or a line end (RFC 4180).
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
-  std::string out = "\"";
-  for (const char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
 
 // How a value prints: the VAL_ name of its raw value, NaN, or the shortest exact number.
 std::string cell_text(const SignalSpec& s, std::uint64_t raw) {

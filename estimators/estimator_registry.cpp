@@ -48,6 +48,13 @@ const EstimatorInfo* find_estimator(const std::string& type) {
   return nullptr;
 }
 
+const ParameterSpec* find_parameter(const EstimatorInfo& info, const std::string& key) {
+  for (const ParameterSpec& p : info.parameters) {
+    if (p.key == key) return &p;
+  }
+  return nullptr;
+}
+
 std::string missing_signal(const EstimatorInfo& info, const SignalSet& signals) {
   for (const std::vector<SignalName>& alternatives : info.needs) {
     const bool carried = std::any_of(alternatives.begin(), alternatives.end(),
@@ -67,9 +74,8 @@ std::unique_ptr<Estimator> make_estimator(const std::string& type, const std::st
   WB_CHECK(info != nullptr, "unknown estimator type '" + type + "'");
   EstimatorParameters all = EstimatorParameters::defaults(info->parameters);
   for (const auto& [key, value] : parameters.values()) {
-    const auto spec = std::find_if(info->parameters.begin(), info->parameters.end(),
-                                   [&k = key](const ParameterSpec& s) { return s.key == k; });
-    WB_CHECK(spec != info->parameters.end(), "estimator '" + type + "' has no parameter '" + key + "'");
+    const ParameterSpec* spec = find_parameter(*info, key);
+    WB_CHECK(spec != nullptr, "estimator '" + type + "' has no parameter '" + key + "'");
     const std::string why = spec->check(value);
     WB_CHECK(why.empty(), "estimator '" + type + "': " + why);
     all.set(key, value);

@@ -63,6 +63,9 @@ const std::vector<EstimatorInfo>& estimator_catalog();
 /// The registry entry of `type`, or nullptr if there is none.
 const EstimatorInfo* find_estimator(const std::string& type);
 
+/// The parameter `key` of an estimator type, or nullptr.
+const ParameterSpec* find_parameter(const EstimatorInfo& info, const std::string& key);
+
 /// The first of `info.needs` the bus that carries `signals` cannot meet, as a message; "" if it
 /// meets them all.
 std::string missing_signal(const EstimatorInfo& info, const SignalSet& signals);

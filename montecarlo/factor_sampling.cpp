@@ -39,7 +39,8 @@ std::vector<std::vector<double>> latin_hypercube_points(std::size_t dims, std::s
       std::swap(strata[i - 1], strata[static_cast<std::size_t>(random.uniform() * static_cast<double>(i))]);
     }
     for (std::size_t r = 0; r < n; ++r) {
-      points[r][d] = (static_cast<double>(strata[r]) + open_uniform(random)) / static_cast<double>(n);
+      // (k + u)/n rounds to 1 for u within an ulp of 1: kept inside, where every quantile is finite
+      points[r][d] = std::min((static_cast<double>(strata[r]) + open_uniform(random)) / static_cast<double>(n), std::nextafter(1.0, 0.0));
     }
   }
   return points;

@@ -18,7 +18,11 @@
 namespace wb {
 
 /// How a study places its sampled factors' points.
-enum class Sampling { kRandom, kLatinHypercube, kSobol };
+enum class Sampling {
+  kRandom,          ///< independent uniform draws
+  kLatinHypercube,  ///< one draw per equal-probability stratum of every axis
+  kSobol,           ///< the Sobol sequence
+};
 
 /// The design named `name` ("random", "latin_hypercube", "sobol"); InputError otherwise.
 Sampling sampling_named(const std::string& name);

@@ -10,36 +10,19 @@
 
 #include "core/error.hpp"
 #include "core/parameter_check.hpp"
+#include "scenarios/run_directory.hpp"
 
 namespace wb {
 namespace {
 
-const char* const kStatistics[] = {"mean", "p95"};
-
-const MetricField* field_named(const std::string& name) {
-  for (const MetricField& f : metric_fields()) {
-    if (name == f.name) return &f;
-  }
-  return nullptr;
-}
-
 // The metric a statistic's name is of: "p95_final_mass_error_pct" → final_mass_error_pct.
 const MetricField& field_of(const std::string& statistic) {
-  const MetricField* f = field_named(statistic.substr(statistic.find('_') + 1));
+  const MetricField* f = find_metric(statistic.substr(statistic.find('_') + 1));
   WB_CHECK(f != nullptr, "statistic '" + statistic + "' of no metric");
   return *f;
 }
 
-bool worse(Better better, double baseline, double now) {
-  switch (better) {
-    case Better::kSmallerMagnitude: return std::abs(now) > std::abs(baseline);
-    case Better::kSmaller: return now > baseline;
-    case Better::kLarger: return now < baseline;
-    case Better::kNearerOne: return std::abs(now - 1.0) > std::abs(baseline - 1.0);
-  }
-  return true;
-}
-
+// Compared by badness (run_metrics.hpp), so the tolerance bounds how much worse a value may get.
 StatisticChange compare(const std::string& cell, const std::string& statistic, double baseline, double now, double tolerance) {
   StatisticChange c{cell, statistic, baseline, now, tolerance, StatisticChange::Verdict::kSame, ""};
   const bool had = std::isfinite(baseline), has = std::isfinite(now);
@@ -47,17 +30,22 @@ StatisticChange compare(const std::string& cell, const std::string& statistic, d
   if (had && !has) {
     c.verdict = StatisticChange::Verdict::kRegressed;
     c.why = fmt::format("{:.6g} before, none now", baseline);
-  } else if (!had) {
+    return c;
+  }
+  if (!had) {
     c.verdict = StatisticChange::Verdict::kImproved;
     c.why = fmt::format("none before, {:.6g} now", now);
-  } else if (std::abs(now - baseline) > tolerance) {
-    c.verdict = worse(field_of(statistic).better, baseline, now) ? StatisticChange::Verdict::kRegressed : StatisticChange::Verdict::kImproved;
-    c.why = fmt::format("{:.6g} → {:.6g} ({:+.3g}, tolerance {:.3g})", baseline, now, now - baseline, tolerance);
+    return c;
+  }
+  const Better better = field_of(statistic).better;
+  const double worse_by = badness(better, now) - badness(better, baseline);
+  if (std::abs(worse_by) > tolerance) {
+    c.verdict = worse_by > 0.0 ? StatisticChange::Verdict::kRegressed : StatisticChange::Verdict::kImproved;
+    c.why = fmt::format("{:.6g} → {:.6g} ({} by {:.3g}, tolerance {:.3g})", baseline, now, worse_by > 0.0 ? "worse" : "better",
+                        std::abs(worse_by), tolerance);
   }
   return c;
 }
-
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 std::string xml_escaped(const std::string& text) {
   std::string out;
@@ -93,8 +81,10 @@ Baseline make_baseline(const std::string& study, const std::vector<CellSummary>&
   for (const CellSummary& c : cells) {
     std::map<std::string, double>& stats = b.cells[cell_id(c, factor_keys)];
     for (std::size_t m = 0; m < metric_fields().size(); ++m) {
-      stats[std::string("mean_") + metric_fields()[m].name] = c.metrics[m].mean;
-      stats[std::string("p95_") + metric_fields()[m].name] = c.metrics[m].p95;
+      const MetricField& f = metric_fields()[m];
+      stats[std::string("mean_") + f.name] = c.metrics[m].mean;
+      // a signed error's P95 is of its magnitude: a bias that changes side is no improvement
+      stats[std::string("p95_") + f.name] = f.better == Better::kSmallerMagnitude ? c.metrics[m].p95_magnitude : c.metrics[m].p95;
     }
   }
   return b;
@@ -104,6 +94,8 @@ Baseline parse_baseline(const std::string& text, const std::string& path) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::out_of_range& e) {  // a number beyond a double's range
+    throw InputError(SourceLocation{path, 0, 0, ""}, "not a baseline: " + std::string(e.what()));
   } catch (const nlohmann::json::parse_error& e) {
     // nlohmann reports a byte offset: the line and column of it, for the message.
     const std::size_t at = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
@@ -119,7 +111,7 @@ Baseline parse_baseline(const std::string& text, const std::string& path) {
   b.study = j["study"].get<std::string>();
   if (!j.contains("tolerances") || !j["tolerances"].is_object()) fail("tolerances", "expected an object of metric: tolerance");
   for (const auto& [metric, value] : j["tolerances"].items()) {
-    if (field_named(metric) == nullptr) fail("tolerances." + metric, "no such metric");
+    if (find_metric(metric) == nullptr) fail("tolerances." + metric, "no such metric");
     if (!value.is_number() || !(value.get<double>() >= 0.0)) fail("tolerances." + metric, "expected a number ≥ 0");
     b.tolerances[metric] = value.get<double>();
   }
@@ -130,7 +122,7 @@ Baseline parse_baseline(const std::string& text, const std::string& path) {
     for (const auto& [statistic, value] : stats.items()) {
       const std::size_t cut = statistic.find('_');
       const std::string stat = statistic.substr(0, cut);
-      if (cut == std::string::npos || (stat != "mean" && stat != "p95") || field_named(statistic.substr(cut + 1)) == nullptr) {
+      if (cut == std::string::npos || (stat != "mean" && stat != "p95") || find_metric(statistic.substr(cut + 1)) == nullptr) {
         fail("cells." + cell + "." + statistic, "expected mean_<metric> or p95_<metric> of a metric weighbridge has");
       }
       if (!value.is_null() && !value.is_number()) fail("cells." + cell + "." + statistic, "expected a number or null");

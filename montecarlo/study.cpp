@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <set>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -24,6 +25,7 @@ StudySpec load_study(const std::string& path) {
 namespace {
 
 constexpr std::size_t kMaxCheckedCells = 1024;  // each cell's scenario is read in about 4 ms
+constexpr std::size_t kMaxLevels = 1000;        // a grid factor's; each is read alone before the runs
 constexpr double kMaxRuns = 1e6;
 
 std::vector<std::string> split_key(const std::string& key) {
@@ -108,21 +110,35 @@ void read_factors(TomlTable& t, const std::string& prefix, std::vector<StudyFact
     const toml::array* levels = node.as_array();
     if (levels == nullptr) throw InputError(t.where(key), "expected an array of levels, or a table of factors");
     if (levels->empty()) throw InputError(t.where(key), "has no levels");
+    if (levels->size() > kMaxLevels) {
+      throw InputError(t.where(key), "has " + std::to_string(levels->size()) + " levels; a factor has at most " +
+                                         std::to_string(kMaxLevels) + " (draw a sampled factor for more)");
+    }
     StudyFactor f{prefix + key, *levels, t.where(key)};
+    std::set<std::string> seen;
     for (std::size_t i = 0; i < levels->size(); ++i) {
       const toml::node& level = *levels->get(i);
       if (!level.is_number() && !level.is_string() && !level.is_boolean()) {
         throw InputError(location_of(level, t.file(), t.path_of(key) + "[" + std::to_string(i) + "]"),
                          "a level is a number, a string or a boolean");
       }
-      for (std::size_t j = 0; j < i; ++j) {
-        if (level_text(level) == level_text(*levels->get(j))) {
-          throw InputError(f.where, "level " + level_text(level) + " is given twice");
-        }
-      }
+      if (!seen.insert(level_text(level)).second) throw InputError(f.where, "level " + level_text(level) + " is given twice");
     }
     out.push_back(std::move(f));
   }
+}
+
+// A factor on a key each run's own values replace would be lost: refused, naming what sets it.
+void refuse_overridden_keys(const StudySpec& s) {
+  const auto check = [&](const std::string& key, const SourceLocation& where) {
+    if (key == "truth.payload_kg") throw InputError(where, "the payload is a study's own factor: give factors.payload_kg");
+    if (key == "scenario.seed") throw InputError(where, "each run's seed comes from study.master_seed: vary that, or seeds_per_cell");
+    if (!s.grade_pct.empty() && key.rfind("road.", 0) == 0 && key != "road.headwind_mps" && key != "road.surface") {
+      throw InputError(where, "factors.grade_pct replaces the road of every run: a factor on " + key + " would be lost with it");
+    }
+  };
+  for (const StudyFactor& f : s.factors) check(f.key, f.where);
+  for (const SampledFactor& f : s.sampled) check(f.key, f.where);
 }
 
 // Every combination of the factors' levels, the first factor outermost.
@@ -284,6 +300,7 @@ StudySpec read_study(TomlTable& root) {
   reject_repeats("payload_kg", s.payload_kg);
   reject_repeats("grade_pct", s.grade_pct);
   read_factors(factors, "", s.factors, s.sampled);
+  refuse_overridden_keys(s);
   double runs = static_cast<double>(s.payload_kg.size()) * static_cast<double>(std::max<std::size_t>(1, s.grade_pct.size())) * s.seeds_per_cell;
   for (const StudyFactor& f : s.factors) runs *= static_cast<double>(f.levels.size());
   if (runs > kMaxRuns) {
@@ -347,6 +364,25 @@ ScenarioSpec scenario_for(const StudySpec& study, const RunPlan& plan) {
   return s;
 }
 
+RunResult run_planned(const StudySpec& study, const RunPlan& plan) {
+  try {
+    return run_closed_loop(scenario_for(study, plan));
+  } catch (const InputError& e) {
+    // A combination of levels (or draws) the checks before the runs did not read: this run fails
+    // with the loader's reason, and the study goes on.
+    RunResult r;
+    r.ok = false;
+    r.failure = std::string("its scenario was refused: ") + e.what();
+    for (const EstimatorSpec& spec : study.base.estimators) {
+      r.estimator_names.push_back(spec.name);
+      EstimatorMetrics m;
+      for (const MetricField& f : metric_fields()) m.nan_reasons[f.name] = r.failure;
+      r.metrics.push_back(std::move(m));
+    }
+    return r;
+  }
+}
+
 StudyResult run_study(const StudySpec& study, int threads, const StudyProgress& progress) {
   StudyResult out;
   out.plans = plan_runs(study);
@@ -363,7 +399,7 @@ StudyResult run_study(const StudySpec& study, int threads, const StudyProgress& 
     // One run per task (grain 1): runs are long and uneven, and each finishes its own result slot.
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.plans.size(), 1), [&](const tbb::blocked_range<std::size_t>& range) {
       for (std::size_t i = range.begin(); i != range.end(); ++i) {
-        out.results[i] = run_closed_loop(scenario_for(study, out.plans[i]));
+        out.results[i] = run_planned(study, out.plans[i]);
         if (!out.results[i].ok) ++failed;
         const std::size_t n = ++done;
         if (progress) progress(n, failed.load());

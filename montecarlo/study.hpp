@@ -88,6 +88,9 @@ std::vector<RunPlan> plan_runs(const StudySpec& study);
 /// grade is a factor; a random road without road.seed drawn from the run's seed), and its own
 /// generated cycle where the base's has no fixed seed.
 ScenarioSpec scenario_for(const StudySpec& study, const RunPlan& plan);
+/// Runs one planned run; a scenario the loader refuses (a combination the checks before the runs
+/// did not read) gives a failed run with the loader's reason, not an exception.
+RunResult run_planned(const StudySpec& study, const RunPlan& plan);
 /// Called after each finished run with the runs done and failed so far (from any worker thread).
 using StudyProgress = std::function<void(std::size_t done, std::size_t failed)>;
 /// Runs every run of the study on `threads` threads (oneTBB). A stop request (core/interrupt.hpp)

@@ -11,6 +11,7 @@
 #include "core/random_stream.hpp"
 #include "core/staged_directory.hpp"
 #include "scenarios/scenario_loader.hpp"
+#include "scenarios/scenario_writer.hpp"
 
 namespace wb {
 namespace {
@@ -25,16 +26,15 @@ nlohmann::json factors_json(const StudyResult& result) {
 }  // namespace
 
 std::string study_fingerprint(const StudySpec& study) {
-  // The study file and its base scenario as they read now: a rerun of a changed study would not be
-  // the run the study computed.
-  std::string text;
-  for (const std::string& path : {study.source_file, study.base_path}) {
+  // The study file, its base scenario resolved (the vehicle written out in it) and the cycle, as
+  // they read now: a rerun of a changed study would not be the run the study computed.
+  std::ostringstream text;
+  for (const std::string& path : {study.source_file, study.base.cycle_path}) {
     std::ifstream in(path, std::ios::binary);
-    std::ostringstream content;
-    content << in.rdbuf();
-    text += content.str();
+    text << in.rdbuf();
   }
-  return fmt::format("{:016x}", derive_stream_seed(0, text));
+  write_resolved_scenario(text, study.base);
+  return fmt::format("{:016x}", derive_stream_seed(0, text.str()));
 }
 
 RerunPlan plan_rerun(const std::string& study_directory, long long run) {

@@ -21,7 +21,8 @@ struct SweepOutcome {
 SweepOutcome sweep_to_directory(const StudySpec& study, int threads, const std::string& directory,
                                 const StudyProgress& progress = {});
 
-/// A fingerprint of the study file and its base scenario as they are now (written in study.json).
+/// A fingerprint of the study file, its base scenario as resolved (vehicle included) and its cycle
+/// as they are now (written in study.json).
 std::string study_fingerprint(const StudySpec& study);
 
 /// One run of a swept study, to run again.

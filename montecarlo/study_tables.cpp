@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "core/csv_field.hpp"
 #include "core/parameter_check.hpp"
 
 namespace wb {
@@ -29,6 +30,8 @@ MetricSummary summarise_values(const std::vector<double>& values) {
   s.p5 = nearest_rank_percentile(finite, 5.0);
   s.p50 = nearest_rank_percentile(finite, 50.0);
   s.p95 = nearest_rank_percentile(finite, 95.0);
+  for (double& v : finite) v = std::abs(v);
+  s.p95_magnitude = nearest_rank_percentile(finite, 95.0);
   if (s.finite < 2) {
     s.std = std::nan("");
     return s;
@@ -39,14 +42,6 @@ MetricSummary summarise_values(const std::vector<double>& values) {
   }
   s.std = std::sqrt(sq / (s.finite - 1));
   return s;
-}
-
-// A CSV field, quoted as RFC 4180 says when it holds a comma or a quote.
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (const char ch : text) quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-  return quoted + "\"";
 }
 
 // "metric: reason; metric: reason", as one CSV field.
@@ -158,12 +153,7 @@ void write_summary_csv(std::ostream& out, const std::vector<CellSummary>& cells,
 std::string format_summary_table(const std::string& study_name, const std::vector<CellSummary>& cells,
                                  const std::vector<std::string>& factor_keys) {
   const auto& fields = metric_fields();
-  const auto column = [&](const char* name) {
-    for (std::size_t i = 0; i < fields.size(); ++i) {
-      if (std::string(fields[i].name) == name) return i;
-    }
-    return fields.size();
-  };
+  const auto column = [&](const char* name) { return static_cast<std::size_t>(find_metric(name) - fields.data()); };
   const std::size_t final_error = column("final_mass_error_pct");
   const std::size_t rms = column("rms_mass_error_pct");
   const std::size_t t5 = column("time_to_5pct_s");

@@ -20,6 +20,7 @@ struct MetricSummary {
   double p5 = 0.0;    ///< 5th percentile, nearest rank (NaN if none finite)
   double p50 = 0.0;   ///< median, nearest rank
   double p95 = 0.0;   ///< 95th percentile, nearest rank
+  double p95_magnitude = 0.0;  ///< 95th percentile of |x| (a signed error's spread both ways)
   int finite = 0;     ///< runs where the metric is finite
 };
 

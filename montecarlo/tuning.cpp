@@ -7,8 +7,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 
 #include "core/error.hpp"
+#include "core/interrupt.hpp"
 #include "core/parameter_check.hpp"
 #include "montecarlo/study_tables.hpp"
 #include "scenarios/scenario.hpp"
@@ -17,24 +19,13 @@ namespace wb {
 namespace {
 
 const MetricField& metric_named(const std::string& name) {
-  for (const MetricField& f : metric_fields()) {
-    if (name == f.name) return f;
-  }
+  if (const MetricField* f = find_metric(name)) return *f;
   std::string known;
   for (const MetricField& f : metric_fields()) known += (known.empty() ? "" : ", ") + std::string(f.name);
   throw InputError("--objective " + name + ": no such metric; the metrics are " + known);
 }
 
-double badness(const MetricField& f, double value) {
-  if (!std::isfinite(value)) return kMissingPenalty;
-  switch (f.better) {
-    case Better::kSmallerMagnitude: return std::abs(value);
-    case Better::kSmaller: return value;
-    case Better::kLarger: return 1.0 - value;
-    case Better::kNearerOne: return std::abs(value - 1.0);
-  }
-  return kMissingPenalty;
-}
+double run_badness(const MetricField& f, double value) { return std::isfinite(value) ? badness(f.better, value) : kMissingPenalty; }
 
 double statistic_of(const std::string& statistic, std::vector<double> values) {
   if (statistic == "mean") {
@@ -67,8 +58,8 @@ void check_tuning(const StudySpec& study, const TuningOptions& o) {
   const EstimatorInfo& info = *find_estimator(e.type);
   if (o.parameters.empty()) throw InputError("--param: give at least one KEY=LOW:HIGH to search");
   for (const TuningParameter& p : o.parameters) {
-    const auto spec = std::find_if(info.parameters.begin(), info.parameters.end(), [&](const ParameterSpec& s) { return s.key == p.key; });
-    if (spec == info.parameters.end() || (spec->kind != ParameterKind::kNumber && spec->kind != ParameterKind::kInteger)) {
+    const ParameterSpec* spec = find_parameter(info, p.key);
+    if (spec == nullptr || (spec->kind != ParameterKind::kNumber && spec->kind != ParameterKind::kInteger)) {
       throw InputError("--param " + p.key + ": not a number parameter of " + e.type + " (weighbridge list estimators)");
     }
     if (!(p.low < p.high) || p.low < spec->min || p.high > spec->max) {
@@ -86,30 +77,45 @@ void check_tuning(const StudySpec& study, const TuningOptions& o) {
 std::vector<double> minimize_in_box(const std::function<double(const std::vector<double>&)>& objective,
                                     const std::vector<double>& low, const std::vector<double>& high, int evaluations) {
   const auto n = static_cast<unsigned>(low.size());
-  using Objective = std::function<double(const std::vector<double>&)>;
-  const auto call = [](const std::vector<double>& x, std::vector<double>&, void* data) { return (*static_cast<const Objective*>(data))(x); };
+  // NLopt turns whatever an objective throws into "nlopt failure": the objective's exception is
+  // kept, NLopt stopped, and the exception thrown again here (an interrupt, an internal error).
+  struct Call {
+    const std::function<double(const std::vector<double>&)>& objective;
+    std::exception_ptr error;
+  } state{objective, nullptr};
+  const auto call = [](const std::vector<double>& x, std::vector<double>&, void* data) {
+    Call& c = *static_cast<Call*>(data);
+    try {
+      return c.objective(x);
+    } catch (...) {
+      c.error = std::current_exception();
+      throw nlopt::forced_stop();
+    }
+  };
+  const auto run = [&](nlopt::opt& opt, std::vector<double>& x, double& best) {
+    try {
+      opt.optimize(x, best);
+    } catch (const nlopt::roundoff_limited&) {  // it stopped where it could do no better: x is its best
+    } catch (const nlopt::forced_stop&) {
+    }
+    if (state.error) std::rethrow_exception(state.error);
+  };
   const int global_evaluations = std::max(1, evaluations * 7 / 10);
   nlopt::opt global(nlopt::GN_DIRECT_L, n);
   global.set_lower_bounds(low);
   global.set_upper_bounds(high);
-  global.set_min_objective(call, const_cast<Objective*>(&objective));
+  global.set_min_objective(call, &state);
   global.set_maxeval(global_evaluations);
   std::vector<double> x(n);
   for (unsigned i = 0; i < n; ++i) x[i] = 0.5 * (low[i] + high[i]);
   double best = 0.0;
-  try {
-    global.optimize(x, best);
-  } catch (const nlopt::roundoff_limited&) {  // it stopped where it could do no better: x is its best
-  }
+  run(global, x, best);
   nlopt::opt local(nlopt::LN_SBPLX, n);
   local.set_lower_bounds(low);
   local.set_upper_bounds(high);
-  local.set_min_objective(call, const_cast<Objective*>(&objective));
+  local.set_min_objective(call, &state);
   local.set_maxeval(std::max(1, evaluations - global_evaluations));
-  try {
-    local.optimize(x, best);
-  } catch (const nlopt::roundoff_limited&) {
-  }
+  run(local, x, best);
   return x;
 }
 
@@ -135,7 +141,15 @@ TuningResult tune(const StudySpec& study, const TuningOptions& o, const std::fun
 
   // The objective at `values`: the estimator alone, with them, on every run (in parallel, into its
   // slot, so the statistic does not depend on the threads).
+  const EstimatorInfo& info = *find_estimator(study.base.estimators[index].type);
+  std::vector<bool> whole;  // the whole-number parameters, scored (and recorded) rounded
+  for (const TuningParameter& p : o.parameters) whole.push_back(find_parameter(info, p.key)->kind == ParameterKind::kInteger);
+  const auto scored_values = [&](std::vector<double> x) {
+    for (std::size_t k = 0; k < x.size(); ++k) x[k] = whole[k] ? std::round(x[k]) : x[k];
+    return x;
+  };
   const auto evaluate = [&](const std::vector<double>& values) {
+    check_interrupt();
     std::vector<double> bad(runs.size());
     arena.execute([&] {
       tbb::parallel_for(std::size_t{0}, runs.size(), [&](std::size_t i) {
@@ -145,12 +159,7 @@ TuningResult tune(const StudySpec& study, const TuningOptions& o, const std::fun
           return;
         }
         EstimatorSpec e = run.scenario.estimators[index];
-        const EstimatorInfo& info = *find_estimator(e.type);
-        for (std::size_t k = 0; k < values.size(); ++k) {
-          const auto spec = std::find_if(info.parameters.begin(), info.parameters.end(),
-                                         [&](const ParameterSpec& s) { return s.key == o.parameters[k].key; });
-          e.parameters.set(o.parameters[k].key, spec->kind == ParameterKind::kInteger ? std::round(values[k]) : values[k]);
-        }
+        for (std::size_t k = 0; k < values.size(); ++k) e.parameters.set(o.parameters[k].key, values[k]);
         double v = kMissingPenalty;
         try {
           const std::vector<EstimatorMetrics> m = score_recording(run.recording, message_catalog(run.scenario.vehicle.catalog), {e},
@@ -158,7 +167,7 @@ TuningResult tune(const StudySpec& study, const TuningOptions& o, const std::fun
           v = m.front().*metric.member;
         } catch (const InputError&) {  // a combination the estimator refuses (p0 above its clamp...)
         }
-        bad[i] = badness(metric, v);
+        bad[i] = run_badness(metric, v);
       });
     });
     return statistic_of(o.statistic, bad);
@@ -174,8 +183,9 @@ TuningResult tune(const StudySpec& study, const TuningOptions& o, const std::fun
   }
   minimize_in_box(
       [&](const std::vector<double>& x) {
-        const double objective = evaluate(x);
-        result.trials.push_back({x, objective});
+        const std::vector<double> values = scored_values(x);
+        const double objective = evaluate(values);
+        result.trials.push_back({values, objective});
         if (progress) progress(static_cast<int>(result.trials.size()));
         return objective;
       },

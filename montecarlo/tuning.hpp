@@ -6,8 +6,9 @@
 /// re-simulating would, bit for bit.
 ///
 /// The objective is a statistic (mean, P50 or P95, nearest rank) over the runs of the metric's
-/// badness: |e| for a signed error, the value for an RMS or a time, 1 − x for a share... (the
-/// metric's MetricField::better); a run where the metric is NaN counts kMissingPenalty. The search is
+/// badness (run_metrics.hpp: |e| for a signed error, the value for an RMS or a time, 1 − x for a
+/// share, |ln x| for a NEES); a run where the metric is NaN counts kMissingPenalty. Whole-number
+/// parameters are scored, and recorded, rounded. The search is
 /// NLopt's: DIRECT-L over the box for 70 % of the trials, then Subplex from its best for the rest.
 
 #include <cstddef>
@@ -19,8 +20,9 @@
 
 namespace wb {
 
-/// Badness of a run whose metric is NaN (never valid, not within ±5 % at the end...).
-inline constexpr double kMissingPenalty = 1000.0;
+/// Badness of a run whose metric is NaN (never valid, not within ±5 % at the end...): worse than any
+/// value a metric takes, so the search is never rewarded for switching the estimator off.
+inline constexpr double kMissingPenalty = 1e9;
 
 /// One parameter searched, within [low, high].
 struct TuningParameter {
@@ -65,7 +67,8 @@ void check_tuning(const StudySpec& study, const TuningOptions& options);
 std::vector<double> minimize_in_box(const std::function<double(const std::vector<double>&)>& objective,
                                     const std::vector<double>& low, const std::vector<double>& high, int evaluations);
 
-/// Tunes (see the file comment); `progress` is told the trials done.
+/// Tunes (see the file comment); `progress` is told the trials done. A stop request
+/// (core/interrupt.hpp) throws Interrupted between trials.
 TuningResult tune(const StudySpec& study, const TuningOptions& options, const std::function<void(int done)>& progress = {});
 
 }  // namespace wb

@@ -12,7 +12,6 @@ namespace wb {
 namespace {
 
 
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 nlohmann::json metrics_json(const ScenarioSpec& scenario, const RunResult& r) {
   nlohmann::json j;
@@ -41,6 +40,8 @@ nlohmann::json metrics_json(const ScenarioSpec& scenario, const RunResult& r) {
 }
 
 }  // namespace
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 nlohmann::json estimators_json(const std::vector<std::string>& names, const std::vector<EstimatorMetrics>& metrics) {
   nlohmann::json estimators = nlohmann::json::object();

@@ -12,6 +12,8 @@
 
 namespace wb {
 
+/// A number for JSON: NaN (and infinities) as null, which MATLAB, pandas and numpy read as NaN.
+nlohmann::json number_or_null(double v);
 /// Each estimator's metrics as metrics.json holds them, by name (NaN as null, with its reasons).
 nlohmann::json estimators_json(const std::vector<std::string>& names, const std::vector<EstimatorMetrics>& metrics);
 

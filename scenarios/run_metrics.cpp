@@ -9,7 +9,8 @@
 namespace wb {
 
 const std::vector<MetricField>& metric_fields() {
-  // Tolerances: half a percent of mass, 30 s, two points of a share, 0.05°, 5e-4 of C_r, 0.5 of NEES.
+  // Tolerances: half a percent of mass, 30 s, two points of a share, 0.05°, 5e-4 of C_r, 0.5 of a
+  // NEES's logarithm (a factor of 1.65).
   using B = Better;
   static const std::vector<MetricField> fields = {
       {"final_mass_error_pct", &EstimatorMetrics::final_mass_error_pct, "mass error at the end of the run, signed [%]",
@@ -34,6 +35,23 @@ const std::vector<MetricField>& metric_fields() {
        "mean normalised estimation error squared of the rolling-resistance coefficient [-]", B::kNearerOne, 0.5},
   };
   return fields;
+}
+
+const MetricField* find_metric(const std::string& name) {
+  for (const MetricField& f : metric_fields()) {
+    if (name == f.name) return &f;
+  }
+  return nullptr;
+}
+
+double badness(Better better, double value) {
+  switch (better) {
+    case Better::kSmallerMagnitude: return std::abs(value);
+    case Better::kSmaller: return value;
+    case Better::kLarger: return 1.0 - value;
+    case Better::kNearerOne: return std::abs(std::log(value));
+  }
+  return std::nan("");
 }
 
 double MetricsAccumulator::reconverge_since_change() const {

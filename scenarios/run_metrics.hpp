@@ -49,7 +49,7 @@ enum class Better {
   kSmallerMagnitude,  ///< an error with a sign: nearer 0
   kSmaller,           ///< a time or an RMS: lower
   kLarger,            ///< a share: higher
-  kNearerOne,         ///< a NEES: nearer 1
+  kNearerOne,         ///< a NEES: nearer 1 (by its logarithm)
 };
 
 /// One metric's name, unit and meaning, for writing tables and docs from one list.
@@ -63,6 +63,12 @@ struct MetricField {
 
 /// Every metric, in column order.
 const std::vector<MetricField>& metric_fields();
+/// The metric called `name`, or nullptr.
+const MetricField* find_metric(const std::string& name);
+/// How bad a value of a metric is, 0 the best, by its direction: |x| for a signed error, x for an
+/// RMS or a time, 1 − x for a share, |ln x| for a NEES (100× too cautious as bad as 100× over-
+/// confident). NaN for NaN.
+double badness(Better better, double value);
 
 /// One estimated quantity scored over the valid scored ticks: RMS error (in `unit`s) and NEES.
 struct QuantityScore {

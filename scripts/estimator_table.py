@@ -47,9 +47,12 @@ def main(args):
         label, study_dir = arg.split("=", 1)
         study_dir, _, keep = study_dir.partition(":")
         column, _, value = keep.partition("=")
-        by_estimator = {}
+        by_estimator, failed = {}, {}
         for r in rows_of(study_dir):
             if column and r.get(column) != value:
+                continue
+            if r["status"] != "ok":  # summary.csv leaves failed runs out too; they are counted apart
+                failed[r["estimator"]] = failed.get(r["estimator"], 0) + 1
                 continue
             by_estimator.setdefault(r["estimator"], []).append(r)
         for estimator, rows in by_estimator.items():
@@ -63,7 +66,8 @@ def main(args):
             rr_text = "-" if all(math.isnan(x) for x in rr) else \
                 f"{fmt(nearest_rank([x if math.isfinite(x) else math.inf for x in rr], 50), '.2f')} / " \
                 f"{fmt(nearest_rank([x if math.isfinite(x) else math.inf for x in rr], 95), '.2f')}"
-            print(f"| {label} | {estimator} | {len(rows)} | {fmt(nearest_rank(errors, 50), '.2f')} | "
+            runs = f"{len(rows)}" + (f" ({failed[estimator]} failed)" if estimator in failed else "")
+            print(f"| {label} | {estimator} | {runs} | {fmt(nearest_rank(errors, 50), '.2f')} | "
                   f"{fmt(nearest_rank(errors, 95), '.2f')} | {fmt(nearest_rank(times, 50), '.0f')} | "
                   f"{100.0 * availability:.1f} | {ended_invalid} | {rr_text} |")
 

@@ -10,6 +10,7 @@ add_executable(wb_estimators_tests
   mlp_test.cpp
   gabp_torque_test.cpp
   estimator_registry_test.cpp
+  estimator_parameters_test.cpp
   telematics_zscore_test.cpp
   mlp_mass_test.cpp
   rls_test.cpp

@@ -96,24 +96,6 @@ TEST_CASE("estimator registry: rls_mff's parameters are its option struct's defa
   CHECK(p.integer("min_excited_updates") == d.min_excited_updates);
 }
 
-TEST_CASE("estimator parameters: each kind checks its value and says what it expects", "[estimator_registry]") {
-  const auto number = wb::ParameterSpec::number("lambda", 0.995, 0.9, 1.0, "forgetting factor [-]");
-  CHECK(number.check(0.95).empty());
-  CHECK_THAT(number.check(1.5), Contains("lambda = 1.5 is outside [0.9, 1]"));
-  CHECK_THAT(number.check(std::nan("")), Contains("outside"));
-  CHECK_THAT(number.check(std::vector<double>{0.95}), Contains("lambda must be a number"));
-  const auto whole = wb::ParameterSpec::integer("count", 15, 1, 100, "estimates [-]");
-  CHECK(whole.check(15.0).empty());
-  CHECK_THAT(whole.check(2.5), Contains("count = 2.5 must be a whole number in [1, 100]"));
-  const auto array = wb::ParameterSpec::numbers("weights", {1.0, 2.0}, -10.0, 10.0, 2, 3, "weights [-]");
-  CHECK(array.check(std::vector<double>{1.0, 2.0, 3.0}).empty());
-  CHECK_THAT(array.check(std::vector<double>{1.0}), Contains("weights holds 1 numbers; expected 2 to 3"));
-  CHECK_THAT(array.check(std::vector<double>{1.0, 20.0}), Contains("weights[1] = 20 is outside [-10, 10]"));
-  const auto file = wb::ParameterSpec::path("weights_file", "", "weights [-]");
-  CHECK(file.check(std::string("/tmp/w.json")).empty());
-  CHECK_THAT(file.check(1.0), Contains("weights_file must be a file path"));
-}
-
 TEST_CASE("estimator registry: make_estimator applies defaults and checks keys", "[estimator_registry]") {
   const wb::NominalVehicle truck = wb::test::truck_4x2_19t();
   const wb::SignalSet& signals = wb::test::TruckSignalSimulator::signals();

@@ -38,10 +38,13 @@ TEST_CASE("regress: a move within the tolerance is no change; beyond it, worse o
   // a time: lower is better (30 s tolerance)
   CHECK(verdict_of("mean_time_to_5pct_s", 300.0, 320.0) == Verdict::kSame);
   CHECK(verdict_of("mean_time_to_5pct_s", 300.0, 340.0) == Verdict::kRegressed);
-  // a NEES: nearer 1 is better
+  // a NEES: nearer 1 by its logarithm (tolerance 0.5 of ln), so twice too cautious is as bad as twice over-confident
   CHECK(verdict_of("mean_mass_nees", 1.2, 0.8) == Verdict::kSame);
-  CHECK(verdict_of("mean_mass_nees", 1.2, 2.0) == Verdict::kRegressed);
-  CHECK(verdict_of("mean_mass_nees", 2.0, 1.1) == Verdict::kImproved);
+  CHECK(verdict_of("mean_mass_nees", 1.2, 2.5) == Verdict::kRegressed);
+  CHECK(verdict_of("mean_mass_nees", 3.0, 1.1) == Verdict::kImproved);
+  CHECK(verdict_of("mean_mass_nees", 0.1, 10.0) == Verdict::kSame);  // |ln| equal both ways
+  // a signed error crossing zero is judged on its magnitude: −0.3 → +0.4 grew by 0.1 only
+  CHECK(verdict_of("mean_final_mass_error_pct", -0.3, 0.4) == Verdict::kSame);
   // NaN: a value lost regresses, a value gained improves, none either way is the same
   CHECK(verdict_of("mean_time_to_5pct_s", 300.0, std::nan("")) == Verdict::kRegressed);
   CHECK(verdict_of("mean_time_to_5pct_s", std::nan(""), 300.0) == Verdict::kImproved);
@@ -97,7 +100,7 @@ TEST_CASE("regress: JUnit XML has a test case per statistic and a failure per re
   write_junit(out, "s<1>", c);
   const std::string xml = out.str();
   CHECK(xml.find("<testsuite name=\"regress s&lt;1&gt;\" tests=\"2\" failures=\"1\">") != std::string::npos);
-  CHECK(xml.find("name=\"mean_final_mass_error_pct\">\n      <failure message=\"-2 → -4 (-2, tolerance 0.5)\"/>") != std::string::npos);
+  CHECK(xml.find("name=\"mean_final_mass_error_pct\">\n      <failure message=\"-2 → -4 (worse by 2, tolerance 0.5)\"/>") != std::string::npos);
   CHECK(xml.find("name=\"mean_valid_share\"/>") != std::string::npos);
 }
 

@@ -155,8 +155,8 @@ namespace wb {
 
 TEST_CASE("a sampled factor draws each replicate's value, Latin hypercube strata across a cell's replicates", "[montecarlo]") {
   test::TempDir dir;
-  std::string study = factor_study(dir, "truth.rolling_resistance_scale = {uniform = [1.0, 1.4]}\n");
-  study = dir.write("study.toml", "[study]\nname = \"sampled\"\nscenario = \"base.toml\"\nseeds_per_cell = 8\nsampling = \"latin_hypercube\"\n"
+  factor_study(dir, "");  // the base scenario
+  const std::string study = dir.write("study.toml", "[study]\nname = \"sampled\"\nscenario = \"base.toml\"\nseeds_per_cell = 8\nsampling = \"latin_hypercube\"\n"
                                   "[factors]\ntruth.rolling_resistance_scale = {uniform = [1.0, 1.4]}\n");
   const StudySpec s = load_study(study);
   REQUIRE(s.sampled.size() == 1);
@@ -199,9 +199,12 @@ TEST_CASE("a sampled factor the scenario cannot take is refused before any run",
   CHECK_THAT(refused("", "truth.rolling_resistance_scale = {uniform = [1.0]}\n"), Contains("expected at least 2 numbers"));
   CHECK_THAT(refused("", "truth.rolling_resistance_scale = {uniform = [1.0, 1.1, 1.2]}\n"), Contains("expected two numbers"));
   CHECK_THAT(refused("sampling = \"halton\"\n", ""), Contains("key 'study.sampling'") && Contains("not a sampling"));
+  CHECK_THAT(refused("", "truth.payload_kg = [0, 5000]\n"), Contains("the payload is a study's own factor: give factors.payload_kg"));
+  CHECK_THAT(refused("", "\"scenario.seed\" = [1, 2]\n"), Contains("each run's seed comes from study.master_seed"));
+  CHECK_THAT(refused("", "grade_pct = [0, 2]\nroad.class = [\"flat\", \"hilly\"]\n"), Contains("a factor on road.class would be lost"));
   CHECK_THAT(refused("", "truth.accessory_torque_nm = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]\ntruth.rolling_resistance_scale = [1, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7, 1.8, 1.9]\n"
                          "\"sensors.preset\" = [\"ideal\", \"production\", \"degraded\", \"baseline\"]\n"
-                         "truth.payload_kg = [0, 1000, 2000, 3000, 4000, 5000, 6000, 7000, 8000, 9000, 10000, 11000]\n"
+                         "truth.drag_area_scale = [0.8, 0.85, 0.9, 0.95, 1.0, 1.05, 1.1, 1.15, 1.2, 1.25, 1.3, 1.35]\n"
                          "\"driver.style\" = [\"smooth\", \"normal\", \"aggressive\"]\nmetrics.score_after_s = [0, 10]\n"),
              Contains("the factors make 1440000 runs; a study has at most 1000000"));
 }

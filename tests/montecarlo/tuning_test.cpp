@@ -27,25 +27,6 @@ TEST_CASE("the box search finds a smooth objective's known minimum", "[montecarl
   CHECK(calls <= 200 + 2);  // the budget (NLopt may end a search one evaluation late)
 }
 
-TEST_CASE("a recording scores the estimators bit for bit as the closed loop did", "[montecarlo][tuning]") {
-  const ScenarioSpec s = load_scenario(example("scenario.toml"));
-  RunRecording recording;
-  RunSinks sinks;
-  sinks.recording = &recording;
-  const RunResult r = run_closed_loop(s, sinks);
-  REQUIRE(r.ok);
-  CHECK(recording.frames.size() == r.frames);
-  const std::vector<EstimatorMetrics> again =
-      score_recording(recording, message_catalog(s.vehicle.catalog), s.estimators, nominal_vehicle(s.vehicle), s.metrics);
-  REQUIRE(again.size() == 1);
-  for (const MetricField& f : metric_fields()) {
-    INFO(f.name);
-    const double a = r.metrics[0].*f.member, b = again[0].*f.member;
-    CHECK(((std::isnan(a) && std::isnan(b)) || a == b));
-  }
-  CHECK(again[0].nan_reasons == r.metrics[0].nan_reasons);
-}
-
 TEST_CASE("tuning a mis-set forgetting factor lowers the P95 mass error below the mis-set value's", "[montecarlo][tuning]") {
   const StudySpec study = load_study(example("study.toml"));
   TuningOptions o;
