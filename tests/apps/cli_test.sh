@@ -95,10 +95,10 @@ rerun_final=$(/usr/bin/python3 -c "import json, sys; print('%.6g' % json.load(op
 expect_exit 2 "rerun of a run the study does not have" "$wb" rerun "$work/sweep1" 27 -o "$work/rerun27"
 grep -q "run 27 is not a run of the study; it has runs 0 to 26" "$work/err.txt" || fail "rerun 27 does not say why"
 # A study changed since its sweep is not re-run: its runs would not be the ones it computed.
-mkdir -p "$work/changed" && cp "$lib/truck_mass_grade_demo.toml" "$work/changed/study.toml"
-sed -i "s#\"truck_udds_hdv.toml\"#\"$lib/truck_udds_hdv.toml\"#" "$work/changed/study.toml"
+regress_dir="$(cd "$lib/../../tests/montecarlo/regress" && pwd)"  # a small study: 8 runs of 400 s
+mkdir -p "$work/changed" && sed "s#\"scenario.toml\"#\"$regress_dir/scenario.toml\"#" "$regress_dir/study.toml" > "$work/changed/study.toml"
 expect_exit 0 "sweep of a study to change" "$wb" sweep "$work/changed/study.toml" -o "$work/changed/out" --threads 2
-sed -i 's/^master_seed = 2026/master_seed = 2027/' "$work/changed/study.toml"
+sed -i 's/^master_seed = 11/master_seed = 12/' "$work/changed/study.toml"
 expect_exit 2 "rerun of a study changed since" "$wb" rerun "$work/changed/out" 0 -o "$work/changed/rerun"
 grep -q "changed since the sweep" "$work/err.txt" || fail "rerun of a changed study does not say why"
 expect_exit 2 "rerun of a directory that is no study's" "$wb" rerun "$work/run" 0 -o "$work/rerun_none"
