@@ -257,7 +257,7 @@ int tune_command(const std::string& study_path, wb::TuningOptions options, const
 
 // Trains the mlp estimator's network on a study's runs and writes its weights file (whole or not at all).
 int train_command(const std::string& study_path, const std::string& out_path, int requested_threads,
-                  const wb::ReluMlpTraining& training) {
+                  const wb::MlpAdamOptions& training) {
   training.validate();
   const wb::StudySpec study = wb::load_study(study_path);
   const int threads = usable_threads(requested_threads);
@@ -482,7 +482,7 @@ int main(int argc, char** argv) {
   tune->add_option("--threads", tuning.threads, "runs scored in parallel (default and at most: the cores)")->check(CLI::Range(1, 1024));
 
   std::string weights_path;
-  wb::ReluMlpTraining training;
+  wb::MlpAdamOptions training;
   CLI::App* train = app.add_subcommand("train", "train the mlp estimator on a study's runs (80/20 split) and write its weights");
   train->add_option("study", study_path, "study file (TOML); its scenario on a bus with GNSS (catalog j1939_truck_gnss)")->required();
   train->add_option("-o,--output", weights_path, "weights file (text; replaced when it is written whole)")->required();

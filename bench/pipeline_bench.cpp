@@ -20,6 +20,7 @@
 #include "core/error.hpp"
 #include "estimators/estimator_registry.hpp"
 #include "estimators/mlp_mass.hpp"
+#include "estimators/mlp_trainers.hpp"
 #include "plant/longitudinal_plant.hpp"
 #include "plant/make_plant.hpp"
 #include "scenarios/closed_loop_runner.hpp"
@@ -217,7 +218,7 @@ void register_estimator_benchmarks() {
 
 // The mlp estimator's training ([RTME 2023] §2.4: 10 000 trips, 80/20) on 10 000 synthetic rows of
 // its five inputs (engine speed, wheel speed, % torque, GVW, grade in their ranges, the mass a
-// smooth function of them) with the default ReluMlpTraining (64 hidden units, 200 epochs, batches of
+// smooth function of them) with the default MlpAdamOptions (64 hidden units, 200 epochs, batches of
 // 64). The target: under 10 s.
 void BM_MlpTrain(benchmark::State& state) {
   constexpr int kRows = 10000;
@@ -229,8 +230,8 @@ void BM_MlpTrain(benchmark::State& state) {
     x.row(i) << 1200.0 + 800.0 * u(), 40.0 + 35.0 * u(), 40.0 + 50.0 * u(), 19000.0, 1.5 * u();
     y(i) = std::log(7500.0 + 100.0 * (x(i, 2) - 40.0) * (1.0 + 0.3 * x(i, 4)) + 20.0 * (x(i, 1) - 40.0));
   }
-  const wb::ReluMlp::Names names{wb::mlp_mass_input_names(), wb::kMlpMassTarget};
-  for (auto _ : state) benchmark::DoNotOptimize(wb::ReluMlp::train(x, y, wb::ReluMlpTraining{}, names));
+  const wb::Mlp::Names names{wb::mlp_mass_input_names(), wb::kMlpMassTarget};
+  for (auto _ : state) benchmark::DoNotOptimize(wb::train_mlp_by_adam(x, y, wb::MlpAdamOptions{}, names));
   state.counters["rows"] = kRows;
 }
 BENCHMARK(BM_MlpTrain)->Unit(benchmark::kSecond)->Iterations(1);

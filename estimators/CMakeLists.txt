@@ -14,6 +14,7 @@ wb_library(wb_estimators_archive
     speed_fusion_filter.cpp
     rls_f.cpp
     mlp.cpp
+    mlp_trainers.cpp
     gabp_torque.cpp
     kinematic_grade_regression.cpp
     kinematic_mass_parameters.cpp
@@ -31,7 +32,6 @@ wb_library(wb_estimators_archive
     ekf.cpp
     z_score_selection.cpp
     telematics_zscore.cpp
-    relu_mlp.cpp
     mlp_mass.cpp
   DEPS wb_core Eigen3::Eigen)
 # The information boundary as a wall, not a convention: core/truth_sample.hpp (and with it every

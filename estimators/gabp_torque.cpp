@@ -110,7 +110,7 @@ GabpTorque::GabpTorque(std::string name, const NominalVehicle& vehicle, const Si
       engine_speed_(needed(signals, bus_signal::kEngineSpeed)),
       pedal_(needed(signals, bus_signal::kAcceleratorPedal)),
       screening_(name_, vehicle, signals, options.screening),
-      network_(4, options.hidden),
+      network_(4, options.hidden, Mlp::Activation::kTanh, Mlp::Scaling::kMinMax),
       rls_(rls_options(screening_.options()), Rls::Vector::Constant(screening_.options().initial_coeff)) {
   if (options_.label_coeff == 0.0) options_.label_coeff = screening_.options().initial_coeff;
   weight_n_ = screening_.options().mass_kg * kGravity;
@@ -202,9 +202,9 @@ void GabpTorque::train() {
     x.row(k) = training_x_[static_cast<std::size_t>(k)].transpose();
     y(k) = training_y_[static_cast<std::size_t>(k)];
   }
-  network_.fit_normalisation(x, y);
-  diagnostics_.ga_error = network_.initialise_by_ga(x, y, options_.ga, options_.seed);
-  const Mlp::TrainResult r = network_.train(x, y, options_.training);
+  network_.fit_scaling(x, y);
+  diagnostics_.ga_error = initialise_mlp_by_ga(network_, x, y, options_.ga, options_.seed);
+  const MlpBackpropResult r = train_mlp_by_backprop(network_, x, y, options_.training);
   diagnostics_.bp_error = r.final_error;
   diagnostics_.bp_epochs = r.epochs;
   double sse = 0.0, sst = 0.0;

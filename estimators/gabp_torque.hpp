@@ -9,7 +9,7 @@
 ///            and what rls_f reads (its screening, its acceleration filter, its regression terms)
 ///   outputs  Estimate::rolling_resistance_coeff f̂ [-] (valid once the network is trained and the
 ///            RLS has made min_updates updates); mass and grade NaN, not valid
-///   state    an RlsF (screening and the terms of eq. 3), the network (Mlp), its training set,
+///   state    an RlsF (screening and the terms of eq. 3), the network (an Mlp: tanh, min-max), its training set,
 ///            f̂ and its normalised covariance (MultiForgettingRls<1>)
 ///   parameters  GabpTorqueOptions; NominalVehicle (as rls_f)
 ///
@@ -21,7 +21,7 @@
 /// ½ρC_dA·v̄² + m·g·sin α + (m + m_rot)·â — eq. 1 with a coefficient f_label the paper must have
 /// taken as known (the road's measured f; the extraction, §3.3 and §6.2.1). The first
 /// training_samples screened samples are the training set; the network is then trained once
-/// (GA then BP, seeded, see mlp.hpp) and every later sample's torque is the network's T̂_e:
+/// (GA then BP, seeded, see mlp_trainers.hpp) and every later sample's torque is the network's T̂_e:
 ///   y_k = (T̂_e·i_g·η_g/r − R_k)/(m·g),  h_k = cos α,  RLS with λ as rls_f.
 /// So on the road it was trained on, f̂ returns f_label whatever the road's real f (the paper's
 /// circular validation): the tests show it.
@@ -35,6 +35,7 @@
 
 #include "estimators/estimator.hpp"
 #include "estimators/mlp.hpp"
+#include "estimators/mlp_trainers.hpp"
 #include "estimators/multi_forgetting_rls.hpp"
 #include "estimators/rls_f.hpp"
 
@@ -46,8 +47,8 @@ struct GabpTorqueOptions {
   double label_coeff = 0.0;          ///< f_label of the training labels [-]; 0: the nominal vehicle's
   std::uint32_t training_samples = 1000;  ///< screened samples in the training set (100 s at 10 Hz) [-]
   int hidden = 10;                   ///< hidden neurons ([Jia 2023] §4: 10)
-  Mlp::TrainOptions training;        ///< BP settings ([Jia 2023] eq. 18)
-  Mlp::GaOptions ga;                 ///< GA settings ([Jia 2023] §4)
+  MlpBackpropOptions training;        ///< BP settings ([Jia 2023] eq. 18)
+  MlpGaOptions ga;                 ///< GA settings ([Jia 2023] §4)
   std::uint64_t seed = 1;            ///< seed of the GA's stream
   /// Throws InputError naming the first invalid option.
   void validate() const;

@@ -1,113 +1,216 @@
 #pragma once
 /// @file
-/// A small multilayer perceptron with one hidden layer and one output, trained by back-propagation
-/// with an adaptive learning rate, its initial weights chosen by a genetic algorithm: the GA–BP
-/// network of [Jia 2023] §4 (a 4–10–1 network for the engine torque).
+/// The project's one small multilayer perceptron: one hidden layer, one linear output, its input and
+/// target scaling and its hidden activation each a choice, its weights as one vector (for the GA),
+/// its forward pass and its gradient by back-propagation, and its text weights file. The trainers
+/// that sit on top of it are in estimators/mlp_trainers.hpp: GA initialisation and adaptive-rate
+/// back-propagation ([Jia 2023] §4, gabp_torque's 4–10–1 torque network: tanh, min-max) and Adam
+/// ([RTME 2023] §2.4, the mlp estimator's mass regressor: ReLU, standardised).
 ///
 /// @system Mlp
-///   input   x ∈ ℝⁿ (any units; normalised inside to [−1, 1] by the training data's ranges,
-///           MATLAB's mapminmax, the extraction's default: the seed gives none)
-///   output  ŷ (the training target's unit)
-///   state   W1 (H×n), b1 (H), w2 (H), b2: the weights and thresholds; the normalisation ranges
-///   ŷ = denorm(w2ᵀ·tanh(W1·norm(x) + b1) + b2)   (tansig hidden, purelin output: the extraction's default)
+///   input    x ∈ ℝⁿ (any units; scaled inside)
+///   output   ŷ ∈ ℝ (the training target's unit)
+///   parameters  W1 ∈ ℝ^{h×n}, b1 ∈ ℝʰ, w2 ∈ ℝʰ, b2; the scaling of each input and of the target
+///   ŷ = unscale(w2ᵀ·σ(W1·scale(x) + b1) + b2)
+/// Activation σ: tanh (MATLAB's tansig, [Jia 2023]: the extraction's default) or ReLU max(0, ·)
+/// ([RTME 2023] §2.4).
+/// Scaling, fitted to the training data (fit_scaling()):
+///   min-max   to [−1, 1] by each column's range (MATLAB's mapminmax; a constant column maps to 0):
+///             scale(v) = 2·(v − min)/span − 1, unscale(u) = min + (u + 1)·span/2;
+///   standardise  z-scores (scikit-learn's StandardScaler; a constant column is scaled by 1):
+///             scale(v) = (v − μ)/σ, unscale(u) = μ + σ·u.
+/// Back-propagation (backprop()), for a batch of scaled samples and dL/dŷ per sample:
+///   ∂L/∂w2 = A·δ_out, ∂L/∂b2 = Σ δ_out, δ_hid = (w2·δ_outᵀ)∘σ'(A), ∂L/∂W1 = δ_hid·Zᵀ, ∂L/∂b1 = Σ δ_hid
+///   with A = σ(W1·Z + b1) and σ'(a) = 1 − a² (tanh) or [a > 0] (ReLU) ([Jia 2023] eqs. 14–17).
 ///
-/// Training, on the normalised data, error E = mean of (ŷ − y)²/2:
-///   BP (eqs. 14–17): full-batch gradient descent, δ_out = ŷ − y, δ_hid = w2·δ_out·(1 − a²);
-///   adaptive rate (eq. 18, with the erratum followed: the printed second condition "e(s−1) <
-///   1.04·e(s−2)" is always true when the first is, so it is read as MATLAB's traingda rule "e(s−1)
-///   > 1.04·e(s−2)"): an epoch whose error rose by more than 4 % is undone and the rate halved; one
-///   whose error fell raises the rate by 5 %; otherwise the rate is kept. The initial rate is not
-///   in the seed (default 0.01, MATLAB's).
-///   GA (§4: 30 generations, a population of 5, crossover 0.7, mutation 0.1): real-coded
-///   chromosomes of every weight and threshold (H·n + 2·H + 1 genes, 61 for 4–10–1), genes in
-///   [−gene_bound, gene_bound]; fitness the training error E of the network the chromosome makes
-///   (minimised); the best kept (elitism); parents by binary tournament; arithmetic crossover
-///   (child = α·a + (1 − α)·b, α uniform) with probability 0.7 per pair; each gene mutated with
-///   probability 0.1 by a normal step of σ = gene_bound/3, clamped. The seed names none of the
-///   operators; these are the extraction's defaults (the common MATLAB GA–BP template).
-/// Every random draw comes from one RandomStream seeded by the caller: the same seed gives the
-/// same network.
-
-#include <cstdint>
-#include <vector>
+/// Weights file (text, one record a line, '#' comments and blank lines ignored, in this order; only
+/// for a ReLU network with standardised scaling, the mlp estimator's):
+///   weighbridge_mlp 1
+///   inputs NAME1 … NAMEn          the input names, in order
+///   target NAME                   what the output is
+///   hidden h
+///   input_mean μ1 … μn
+///   input_std σ1 … σn             each > 0
+///   output_mean μ_y
+///   output_std σ_y                > 0
+///   w1 W1[i][0] … W1[i][n−1]      h lines, row i of W1
+///   b1 b1[0] … b1[h−1]
+///   w2 w2[0] … w2[h−1]
+///   b2 b2
+/// Numbers are decimal (written with 17 significant digits, so a file read back predicts the same).
 
 #include <Eigen/Core>
+#include <istream>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
 
 namespace wb {
 
-/// One-hidden-layer perceptron with GA initialisation and adaptive-rate BP (see file comment).
+/// One-hidden-layer perceptron with a choice of activation and scaling (see file comment).
 class Mlp {
  public:
-  /// Back-propagation settings.
-  struct TrainOptions {
-    int epochs = 1000;               ///< most epochs [-] (the seed gives no stopping rule)
-    double learning_rate = 0.01;     ///< initial rate χ(0) [-] (not in the seed; MATLAB's default)
-    double rate_increase = 1.05;     ///< χ ×= this after an epoch that lowered E ([Jia 2023] eq. 18)
-    double rate_decrease = 0.5;      ///< χ ×= this after an epoch undone ([Jia 2023] eq. 18)
-    double max_error_increase = 1.04;  ///< an epoch raising E by more than this factor is undone (eq. 18)
-    double goal_error = 0.0;         ///< stop once E ≤ this [-] (normalised units)
-    /// Throws InputError naming the first invalid setting.
-    void validate() const;
+  /// The hidden layer's activation.
+  enum class Activation { kTanh, kRelu };
+  /// How inputs and target are scaled.
+  enum class Scaling { kMinMax, kStandardise };
+  /// What a weights file names besides the weights.
+  struct Names {
+    std::vector<std::string> inputs;  ///< input names, in order
+    std::string target;               ///< output name
   };
-  /// Genetic-algorithm settings.
-  struct GaOptions {
-    int generations = 30;           ///< [Jia 2023] §4
-    int population = 5;             ///< [Jia 2023] §4
-    double crossover = 0.7;         ///< probability per pair [Jia 2023] §4
-    double mutation = 0.1;          ///< probability per gene [Jia 2023] §4
-    double gene_bound = 3.0;        ///< genes in [−bound, bound] (the extraction's default)
-    /// Throws InputError naming the first invalid setting.
-    void validate() const;
-  };
-  /// What a training did.
-  struct TrainResult {
-    double initial_error = 0.0;  ///< E of the starting weights [-]
-    double final_error = 0.0;    ///< E at the end [-]
-    int epochs = 0;              ///< epochs run
+  /// Scaled samples, one a column (n × samples), stored row by row: the memory of one sample a row.
+  using Samples = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  /// ∂L/∂(every weight), laid out as the weights.
+  struct Gradient {
+    Eigen::MatrixXd w1;  ///< h × n
+    Eigen::VectorXd b1;  ///< h
+    Eigen::VectorXd w2;  ///< h
+    double b2 = 0.0;     ///< the output's threshold
   };
 
-  /// A network of `inputs` inputs and `hidden` hidden neurons (both ≥ 1), all weights zero.
-  Mlp(int inputs, int hidden);
+  /// A network of `inputs` inputs and `hidden` hidden neurons (both ≥ 1, else InputError), all
+  /// weights zero, the scaling the identity until fit_scaling().
+  Mlp(int inputs, int hidden, Activation activation, Scaling scaling);
 
-  /// Number of inputs.
+  /// Number of inputs n.
   int inputs() const { return static_cast<int>(w1_.cols()); }
-  /// Number of hidden neurons.
+  /// Number of hidden neurons h.
   int hidden() const { return static_cast<int>(w1_.rows()); }
-  /// Number of weights and thresholds (genes of a chromosome).
+  /// The hidden activation.
+  Activation activation() const { return activation_; }
+  /// The scaling of inputs and target.
+  Scaling scaling() const { return scaling_; }
+  /// Input and target names (empty unless set or read from a file).
+  const Names& names() const { return names_; }
+  /// Sets the input and target names (InputError unless one name per input).
+  void set_names(Names names);
+
+  /// Number of weights and thresholds (genes of a chromosome): h·n + 2·h + 1.
   int gene_count() const { return hidden() * inputs() + 2 * hidden() + 1; }
   /// The weights and thresholds as one vector: W1 row by row, b1, w2, b2.
   Eigen::VectorXd genes() const;
   /// Sets every weight and threshold from a vector of gene_count() values.
   void set_genes(const Eigen::VectorXd& genes);
+  /// A gradient as one vector, in the order of genes().
+  Eigen::VectorXd genes_of(const Gradient& g) const;
+  /// Sets W1, b1, w2 and b2: a trainer's initial weights.
+  void set_weights(const Eigen::MatrixXd& w1, const Eigen::VectorXd& b1, const Eigen::VectorXd& w2, double b2);
 
-  /// Sets the normalisation from the training data: each input's and the target's range (a
-  /// constant column maps to 0). x has one sample per row.
-  void fit_normalisation(const Eigen::MatrixXd& x, const Eigen::VectorXd& y);
+  /// Fits the scaling to the training data (one sample a row, a target each; see file comment).
+  void fit_scaling(const Eigen::MatrixXd& x, const Eigen::VectorXd& y);
+  /// The scaled inputs, one sample a column (n × samples).
+  Samples scaled_inputs(const Eigen::MatrixXd& x) const;
+  /// The scaled targets, as a row (1 × samples).
+  Eigen::RowVectorXd scaled_targets(const Eigen::VectorXd& y) const;
+
   /// The prediction for one input vector (physical units).
-  double predict(const Eigen::VectorXd& x) const;
-  /// Training error E on (x, y) in normalised units.
+  double predict(const Eigen::Ref<const Eigen::VectorXd>& x) const;
+  /// The predictions for one sample a row.
+  Eigen::VectorXd predict_rows(const Eigen::MatrixXd& x) const;
+  /// Forward pass of scaled samples `z` (n × b): the hidden activations into `hidden` (h × b) and
+  /// the scaled outputs into `out` (1 × b); both sized by the caller. Templates so that a trainer
+  /// keeps its own storage order (column-major minibatches for Adam, Samples for the full-batch
+  /// BP): Eigen's products sum in the order of the storage, and each trainer's weights stay bit for bit.
+  template <class Z, class H, class O>
+  void forward(const Eigen::MatrixBase<Z>& z, const Eigen::MatrixBase<H>& hidden, const Eigen::MatrixBase<O>& out) const;
+  /// Gradient by back-propagation of scaled samples `z` (n × b) whose hidden activations forward()
+  /// gave as `hidden`, for the loss's derivative by each scaled output `d_out` (1 × b).
+  template <class Z, class H, class D>
+  Gradient backprop(const Eigen::MatrixBase<Z>& z, const Eigen::MatrixBase<H>& hidden, const Eigen::MatrixBase<D>& d_out) const;
+  /// One gradient-descent step (rate > 0), θ −= rate·∂L/∂θ, back-propagated as backprop() does, each
+  /// product scaled by the rate before it is subtracted (the roundings full-batch BP has always had).
+  template <class Z, class H, class D>
+  void descend(const Eigen::MatrixBase<Z>& z, const Eigen::MatrixBase<H>& hidden, const Eigen::MatrixBase<D>& d_out, double rate);
+  /// E = mean of (ŷ − y)²/2 over scaled samples (z one a column, t a row).
+  double scaled_error(const Samples& z, const Eigen::RowVectorXd& t) const;
+  /// E on (x one sample a row, y) in scaled units.
   double error(const Eigen::MatrixXd& x, const Eigen::VectorXd& y) const;
 
-  /// Chooses the initial weights by the GA, drawing from a stream seeded `seed`; returns E of the
-  /// best chromosome. Needs fit_normalisation() first.
-  double initialise_by_ga(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const GaOptions& options,
-                          std::uint64_t seed);
-  /// Random initial weights, uniform in [−bound, bound] (the plain-BP control of [Jia 2023]).
-  void initialise_randomly(double bound, std::uint64_t seed);
-  /// Trains by BP with the adaptive rate from the current weights.
-  TrainResult train(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const TrainOptions& options);
+  /// Reads a weights file's text from `in` (a ReLU, standardised network); `file` names it in
+  /// messages. Throws InputError with file, line, key and the shape expected for anything missing,
+  /// malformed or out of domain.
+  static Mlp read(std::istream& in, const std::string& file);
+  /// Reads the weights file at `path` (InputError if it cannot be opened, or as read()).
+  static Mlp read_file(const std::string& path);
+  /// Writes the weights file's text (a ReLU, standardised network only: a programmer error otherwise).
+  void write(std::ostream& out) const;
 
  private:
-  Eigen::MatrixXd normalised_inputs(const Eigen::MatrixXd& x) const;
-  Eigen::VectorXd normalised_targets(const Eigen::VectorXd& y) const;
-  double normalised_error(const Eigen::MatrixXd& xn, const Eigen::VectorXd& yn) const;
+  Eigen::VectorXd as_genes(const Eigen::MatrixXd& w1, const Eigen::VectorXd& b1, const Eigen::VectorXd& w2, double b2) const;
+  void check_batch(Eigen::Index z_rows, Eigen::Index z_cols, Eigen::Index h_rows, Eigen::Index h_cols, Eigen::Index outs) const;
+  // Back-propagation: `rate` 0 sets (w1, b1, w2, b2) to ∂L/∂θ; otherwise subtracts rate·∂L/∂θ from
+  // them, each product scaled and evaluated before it is subtracted (they may be the network's own
+  // weights: δ_hid is computed from w2 before anything changes).
+  template <class Z, class H, class D>
+  void apply_gradient(const Eigen::MatrixBase<Z>& z, const Eigen::MatrixBase<H>& hidden, const Eigen::MatrixBase<D>& d_out,
+                      double rate, Eigen::MatrixXd& w1, Eigen::VectorXd& b1, Eigen::VectorXd& w2, double& b2) const;
 
-  Eigen::MatrixXd w1_;
-  Eigen::VectorXd b1_;
-  Eigen::VectorXd w2_;
+  Activation activation_;
+  Scaling scaling_;
+  Names names_;
+  Eigen::MatrixXd w1_;  // h × n
+  Eigen::VectorXd b1_, w2_;
   double b2_ = 0.0;
-  Eigen::VectorXd x_min_, x_span_;  // per input: min and (max − min), 0 for a constant
-  double y_min_ = 0.0, y_span_ = 0.0;
+  // per input and for the target: min-max: the minimum and the span (max − min, 0 for a constant);
+  // standardise: the mean and the standard deviation
+  Eigen::VectorXd x_offset_, x_scale_;
+  double y_offset_ = 0.0, y_scale_ = 1.0;
 };
+
+template <class Z, class H, class O>
+void Mlp::forward(const Eigen::MatrixBase<Z>& z, const Eigen::MatrixBase<H>& hidden_out, const Eigen::MatrixBase<O>& out_out) const {
+  auto& hidden = hidden_out.const_cast_derived();
+  auto& out = out_out.const_cast_derived();
+  check_batch(z.rows(), z.cols(), hidden.rows(), hidden.cols(), out.size());
+  hidden.noalias() = w1_ * z;
+  hidden.colwise() += b1_;
+  if (activation_ == Activation::kTanh) {
+    hidden = hidden.array().tanh().matrix();
+  } else {
+    hidden = hidden.cwiseMax(0.0);
+  }
+  out.noalias() = w2_.transpose() * hidden;
+  out.array() += b2_;
+}
+
+template <class Z, class H, class D>
+void Mlp::apply_gradient(const Eigen::MatrixBase<Z>& z, const Eigen::MatrixBase<H>& hidden, const Eigen::MatrixBase<D>& d_out,
+                         double rate, Eigen::MatrixXd& w1, Eigen::VectorXd& b1, Eigen::VectorXd& w2, double& b2) const {
+  check_batch(z.rows(), z.cols(), hidden.rows(), hidden.cols(), d_out.size());
+  typename H::PlainObject d_hid(hidden.rows(), hidden.cols());  // δ_hid, stored as the activations
+  d_hid.noalias() = w2_ * d_out;
+  if (activation_ == Activation::kTanh) {
+    d_hid = (d_hid.array() * (1.0 - hidden.array().square())).matrix();
+  } else {
+    d_hid = (hidden.array() > 0.0).select(d_hid, 0.0);
+  }
+  if (rate == 0.0) {
+    w1 = d_hid * z.transpose();
+    b1 = d_hid.rowwise().sum();
+    w2 = hidden * d_out.transpose();
+    b2 = d_out.sum();
+    return;
+  }
+  w1 -= rate * d_hid * z.transpose();
+  b1 -= rate * d_hid.rowwise().sum();
+  w2 -= rate * hidden * d_out.transpose();
+  b2 -= rate * d_out.sum();
+}
+
+template <class Z, class H, class D>
+Mlp::Gradient Mlp::backprop(const Eigen::MatrixBase<Z>& z, const Eigen::MatrixBase<H>& hidden, const Eigen::MatrixBase<D>& d_out) const {
+  Gradient g;
+  apply_gradient(z, hidden, d_out, /* rate = */ 0.0, g.w1, g.b1, g.w2, g.b2);
+  return g;
+}
+
+template <class Z, class H, class D>
+void Mlp::descend(const Eigen::MatrixBase<Z>& z, const Eigen::MatrixBase<H>& hidden, const Eigen::MatrixBase<D>& d_out, double rate) {
+  WB_CHECK(rate > 0.0, "mlp: a descent step needs a rate > 0");
+  apply_gradient(z, hidden, d_out, rate, w1_, b1_, w2_, b2_);
+}
 
 }  // namespace wb

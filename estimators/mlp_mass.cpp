@@ -14,7 +14,7 @@ std::vector<ParameterSpec> mlp_parameters() {
   const TelematicsZscoreOptions d;
   using P = ParameterSpec;
   return {
-      P::path("weights_file", "", "the MLP's weights (text, estimators/relu_mlp.hpp; `weighbridge train` writes them); required"),
+      P::path("weights_file", "", "the MLP's weights (text, estimators/mlp.hpp; `weighbridge train` writes them); required"),
       P::integer("min_samples", d.min_samples, 1, 1000, "filtered samples of the trip before the mass is valid [-] ([RTME 2023] §2.2.5: 5)"),
       P::integer("max_samples", d.max_samples, 1, 100000, "samples averaged per trip, the first ones [-] (§2.2.5: 50)"),
       P::number("trip_break_s", d.trip_break_s, 0.0, 1.0e6, "a standstill this long ends the trip [s]; 0: the run is one trip"),
@@ -24,7 +24,7 @@ std::vector<ParameterSpec> mlp_parameters() {
 std::unique_ptr<Estimator> make_mlp(const EstimatorContext& c) {
   const std::string& path = c.parameters.path("weights_file");
   require_input(!path.empty(), "mlp: weights_file is required (a weights file that `weighbridge train` writes)");
-  ReluMlp mlp = ReluMlp::read_file(path);
+  Mlp mlp = Mlp::read_file(path);
   check_mlp_mass_weights(mlp, path);
   TelematicsZscoreOptions gates;
   gates.min_samples = static_cast<int>(c.parameters.integer("min_samples"));
@@ -60,7 +60,7 @@ Eigen::VectorXd mlp_mass_inputs(const TripFeatures& f) {
   return x;
 }
 
-void check_mlp_mass_weights(const ReluMlp& mlp, const std::string& file) {
+void check_mlp_mass_weights(const Mlp& mlp, const std::string& file) {
   std::string expected;
   for (const std::string& s : mlp_mass_input_names()) expected += (expected.empty() ? "" : " ") + s;
   std::string found;
@@ -75,7 +75,7 @@ void check_mlp_mass_weights(const ReluMlp& mlp, const std::string& file) {
 }
 
 MlpMass::MlpMass(std::string name, const NominalVehicle& vehicle, const SignalSet& signals,
-                 const TelematicsZscoreOptions& gates, ReluMlp mlp)
+                 const TelematicsZscoreOptions& gates, Mlp mlp)
     : name_(std::move(name)),
       samples_(name_ + ".samples", vehicle, signals, gates),
       mlp_(std::move(mlp)),

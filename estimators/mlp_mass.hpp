@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// mlp: [RTME 2023]'s step 2, trip mass from a multilayer perceptron (estimators/relu_mlp.hpp) of the
+/// mlp: [RTME 2023]'s step 2, trip mass from a multilayer perceptron (estimators/mlp.hpp, an Mlp
+/// with ReLU units and standardised scaling, trained by Adam: estimators/mlp_trainers.hpp) of the
 /// paper's five inputs (§2.4.2): engine speed E [rpm], wheel-based speed W [km/h], engine % torque
 /// Q [%], the vehicle model M (as its GVW [kg]) and altitude grade D [%], each the mean over the
 /// trip's filtered samples. The samples are telematics_zscore's (the filters of Tables 4 and 5 on
@@ -9,7 +10,7 @@
 /// @system MlpMass
 ///   inputs   the decoded bus, as telematics_zscore reads it
 ///   outputs  Estimate: mass [kg], valid
-///   state    a TelematicsZscore (rows, gates, trip), the ReluMlp
+///   state    a TelematicsZscore (rows, gates, trip), the Mlp
 ///   parameters  weights_file (see mlp.hpp: inputs engine_speed_rpm wheel_speed_kmh torque_pct gvw_kg
 ///            grade_pct, target log_mass_kg, as `weighbridge train` writes it), min_samples, trip_break_s
 ///   m = exp(MLP(x̄_trip))   (the output is ln m: the paper trains on a logarithmic loss)
@@ -22,7 +23,7 @@
 #include <vector>
 
 #include "estimators/estimator.hpp"
-#include "estimators/relu_mlp.hpp"
+#include "estimators/mlp.hpp"
 #include "estimators/telematics_zscore.hpp"
 
 namespace wb {
@@ -34,7 +35,7 @@ inline const char* const kMlpMassTarget = "log_mass_kg";
 /// The inputs of `f` in the order of mlp_mass_input_names().
 Eigen::VectorXd mlp_mass_inputs(const TripFeatures& f);
 /// Throws InputError (naming `file`) unless `mlp` fits the `mlp` estimator: its inputs and target.
-void check_mlp_mass_weights(const ReluMlp& mlp, const std::string& file);
+void check_mlp_mass_weights(const Mlp& mlp, const std::string& file);
 
 /// Trip mass by an MLP of the trip's mean inputs (see file comment).
 class MlpMass final : public Estimator {
@@ -42,7 +43,7 @@ class MlpMass final : public Estimator {
   /// An estimator called `name` predicting with `mlp` (checked), the trip's samples gated by
   /// `gates` (validated), for `vehicle` on a bus that carries `signals`.
   MlpMass(std::string name, const NominalVehicle& vehicle, const SignalSet& signals, const TelematicsZscoreOptions& gates,
-          ReluMlp mlp);
+          Mlp mlp);
   /// Reads the bus at t_s.
   void update(double t_s, const SignalSnapshot& signals) override;
   /// Current mass.
@@ -55,7 +56,7 @@ class MlpMass final : public Estimator {
  private:
   std::string name_;
   TelematicsZscore samples_;
-  ReluMlp mlp_;
+  Mlp mlp_;
   std::size_t seen_samples_ = 0;
   std::uint64_t seen_trips_ = 1;
   int min_samples_;

@@ -98,7 +98,7 @@ MlpTrainingData collect_mlp_training_data(const StudySpec& study, int threads, c
   return data;
 }
 
-MlpTrainingOutcome train_mass_mlp(const MlpTrainingData& data, const ReluMlpTraining& training) {
+MlpTrainingOutcome train_mass_mlp(const MlpTrainingData& data, const MlpAdamOptions& training) {
   const auto n = static_cast<std::size_t>(data.inputs.rows());
   require_input(n >= 5, "mlp training: " + std::to_string(n) +
                             " usable runs (each needs 5 filtered 1 Hz rows); at least 5 are needed for an 80/20 split");
@@ -123,8 +123,7 @@ MlpTrainingOutcome train_mass_mlp(const MlpTrainingData& data, const ReluMlpTrai
   Eigen::VectorXd ytr, yte;
   pick(0, train, xtr, ytr);
   pick(train, test, xte, yte);
-  MlpTrainingOutcome out;
-  out.mlp = ReluMlp::train(xtr, ytr.array().log().matrix(), training, ReluMlp::Names{mlp_mass_input_names(), kMlpMassTarget});
+  MlpTrainingOutcome out{train_mlp_by_adam(xtr, ytr.array().log().matrix(), training, Mlp::Names{mlp_mass_input_names(), kMlpMassTarget})};
   out.train_rows = train;
   out.test_rows = test;
   const Eigen::VectorXd ptr = out.mlp.predict_rows(xtr).array().exp().matrix();

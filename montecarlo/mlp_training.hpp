@@ -12,7 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "estimators/relu_mlp.hpp"
+#include "estimators/mlp.hpp"
+#include "estimators/mlp_trainers.hpp"
 #include "montecarlo/study.hpp"
 
 namespace wb {
@@ -32,7 +33,7 @@ MlpTrainingData collect_mlp_training_data(const StudySpec& study, int threads, c
 
 /// A trained network and how it does on the rows it did not see.
 struct MlpTrainingOutcome {
-  ReluMlp mlp;                          ///< trained on ln(mass) of the training rows
+  Mlp mlp;                          ///< trained on ln(mass) of the training rows (ReLU, standardised, Adam)
   std::size_t train_rows = 0;       ///< rows trained on (80 %)
   std::size_t test_rows = 0;        ///< rows held out (20 %)
   double train_rmse_kg = 0.0;       ///< RMS mass error on the training rows [kg]
@@ -43,6 +44,6 @@ struct MlpTrainingOutcome {
 
 /// Splits `data` 80/20 (rows shuffled by `training.seed`; at least one row held out), trains on the
 /// 80 % and scores on the 20 %. InputError for fewer than 5 rows.
-MlpTrainingOutcome train_mass_mlp(const MlpTrainingData& data, const ReluMlpTraining& training);
+MlpTrainingOutcome train_mass_mlp(const MlpTrainingData& data, const MlpAdamOptions& training);
 
 }  // namespace wb

@@ -2,7 +2,7 @@
 // its weights file reads back to the same predictions and is refused with file, line, key and shape
 // when malformed; the `mlp` estimator predicts from the trip's filtered rows.
 
-#include "estimators/relu_mlp.hpp"
+#include "estimators/mlp.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -14,6 +14,7 @@
 #include "core/units.hpp"
 #include "estimators/estimator_registry.hpp"
 #include "estimators/mlp_mass.hpp"
+#include "estimators/mlp_trainers.hpp"
 #include "tests/estimators/truck_signal_simulator.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -35,10 +36,10 @@ void sample(int n, std::uint64_t seed, Eigen::MatrixXd& x, Eigen::VectorXd& y) {
   }
 }
 
-ReluMlp::Names names3() { return {{"a", "b", "c"}, "y"}; }
+Mlp::Names names3() { return {{"a", "b", "c"}, "y"}; }
 
-ReluMlpTraining small_training() {
-  ReluMlpTraining t;
+MlpAdamOptions small_training() {
+  MlpAdamOptions t;
   t.hidden = 32;
   t.epochs = 150;
   t.batch_size = 32;
@@ -51,7 +52,7 @@ TEST_CASE("the MLP fits a known smooth function of three inputs", "[mlp]") {
   Eigen::VectorXd y, yt;
   sample(2000, 1, x, y);
   sample(500, 2, xt, yt);  // held out
-  const ReluMlp m = ReluMlp::train(x, y, small_training(), names3());
+  const Mlp m = train_mlp_by_adam(x, y, small_training(), names3());
   const double rmse = std::sqrt((m.predict_rows(xt) - yt).squaredNorm() / 500.0);
   // 32 ReLU units make a piecewise-linear surface; with the target's std ≈ 0.9, an RMSE below 0.1
   // (R² > 0.99) says the function was learnt, not its mean (a constant would give 0.9).
@@ -62,23 +63,23 @@ TEST_CASE("MLP training is deterministic by its seed, and its weights file reads
   Eigen::MatrixXd x;
   Eigen::VectorXd y;
   sample(300, 3, x, y);
-  ReluMlpTraining t = small_training();
+  MlpAdamOptions t = small_training();
   t.epochs = 5;
-  const ReluMlp a = ReluMlp::train(x, y, t, names3());
-  const ReluMlp b = ReluMlp::train(x, y, t, names3());
+  const Mlp a = train_mlp_by_adam(x, y, t, names3());
+  const Mlp b = train_mlp_by_adam(x, y, t, names3());
   CHECK((a.predict_rows(x) - b.predict_rows(x)).cwiseAbs().maxCoeff() == 0.0);
   t.seed = 2;
-  const ReluMlp c = ReluMlp::train(x, y, t, names3());
+  const Mlp c = train_mlp_by_adam(x, y, t, names3());
   CHECK((a.predict_rows(x) - c.predict_rows(x)).cwiseAbs().maxCoeff() > 0.0);
   std::stringstream file;
   a.write(file);
-  const ReluMlp r = ReluMlp::read(file, "w.txt");
+  const Mlp r = Mlp::read(file, "w.txt");
   CHECK((a.predict_rows(x) - r.predict_rows(x)).cwiseAbs().maxCoeff() == 0.0);
   CHECK(r.names().inputs == names3().inputs);
   CHECK(r.names().target == "y");
   // a constant input (one vehicle model) is scaled by 1, not by 0
   x.col(1).setConstant(19000.0);
-  const ReluMlp k = ReluMlp::train(x, y, t, names3());
+  const Mlp k = train_mlp_by_adam(x, y, t, names3());
   CHECK(k.predict_rows(x).allFinite());
 }
 
@@ -107,13 +108,13 @@ std::string replace_line(int line, const std::string& text) {
 
 TEST_CASE("a malformed weights file is refused with its line, key and the shape expected", "[mlp]") {
   std::istringstream ok(kTiny);
-  const ReluMlp m = ReluMlp::read(ok, "w.txt");
+  const Mlp m = Mlp::read(ok, "w.txt");
   Eigen::Vector2d x(2.0, -3.0);
   CHECK(m.predict(x) == 2.5);  // relu(2) + relu(−3) + 0.5
   const auto refused = [](const std::string& text) {
     std::istringstream in(text);
     try {
-      ReluMlp::read(in, "w.txt");
+      Mlp::read(in, "w.txt");
     } catch (const InputError& e) {
       return std::string(e.what());
     }

@@ -1,4 +1,5 @@
-// Mlp: the GA–BP network of [Jia 2023] §4 (estimators/mlp.hpp).
+// Mlp as the GA–BP network of [Jia 2023] §4: tanh, min-max, its GA and BP (estimators/mlp.hpp,
+// estimators/mlp_trainers.hpp).
 
 #include <catch2/catch.hpp>
 #include <algorithm>
@@ -7,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "estimators/mlp.hpp"
+#include "estimators/mlp_trainers.hpp"
 
 namespace wb {
 namespace {
@@ -36,29 +38,29 @@ Data smooth_data() {
 }  // namespace
 
 TEST_CASE("Mlp: a 4-10-1 network has the seed's 61 genes, which round-trip", "[mlp]") {
-  Mlp net(4, 10);
+  Mlp net(4, 10, Mlp::Activation::kTanh, Mlp::Scaling::kMinMax);
   CHECK(net.gene_count() == 61);  // [Jia 2023] §4: 4·10 + 10 + 10·1 + 1
   Eigen::VectorXd g(61);
   for (int k = 0; k < 61; ++k) g(k) = 0.01 * k - 0.3;
   net.set_genes(g);
   CHECK(net.genes() == g);
-  CHECK_THROWS_AS(Mlp(0, 10), InputError);
-  Mlp::TrainOptions bad;
+  CHECK_THROWS_AS(Mlp(0, 10, Mlp::Activation::kTanh, Mlp::Scaling::kMinMax), InputError);
+  MlpBackpropOptions bad;
   bad.rate_decrease = 1.5;
   CHECK_THROWS_AS(bad.validate(), InputError);
-  Mlp::GaOptions bad_ga;
+  MlpGaOptions bad_ga;
   bad_ga.population = 1;
   CHECK_THROWS_AS(bad_ga.validate(), InputError);
 }
 
 TEST_CASE("Mlp: a hand-computed forward pass", "[mlp]") {
   // One input, one hidden neuron: x ∈ [0, 2] → x_n = x − 1; y ∈ [10, 30] → ŷ = 10 + (y_n + 1)·10.
-  Mlp net(1, 1);
+  Mlp net(1, 1, Mlp::Activation::kTanh, Mlp::Scaling::kMinMax);
   Eigen::MatrixXd x(2, 1);
   x << 0.0, 2.0;
   Eigen::VectorXd y(2);
   y << 10.0, 30.0;
-  net.fit_normalisation(x, y);
+  net.fit_scaling(x, y);
   Eigen::VectorXd g(4);
   g << 0.5, 0.1, 2.0, -0.2;  // w1, b1, w2, b2
   net.set_genes(g);
@@ -71,12 +73,12 @@ TEST_CASE("Mlp: a hand-computed forward pass", "[mlp]") {
 TEST_CASE("Mlp: GA then BP fits a smooth map, the same for the same seed", "[mlp]") {
   const Data d = smooth_data();
   const auto fit = [&](std::uint64_t seed) {
-    Mlp net(4, 10);
-    net.fit_normalisation(d.x, d.y);
-    net.initialise_by_ga(d.x, d.y, Mlp::GaOptions{}, seed);
-    Mlp::TrainOptions o;
+    Mlp net(4, 10, Mlp::Activation::kTanh, Mlp::Scaling::kMinMax);
+    net.fit_scaling(d.x, d.y);
+    initialise_mlp_by_ga(net, d.x, d.y, MlpGaOptions{}, seed);
+    MlpBackpropOptions o;
     o.epochs = 1500;
-    net.train(d.x, d.y, o);
+    train_mlp_by_backprop(net, d.x, d.y, o);
     return net;
   };
   const Mlp a = fit(7);
@@ -101,15 +103,15 @@ TEST_CASE("Mlp: the GA starts BP lower than random weights do", "[mlp]") {
   const Data d = smooth_data();
   std::vector<double> random_errors;
   for (std::uint64_t seed = 1; seed <= 9; ++seed) {
-    Mlp net(4, 10);
-    net.fit_normalisation(d.x, d.y);
-    net.initialise_randomly(3.0, seed);
+    Mlp net(4, 10, Mlp::Activation::kTanh, Mlp::Scaling::kMinMax);
+    net.fit_scaling(d.x, d.y);
+    initialise_mlp_randomly(net, 3.0, seed);
     random_errors.push_back(net.error(d.x, d.y));
   }
   std::sort(random_errors.begin(), random_errors.end());
-  Mlp net(4, 10);
-  net.fit_normalisation(d.x, d.y);
-  const double ga = net.initialise_by_ga(d.x, d.y, Mlp::GaOptions{}, 1);
+  Mlp net(4, 10, Mlp::Activation::kTanh, Mlp::Scaling::kMinMax);
+  net.fit_scaling(d.x, d.y);
+  const double ga = initialise_mlp_by_ga(net, d.x, d.y, MlpGaOptions{}, 1);
   CHECK(ga == Approx(net.error(d.x, d.y)));
   CHECK(ga < random_errors[4]);
 }
@@ -118,13 +120,13 @@ TEST_CASE("Mlp: BP with the adaptive rate never ends above where it began", "[ml
   // Eq. 18 as read: an epoch raising the error by more than 4 % is undone, so the error can only
   // creep up by at most 4 % per epoch, and a large first rate is halved until it works.
   const Data d = smooth_data();
-  Mlp net(4, 10);
-  net.fit_normalisation(d.x, d.y);
-  net.initialise_randomly(1.0, 3);
-  Mlp::TrainOptions o;
+  Mlp net(4, 10, Mlp::Activation::kTanh, Mlp::Scaling::kMinMax);
+  net.fit_scaling(d.x, d.y);
+  initialise_mlp_randomly(net, 1.0, 3);
+  MlpBackpropOptions o;
   o.learning_rate = 50.0;  // far too large: the first epochs are undone
   o.epochs = 200;
-  const Mlp::TrainResult r = net.train(d.x, d.y, o);
+  const MlpBackpropResult r = train_mlp_by_backprop(net, d.x, d.y, o);
   CHECK(r.epochs == 200);
   CHECK(std::isfinite(r.final_error));
   CHECK(r.final_error < r.initial_error);
