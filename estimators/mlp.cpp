@@ -15,8 +15,6 @@ namespace wb {
 namespace {
 
 constexpr const char* kMagic = "weighbridge_mlp";
-constexpr int kMaxHidden = 100000;
-constexpr int kMaxInputs = 1000;
 
 // Min-max: maps v from [min, min + span] to [−1, 1]; a constant (span 0) to 0.
 double to_unit(double v, double min, double span) { return span > 0.0 ? 2.0 * (v - min) / span - 1.0 : 0.0; }

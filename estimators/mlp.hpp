@@ -61,6 +61,10 @@ class Mlp {
     std::vector<std::string> inputs;  ///< input names, in order
     std::string target;               ///< output name
   };
+  /// Most inputs a weights file or a trainer takes.
+  static constexpr int kMaxInputs = 1000;
+  /// Most hidden neurons a weights file or a trainer takes.
+  static constexpr int kMaxHidden = 100000;
   /// Scaled samples, one a column (n × samples), stored row by row: the memory of one sample a row.
   using Samples = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   /// ∂L/∂(every weight), laid out as the weights.

@@ -14,8 +14,8 @@
 namespace wb {
 namespace {
 
-constexpr int kMaxHidden = 100000;
-constexpr int kMaxInputs = 1000;
+constexpr int kMaxHidden = Mlp::kMaxHidden;
+constexpr int kMaxInputs = Mlp::kMaxInputs;
 
 void check(bool ok, const char* key, double value, const char* range) {
   require_input(ok, std::string("GA-BP network: ") + key + " = " + std::to_string(value) + " is outside " + range);
