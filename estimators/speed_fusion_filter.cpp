@@ -30,8 +30,7 @@ SpeedFusionFilter::SpeedFusionFilter(const Options& options) : options_(options)
 
 void SpeedFusionFilter::reset(double speed_mps, double accel_mps2) {
   WB_CHECK(std::isfinite(speed_mps) && std::isfinite(accel_mps2), "speed fusion filter: reset to a non-finite state");
-  x_ = Vector(0.0, speed_mps, accel_mps2);
-  p_ = options_.p0.asDiagonal();
+  filter_.reset(Vector(0.0, speed_mps, accel_mps2), Matrix(options_.p0.asDiagonal()));
   initialised_ = true;
 }
 
@@ -52,25 +51,17 @@ void SpeedFusionFilter::predict_with(double dt_s, double f33, double u, double q
   f << 1.0, dt_s, 0.5 * dt_s * dt_s,  //
       0.0, 1.0, dt_s,                 //
       0.0, 0.0, f33;
-  x_ = f * x_;
-  x_(kAccel) += u;  // B·u, B = [0, 0, 1]ᵀ
-  p_ = f * p_ * f.transpose();
-  p_(kPosition, kPosition) += options_.q(kPosition);
-  p_(kSpeed, kSpeed) += options_.q(kSpeed);
-  p_(kAccel, kAccel) += q_accel;
+  Vector x = f * filter_.x();
+  x(kAccel) += u;  // B·u, B = [0, 0, 1]ᵀ
+  filter_.predict(x, f, Vector(options_.q(kPosition), options_.q(kSpeed), q_accel).asDiagonal());
 }
 
 bool SpeedFusionFilter::update(int index, double z, double r) {
   WB_CHECK(index >= 0 && index < kSize, "speed fusion filter: state index out of range");
   WB_CHECK(std::isfinite(r) && r > 0.0, "speed fusion filter: measurement variance must be > 0");
   if (!initialised_ || !std::isfinite(z)) return false;
-  const Vector k = p_.col(index) / (p_(index, index) + r);
-  x_ += k * (z - x_(index));
-  Matrix a = Matrix::Identity();
-  a.col(index) -= k;  // I − K·e_iᵀ
-  p_ = a * p_ * a.transpose() + r * k * k.transpose();
-  p_ = 0.5 * (p_ + p_.transpose());
-  return true;
+  const Eigen::Matrix<double, 1, kSize> h = Matrix::Identity().row(index);  // z = e_iᵀ·x + noise
+  return filter_.update<1>(Eigen::Matrix<double, 1, 1>(z), h, Eigen::Matrix<double, 1, 1>(r)).applied;
 }
 
 }  // namespace wb

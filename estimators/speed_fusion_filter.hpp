@@ -3,9 +3,9 @@
 /// The three-state Kalman filter of [Jia 2023] §3 (eqs. 9–13) that smooths the longitudinal
 /// acceleration by fusing an accelerometer with measured speeds.
 ///
-/// TODO(kalman_filter): a general Kalman filter core (estimators/kalman_filter.{hpp,cpp}) is being
-/// written on another branch; when it lands this class should become a process and measurement
-/// model on that core (the F, B, Q and the scalar measurements below), not a filter of its own.
+/// The process and measurement models below, on the shared Kalman filter core
+/// (estimators/kalman_filter.hpp): the filter's own code is only its F, B, Q and the scalar
+/// measurements.
 ///
 /// @system SpeedFusionFilter
 ///   inputs   u_k: the accelerometer's longitudinal acceleration [m/s²] (optional: a filter fed
@@ -37,6 +37,8 @@
 /// The seed gives no Δt; Q is per prediction step as printed (10 Hz here, CCVS1's period).
 
 #include <Eigen/Core>
+
+#include "estimators/kalman_filter.hpp"
 
 namespace wb {
 
@@ -90,13 +92,13 @@ class SpeedFusionFilter {
   bool update_accel(double a_mps2) { return update(kAccel, a_mps2, options_.r(kAccel)); }
 
   /// Current state x̂.
-  const Vector& state() const { return x_; }
+  const Vector& state() const { return filter_.x(); }
   /// Current covariance P.
-  const Matrix& covariance() const { return p_; }
+  const Matrix& covariance() const { return filter_.p(); }
   /// v̂ [m/s].
-  double speed() const { return x_(kSpeed); }
+  double speed() const { return filter_.x()(kSpeed); }
   /// â [m/s²].
-  double accel() const { return x_(kAccel); }
+  double accel() const { return filter_.x()(kAccel); }
   /// The options it was built with.
   const Options& options() const { return options_; }
 
@@ -104,8 +106,7 @@ class SpeedFusionFilter {
   void predict_with(double dt_s, double f33, double u, double q_accel);
 
   Options options_;
-  Vector x_ = Vector::Zero();
-  Matrix p_ = Matrix::Identity();
+  KalmanFilter<kSize> filter_{Vector::Zero(), Matrix::Identity()};
   bool initialised_ = false;
 };
 
