@@ -39,4 +39,11 @@ std::size_t SignalSet::find(SignalName signal) const {
   return kAbsent;
 }
 
+std::size_t SignalSet::require(SignalName signal, const std::string& reader) const {
+  const std::size_t i = find(signal);
+  require_input(i != kAbsent, reader + " needs the signal " + std::string(signal.name) + " [" + std::string(signal.unit) +
+                                  "], which the bus does not carry");
+  return i;
+}
+
 }  // namespace wb

@@ -77,6 +77,9 @@ class SignalSet {
   /// The index of `signal`, or kAbsent when the set does not carry it. Throws InputError when the
   /// set carries the name in another unit.
   std::size_t find(SignalName signal) const;
+  /// The index of `signal`, which `reader` needs: InputError ("READER needs the signal NAME [UNIT],
+  /// which the bus does not carry") when the set does not carry it.
+  std::size_t require(SignalName signal, const std::string& reader = "the estimator") const;
   /// Number of signals.
   std::size_t size() const { return names_.size(); }
   /// Name of signal i.

@@ -28,12 +28,6 @@ void check(bool ok, const char* key, double value, const char* range) {
   require_input(ok, std::string("akf: ") + key + " = " + std::to_string(value) + " is outside " + range);
 }
 
-std::size_t required(const SignalSet& signals, SignalName signal) {
-  const std::size_t i = signals.find(signal);
-  require_input(i != SignalSet::kAbsent, "akf needs the signal " + std::string(signal.name) + " [" +
-                                             std::string(signal.unit) + "], which the bus does not carry");
-  return i;
-}
 
 KalmanFilter<1>::Matrix scalar(double x) { return KalmanFilter<1>::Matrix::Constant(x); }
 
@@ -91,15 +85,15 @@ Akf::Akf(std::string name, const NominalVehicle& vehicle, const SignalSet& signa
       quantiser_(vehicle.gear_ratios),
       mass_filter_(KalmanFilter<1>::Vector::Constant(options.initial_mass_kg), scalar(options.p0_mass_kg2)),
       radius_filter_(KalmanFilter<1>::Vector::Constant(vehicle.wheel_radius_m), scalar(options.radius_p0_m2)),
-      wheel_speed_(required(signals, bus_signal::kWheelSpeed)),
+      wheel_speed_(signals.require(bus_signal::kWheelSpeed, "akf")),
       reference_(signals.find(bus_signal::kEngineReferenceTorque)),
       reference_torque_nm_(vehicle.reference_torque_nm > 0.0 ? vehicle.reference_torque_nm : std::nan("")),
       radius_m_(vehicle.wheel_radius_m),
       burn_in_ticks_(static_cast<std::uint64_t>(std::llround(options.burn_in_s / options.sample_period_s))) {
-  shaft_.index = required(signals, bus_signal::kOutputShaftSpeed);
-  torque_.index = required(signals, bus_signal::kActualEngineTorque);
-  engine_speed_.index = required(signals, bus_signal::kEngineSpeed);
-  brake_.index = required(signals, bus_signal::kBrakeSwitch);
+  shaft_.index = signals.require(bus_signal::kOutputShaftSpeed, "akf");
+  torque_.index = signals.require(bus_signal::kActualEngineTorque, "akf");
+  engine_speed_.index = signals.require(bus_signal::kEngineSpeed, "akf");
+  brake_.index = signals.require(bus_signal::kBrakeSwitch, "akf");
   friction_.index = signals.find(bus_signal::kNominalFrictionTorque);
   engaged_.index = signals.find(bus_signal::kDrivelineEngaged);
   clutch_.index = signals.find(bus_signal::kClutchSwitch);

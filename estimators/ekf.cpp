@@ -21,12 +21,6 @@ void check(bool ok, const char* key, double value, const char* range) {
   require_input(ok, std::string("ekf: ") + key + " = " + std::to_string(value) + " is outside " + range);
 }
 
-std::size_t required(const SignalSet& signals, SignalName signal) {
-  const std::size_t i = signals.find(signal);
-  require_input(i != SignalSet::kAbsent, "ekf needs the signal " + std::string(signal.name) + " [" +
-                                             std::string(signal.unit) + "], which the bus does not carry");
-  return i;
-}
 
 }  // namespace
 
@@ -66,10 +60,10 @@ Ekf::Ekf(std::string name, const NominalVehicle& vehicle, const SignalSet& signa
       options_(options),
       vehicle_(vehicle),
       filter_(initial_filter(vehicle, options)),
-      speed_(required(signals, bus_signal::kWheelSpeed)),
-      torque_(required(signals, bus_signal::kActualEngineTorque)),
+      speed_(signals.require(bus_signal::kWheelSpeed, "ekf")),
+      torque_(signals.require(bus_signal::kActualEngineTorque, "ekf")),
       friction_(signals.find(bus_signal::kNominalFrictionTorque)),
-      brake_(required(signals, bus_signal::kBrakeSwitch)),
+      brake_(signals.require(bus_signal::kBrakeSwitch, "ekf")),
       gear_(signals.find(bus_signal::kCurrentGear)),
       clutch_(signals.find(bus_signal::kClutchSwitch)),
       engaged_(signals.find(bus_signal::kDrivelineEngaged)),

@@ -14,12 +14,6 @@ namespace {
 // Longest rls_f holds a sample back (its container's t_s plus a GNSS chord's wait, 60 s) with a margin [s].
 constexpr double kFeatureMemoryS = 200.0;
 
-std::size_t needed(const SignalSet& signals, SignalName signal) {
-  const std::size_t i = signals.find(signal);
-  require_input(i != SignalSet::kAbsent, "the estimator needs the signal " + std::string(signal.name) + " [" +
-                                             std::string(signal.unit) + "], which the bus does not carry");
-  return i;
-}
 
 std::vector<ParameterSpec> gabp_torque_parameters() {
   const GabpTorqueOptions d;
@@ -106,9 +100,9 @@ GabpTorque::GabpTorque(std::string name, const NominalVehicle& vehicle, const Si
       options_((options.validate(), options)),
       vehicle_(vehicle),
       weight_n_(0.0),
-      speed_(needed(signals, bus_signal::kWheelSpeed)),
-      engine_speed_(needed(signals, bus_signal::kEngineSpeed)),
-      pedal_(needed(signals, bus_signal::kAcceleratorPedal)),
+      speed_(signals.require(bus_signal::kWheelSpeed)),
+      engine_speed_(signals.require(bus_signal::kEngineSpeed)),
+      pedal_(signals.require(bus_signal::kAcceleratorPedal)),
       screening_(name_, vehicle, signals, options.screening),
       network_(4, options.hidden, Mlp::Activation::kTanh, Mlp::Scaling::kMinMax),
       rls_(rls_options(screening_.options()), Rls::Vector::Constant(screening_.options().initial_coeff)) {

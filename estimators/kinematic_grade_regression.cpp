@@ -12,12 +12,6 @@ namespace {
 
 constexpr double kGapPeriods = 2.5;  // a frame later than this many periods starts afresh
 
-std::size_t required(const SignalSet& signals, SignalName signal) {
-  const std::size_t i = signals.find(signal);
-  require_input(i != SignalSet::kAbsent, "the estimator needs the signal " + std::string(signal.name) + " [" +
-                                             std::string(signal.unit) + "], which the bus does not carry");
-  return i;
-}
 
 }  // namespace
 
@@ -49,7 +43,7 @@ KinematicGradeRegression::KinematicGradeRegression(const NominalVehicle& vehicle
     : options_((options.validate(), options)),
       rolling_resistance_(vehicle.rolling_resistance_coeff),
       regression_(vehicle, signals, options.regression),
-      accel_(required(signals, bus_signal::kLongitudinalAccel)),
+      accel_(signals.require(bus_signal::kLongitudinalAccel)),
       accel_filter_(options.regression.filter_cutoff_hz, options.accel_period_s) {}
 
 bool KinematicGradeRegression::update(double t_s, const SignalSnapshot& signals) {

@@ -11,12 +11,6 @@ namespace wb {
 namespace {
 
 // The index of a signal the regression cannot do without.
-std::size_t required(const SignalSet& signals, SignalName signal) {
-  const std::size_t i = signals.find(signal);
-  require_input(i != SignalSet::kAbsent, "the estimator needs the signal " + std::string(signal.name) + " [" +
-                                             std::string(signal.unit) + "], which the bus does not carry");
-  return i;
-}
 
 }  // namespace
 
@@ -35,7 +29,7 @@ LongitudinalRegression::LongitudinalRegression(const NominalVehicle& vehicle, co
     : options_((options.validate(), options)),
       air_coeff_(0.5 * vehicle.air_density_kgpm3 * vehicle.drag_area_m2),
       reference_torque_nm_(vehicle.reference_torque_nm > 0.0 ? vehicle.reference_torque_nm : std::nan("")),
-      speed_(required(signals, bus_signal::kWheelSpeed)),
+      speed_(signals.require(bus_signal::kWheelSpeed)),
       torque_(signals.find(bus_signal::kMotorTorque)),
       friction_(signals.find(bus_signal::kNominalFrictionTorque)),
       gear_(signals.find(bus_signal::kCurrentGear)),
@@ -50,7 +44,7 @@ LongitudinalRegression::LongitudinalRegression(const NominalVehicle& vehicle, co
       gate_(UpdateGate::Options{options.shift_hold_s, options.settle_s}) {
   vehicle.validate();
   if (!newton_metres_) {
-    torque_ = required(signals, bus_signal::kActualEngineTorque);
+    torque_ = signals.require(bus_signal::kActualEngineTorque);
     require_input(vehicle.reference_torque_nm > 0.0 || reference_ != SignalSet::kAbsent,
                   "the bus reports the torque in percent of the reference torque, and neither the bus "
                   "(engine_reference_torque) nor the vehicle (reference_torque_nm) has one");

@@ -19,12 +19,6 @@ void check(bool ok, const char* key, double value, const char* range) {
   require_input(ok, std::string("rls_f: ") + key + " = " + std::to_string(value) + " is outside " + range);
 }
 
-std::size_t needed(const SignalSet& signals, SignalName signal) {
-  const std::size_t i = signals.find(signal);
-  require_input(i != SignalSet::kAbsent, "the estimator needs the signal " + std::string(signal.name) + " [" +
-                                             std::string(signal.unit) + "], which the bus does not carry");
-  return i;
-}
 
 // The angle a − b wrapped to (−π, π] [rad].
 double angle_difference(double a, double b) { return std::remainder(a - b, 2.0 * kPi); }
@@ -143,11 +137,11 @@ RlsF::RlsF(std::string name, const NominalVehicle& vehicle, const SignalSet& sig
       air_coeff_(0.5 * vehicle.air_density_kgpm3 * vehicle.drag_area_m2),
       weight_n_(0.0),
       reference_torque_nm_(vehicle.reference_torque_nm > 0.0 ? vehicle.reference_torque_nm : std::nan("")),
-      speed_(needed(signals, bus_signal::kWheelSpeed)),
-      torque_(needed(signals, bus_signal::kActualEngineTorque)),
+      speed_(signals.require(bus_signal::kWheelSpeed)),
+      torque_(signals.require(bus_signal::kActualEngineTorque)),
       friction_(signals.find(bus_signal::kNominalFrictionTorque)),
       reference_(signals.find(bus_signal::kEngineReferenceTorque)),
-      gear_(needed(signals, bus_signal::kCurrentGear)),
+      gear_(signals.require(bus_signal::kCurrentGear)),
       clutch_(signals.find(bus_signal::kClutchSwitch)),
       brake_(signals.find(bus_signal::kBrakeSwitch)),
       engaged_(signals.find(bus_signal::kDrivelineEngaged)),

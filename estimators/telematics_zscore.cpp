@@ -18,12 +18,6 @@ void check(bool ok, const char* key, double value, const char* range) {
   require_input(ok, std::string("telematics_zscore: ") + key + " = " + std::to_string(value) + " is outside " + range);
 }
 
-std::size_t required(const SignalSet& signals, SignalName signal) {
-  const std::size_t i = signals.find(signal);
-  require_input(i != SignalSet::kAbsent, "telematics_zscore needs the signal " + std::string(signal.name) + " [" +
-                                             std::string(signal.unit) + "], which the bus does not carry");
-  return i;
-}
 
 // The registry entry, in the seed's units (km/h, rpm, %).
 std::vector<ParameterSpec> telematics_zscore_parameters() {
@@ -128,16 +122,16 @@ TelematicsZscore::TelematicsZscore(std::string name, const NominalVehicle& vehic
       engine_inertia_(vehicle.prime_mover_inertia_kgm2 + vehicle.gearbox_inertia_kgm2),
       wheel_mass_(vehicle.wheel_inertia_kgm2 / (vehicle.wheel_radius_m * vehicle.wheel_radius_m)),
       reference_torque_nm_(vehicle.reference_torque_nm > 0.0 ? vehicle.reference_torque_nm : std::nan("")),
-      speed_(required(signals, bus_signal::kWheelSpeed)),
-      engine_(required(signals, bus_signal::kEngineSpeed)),
-      torque_(required(signals, bus_signal::kActualEngineTorque)),
+      speed_(signals.require(bus_signal::kWheelSpeed, "telematics_zscore")),
+      engine_(signals.require(bus_signal::kEngineSpeed, "telematics_zscore")),
+      torque_(signals.require(bus_signal::kActualEngineTorque, "telematics_zscore")),
       friction_(signals.find(bus_signal::kNominalFrictionTorque)),
-      gear_(required(signals, bus_signal::kCurrentGear)),
+      gear_(signals.require(bus_signal::kCurrentGear, "telematics_zscore")),
       brake_(signals.find(bus_signal::kBrakeSwitch)),
       clutch_(signals.find(bus_signal::kClutchSwitch)),
-      altitude_(required(signals, bus_signal::kGnssAltitude)),
-      latitude_(required(signals, bus_signal::kGnssLatitude)),
-      longitude_(required(signals, bus_signal::kGnssLongitude)),
+      altitude_(signals.require(bus_signal::kGnssAltitude, "telematics_zscore")),
+      latitude_(signals.require(bus_signal::kGnssLatitude, "telematics_zscore")),
+      longitude_(signals.require(bus_signal::kGnssLongitude, "telematics_zscore")),
       reference_(signals.find(bus_signal::kEngineReferenceTorque)),
       trip_(static_cast<std::size_t>(options.max_samples)) {
   require_input(vehicle.reference_torque_nm > 0.0 || reference_ != SignalSet::kAbsent,

@@ -14,12 +14,6 @@ constexpr double kStateMaxAgeS = 0.5;     // a discrete state (gear, switches) o
 constexpr double kFrictionMaxAgeS = 1.0;  // SPN 514 comes every 250 ms and moves slowly: held this long
 constexpr double kMaxCatchUpS = 10.0;     // a longer silence of the bus restarts the grid after it
 
-std::size_t required(const SignalSet& signals, SignalName signal) {
-  const std::size_t i = signals.find(signal);
-  require_input(i != SignalSet::kAbsent, "the estimator needs the signal " + std::string(signal.name) + " [" +
-                                             std::string(signal.unit) + "], which the bus does not carry");
-  return i;
-}
 
 SignalName speed_signal(WheelTorqueLine::SpeedSource source) {
   switch (source) {
@@ -86,10 +80,10 @@ WheelTorqueLine::WheelTorqueLine(const NominalVehicle& vehicle, const SignalSet&
       speed_scale_(options.speed_source == SpeedSource::kOutputShaft ? vehicle.wheel_radius_m / vehicle.final_drive_ratio
                                                                       : 1.0),
       reference_torque_nm_(vehicle.reference_torque_nm > 0.0 ? vehicle.reference_torque_nm : std::nan("")),
-      speed_{required(signals, speed_signal(options.speed_source)), Resampler(options.max_gap_s)},
-      torque_{required(signals, bus_signal::kActualEngineTorque), Resampler(options.max_gap_s)},
+      speed_{signals.require(speed_signal(options.speed_source)), Resampler(options.max_gap_s)},
+      torque_{signals.require(bus_signal::kActualEngineTorque), Resampler(options.max_gap_s)},
       friction_{signals.find(bus_signal::kNominalFrictionTorque), Resampler(kFrictionMaxAgeS)},
-      gear_{required(signals, bus_signal::kCurrentGear), Resampler(kStateMaxAgeS)},
+      gear_{signals.require(bus_signal::kCurrentGear), Resampler(kStateMaxAgeS)},
       engaged_{signals.find(bus_signal::kDrivelineEngaged), Resampler(kStateMaxAgeS)},
       clutch_{signals.find(bus_signal::kClutchSwitch), Resampler(kStateMaxAgeS)},
       brake_{signals.find(bus_signal::kBrakeSwitch), Resampler(kStateMaxAgeS)},
